@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(HybridArm VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Therapist application for a hybrid pneumatic/electric arm exoskeleton")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HYBRIDARM_WERROR "Treat warnings in our own code as errors" OFF)
+option(HYBRIDARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HYBRIDARM_BUILD_UI "Build the Qt layers (ui/, app/)" ON)
+option(HYBRIDARM_BUILD_TESTS "Build the tests" ON)
+option(HYBRIDARM_BUILD_BENCH "Build the benchmarks" ON)
+
+include(cmake/HybridArmWarnings.cmake)
+
+# Third-party headers come in as SYSTEM so their warnings never fail our build.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(device)
+
+if(HYBRIDARM_BUILD_UI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets PrintSupport)
+  find_package(QCustomPlotQt6 REQUIRED)
+  add_subdirectory(ui)
+  add_subdirectory(app)
+endif()
+
+if(HYBRIDARM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(HYBRIDARM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
