@@ -3,6 +3,7 @@
 # The default profile is compiled in so that every executable has it, whatever the install layout.
 set(HYBRIDARM_DEFAULT_PROFILE ${PROJECT_SOURCE_DIR}/resources/profiles/paper-j2.json)
 file(READ ${HYBRIDARM_DEFAULT_PROFILE} HYBRIDARM_DEFAULT_PROFILE_TEXT)
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h @ONLY)
 configure_file(profile/default_profile.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_profile.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${HYBRIDARM_DEFAULT_PROFILE})
 
@@ -19,8 +20,13 @@ add_library(hybridarm_core STATIC
   analysis/sweep.cpp
 )
 add_library(hybridarm::core ALIAS hybridarm_core)
-target_include_directories(hybridarm_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(hybridarm_core PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_features(hybridarm_core PUBLIC cxx_std_20)
 target_link_libraries(hybridarm_core
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json hybridarm_warnings)
+
+# The real-time loop is its own target (core/rt) so the models stay free of threads and timers.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rt/CMakeLists.txt)
+  add_subdirectory(rt)
+endif()

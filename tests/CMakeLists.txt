@@ -1,14 +1,16 @@
-include(GoogleTest)
-
 # hybridarm_add_test(NAME <name> LABELS <labels...> SOURCES <files...> LIBS <targets...>)
 function(hybridarm_add_test)
   cmake_parse_arguments(T "" "NAME" "LABELS;SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main hybridarm_warnings)
   target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
-  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}"
-                       ENVIRONMENT "QT_QPA_PLATFORM=offscreen;HYBRIDARM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-                       DISCOVERY_TIMEOUT 60)
+  target_compile_definitions(${T_NAME} PRIVATE HYBRIDARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             HYBRIDARM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # One CTest test per binary: GoogleTest reports each case in the output, and CTest properties
+  # (labels, environment, timeout) apply plainly.
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} --gtest_color=no)
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                       TIMEOUT 300)
 endfunction()
 
 add_subdirectory(core)

@@ -137,6 +137,19 @@ std::pair<double, double> seriesRange(const Series& s) {
   return {*lo, *hi};
 }
 
+void writeFigureCsv(const Figure& figure, std::ostream& out) {
+  const auto old_precision = out.precision(10);
+  out << "t [s],q [deg]";
+  for (const auto& s : figure.series) out << ',' << s.symbol << " [" << s.unit << ']';
+  out << '\n';
+  for (std::size_t i = 0; i < figure.t_s.size(); ++i) {
+    out << figure.t_s[i] << ',' << figure.q_deg[i];
+    for (const auto& s : figure.series) out << ',' << s.values[i];
+    out << '\n';
+  }
+  out.precision(old_precision);
+}
+
 double seriesPeakAbs(const Series& s) {
   double peak = 0.0;
   for (double v : s.values) peak = std::max(peak, std::abs(v));
@@ -209,6 +222,7 @@ Reproduction reproducePaper(const JointProfile& joint, double gravity_m_s2,
   }
   {
     Figure f = makeFigure("fig7", "Fig. 7  Interaction torque Qh (14), patient in charge", "torque [N m]", run_patient);
+    f.references = {{kInteractionClaimNm, "paper's claim: |Qh| <= 1.6 N m"}, {-kInteractionClaimNm, ""}};
     f.series.push_back(makeSeries(run_patient, "Qh", "Qh interaction (14), " + pressuresText(patient.pa_kpa, patient.pb_kpa), net));
     if (options.with_alternatives) {
       f.series.push_back(makeSeries(run_patient_alt, "Qh_alt", "Qh " + alt_patient, net, true));
@@ -241,6 +255,10 @@ Reproduction reproducePaper(const JointProfile& joint, double gravity_m_s2,
   }
   {
     Figure f = makeFigure("fig10b", "Fig. 10b  Motor torque Qm (16) at the motor axis", "torque [N m]", run_robot);
+    f.references = {{dt.motor_nominal_torque_nm, "motor nominal torque (continuous limit)"},
+                    {-dt.motor_nominal_torque_nm, ""},
+                    {dt.gearheadLimitedMotorTorqueNm(), "gearhead 7 N m output limit"},
+                    {-dt.gearheadLimitedMotorTorqueNm(), ""}};
     f.series.push_back(makeSeries(run_robot, "Qm", "Qm at the motor (16), " + pressuresText(robot.pa_kpa, robot.pb_kpa), qm));
     if (options.with_alternatives) {
       f.series.push_back(makeSeries(run_robot_alt, "Qm_alt", "Qm " + alt_robot, qm, true));

@@ -3,6 +3,7 @@
 /// "patient in charge" (4.1) and "robot in charge" (4.2) runs, the data of Figures 5a-10b, and the
 /// check of the paper's two claims. Not real-time (allocates); deterministic.
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,12 @@ struct Series {
   bool alternative = false; ///< the labelled alternative configuration, not the printed run
 };
 
+/// A horizontal line drawn on a figure: a limit or a claim to compare against.
+struct ReferenceLine {
+  double value = 0.0;
+  std::string label;
+};
+
 struct Figure {
   std::string id;           ///< "fig5a" .. "fig10b"
   std::string title;
@@ -55,6 +62,7 @@ struct Figure {
   std::vector<double> t_s;
   std::vector<double> q_deg;
   std::vector<Series> series;
+  std::vector<ReferenceLine> references;
 };
 
 struct Claim {
@@ -89,6 +97,9 @@ struct Reproduction {
 /// Runs every simulation of section 4 on the given joint (J2) and builds Figures 5a-10b.
 Reproduction reproducePaper(const JointProfile& joint, double gravity_m_s2,
                             const ReproductionOptions& options = {});
+
+/// Writes a figure as CSV: t, q and every series, units in the header ("t [s],q [deg],QJm [N m]").
+void writeFigureCsv(const Figure& figure, std::ostream& out);
 
 /// Smallest and largest value of a series.
 std::pair<double, double> seriesRange(const Series& s);

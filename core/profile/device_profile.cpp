@@ -67,11 +67,13 @@ class ObjectReader {
   }
 
   int integer(std::string_view key, int lo, int hi) {
-    const std::string expected = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    const json& v = require(key, expected);
-    if (!v.is_number_integer()) fail(child(key), "must be " + expected + ", got " + typeName(v) + " " + v.dump());
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    const json& v = require(key, "an integer in " + range);
+    if (!v.is_number_integer()) {
+      fail(child(key), "must be an integer in " + range + ", got " + typeName(v) + " " + v.dump());
+    }
     const auto i = v.get<long long>();
-    if (i < lo || i > hi) fail(child(key), "value " + v.dump() + " is out of range, allowed " + expected.substr(14));
+    if (i < lo || i > hi) fail(child(key), "value " + v.dump() + " is out of range, allowed " + range);
     return static_cast<int>(i);
   }
 
@@ -255,6 +257,9 @@ DeviceProfile parseProfile(std::string_view json_text, std::string_view source) 
     // nlohmann's message carries line and column; NaN and Infinity literals end up here too,
     // since JSON has no such numbers.
     throw ProfileError("", std::string(source) + ": not valid JSON: " + e.what());
+  } catch (const json::exception& e) {
+    // A number too large for a double (1e999) is valid JSON that no double can hold.
+    throw ProfileError("", std::string(source) + ": a number is not finite: " + e.what());
   }
   ObjectReader r(root, "", source);
   const std::string format = r.string("format", false);

@@ -1,0 +1,49 @@
+#pragma once
+/// Small helpers shared by the CLI commands: argument parsing with clear errors.
+
+#include <QCommandLineParser>
+#include <QString>
+#include <optional>
+#include <stdexcept>
+
+namespace hybridarm::app {
+
+/// An invalid command line: the message is printed and the exit code is 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parses the subcommand's arguments; prints help and returns false when --help was given.
+/// Throws UsageError on an unknown option or a stray positional argument.
+inline bool parseOrHelp(QCommandLineParser& parser, const QStringList& args) {
+  if (!parser.parse(args)) throw UsageError(parser.errorText().toStdString());
+  if (parser.isSet(QStringLiteral("help"))) {
+    std::fputs(qPrintable(parser.helpText()), stdout);
+    return false;
+  }
+  if (!parser.positionalArguments().isEmpty()) {
+    throw UsageError("unexpected argument '" + parser.positionalArguments().front().toStdString() + "'");
+  }
+  return true;
+}
+
+inline double requireNumber(const QCommandLineParser& parser, const QString& name) {
+  if (!parser.isSet(name)) throw UsageError("--" + name.toStdString() + " is required");
+  bool ok = false;
+  const QString text = parser.value(name);
+  const double v = text.toDouble(&ok);
+  if (!ok) throw UsageError("--" + name.toStdString() + ": '" + text.toStdString() + "' is not a number");
+  return v;
+}
+
+inline int requireInteger(const QCommandLineParser& parser, const QString& name) {
+  if (!parser.isSet(name)) throw UsageError("--" + name.toStdString() + " is required");
+  bool ok = false;
+  const QString text = parser.value(name);
+  const int v = text.toInt(&ok);
+  if (!ok) throw UsageError("--" + name.toStdString() + ": '" + text.toStdString() + "' is not an integer");
+  return v;
+}
+
+}  // namespace hybridarm::app

@@ -1,0 +1,12 @@
+#pragma once
+/// The hybridarm-cli subcommands. Each takes its own arguments (the command name first) and
+/// returns a process exit code: 0 done, 1 failed while running, 2 invalid arguments.
+
+#include <QStringList>
+
+namespace hybridarm::app {
+
+int runReproduceCommand(const QStringList& args);
+int runSweepCommand(const QStringList& args);
+
+}  // namespace hybridarm::app

@@ -1,0 +1,66 @@
+// hybridarm-cli: headless research and batch work on the same core as the GUI.
+#include <QApplication>
+#include <cstdio>
+#include <exception>
+
+#include "app/cli/cli_support.h"
+#include "app/cli/commands.h"
+#include "app/common/profile_option.h"
+#include "core/version.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "Usage: hybridarm-cli COMMAND [options]\n"
+    "\n"
+    "Commands:\n"
+    "  reproduce --out DIR [--json]      the paper's Figures 5a-10b as CSV and PNG, and its claims\n"
+    "  sweep --param NAME --from A --to B --steps K [--mode patient|robot] [--out FILE]\n"
+    "                                    vary one parameter, report peak torques against the limits\n"
+    "\n"
+    "Every command takes --help and --profile FILE (default: the built-in paper-j2 profile).\n"
+    "Options:\n"
+    "  -h, --help     this text\n"
+    "  -v, --version  the version\n";
+
+}  // namespace
+
+int main(int argc, char* argv[]) {
+  // Headless by design: plots are rendered offscreen, whatever display the environment names.
+  qputenv("QT_QPA_PLATFORM", "offscreen");
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("hybridarm-cli"));
+  QApplication::setApplicationVersion(QString::fromUtf8(hybridarm::core::kSoftwareVersion.data(),
+                                                        static_cast<qsizetype>(hybridarm::core::kSoftwareVersion.size())));
+  QStringList args = QApplication::arguments();
+  if (args.size() < 2) {
+    std::fputs(kUsage, stderr);
+    return hybridarm::app::kExitUsage;
+  }
+  const QString command = args.at(1);
+  if (command == QLatin1String("-h") || command == QLatin1String("--help") || command == QLatin1String("help")) {
+    std::fputs(kUsage, stdout);
+    return hybridarm::app::kExitOk;
+  }
+  if (command == QLatin1String("-v") || command == QLatin1String("--version")) {
+    std::printf("hybridarm-cli %s\n", hybridarm::core::kSoftwareVersion.data());
+    return hybridarm::app::kExitOk;
+  }
+  args.removeAt(1);
+  args[0] = QStringLiteral("hybridarm-cli ") + command;
+  try {
+    if (command == QLatin1String("reproduce")) return hybridarm::app::runReproduceCommand(args);
+    if (command == QLatin1String("sweep")) return hybridarm::app::runSweepCommand(args);
+    std::fprintf(stderr, "hybridarm-cli: unknown command '%s'\n\n%s", qPrintable(command), kUsage);
+    return hybridarm::app::kExitUsage;
+  } catch (const hybridarm::app::UsageError& e) {
+    std::fprintf(stderr, "hybridarm-cli %s: %s\n", qPrintable(command), e.what());
+    return hybridarm::app::kExitUsage;
+  } catch (const hybridarm::core::ProfileError& e) {
+    std::fprintf(stderr, "hybridarm-cli %s: invalid device profile: %s\n", qPrintable(command), e.what());
+    return hybridarm::app::kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hybridarm-cli %s: %s\n", qPrintable(command), e.what());
+    return hybridarm::app::kExitFailure;
+  }
+}

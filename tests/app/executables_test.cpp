@@ -1,0 +1,56 @@
+#include <gtest/gtest.h>
+
+#include "core/version.h"
+#include "tests/support/run_process.h"
+
+namespace hybridarm {
+namespace {
+
+using test::runProcess;
+
+TEST(Executables, CliVersionAndHelp) {
+  const auto v = runProcess({HYBRIDARM_CLI, "--version"});
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.out.find(std::string(core::kSoftwareVersion)), std::string::npos) << v.out;
+  const auto h = runProcess({HYBRIDARM_CLI, "--help"});
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("reproduce"), std::string::npos);
+  EXPECT_NE(h.out.find("sweep"), std::string::npos);
+  const auto sub = runProcess({HYBRIDARM_CLI, "reproduce", "--help"});
+  EXPECT_EQ(sub.exit_code, 0);
+  EXPECT_NE(sub.out.find("--out"), std::string::npos);
+}
+
+TEST(Executables, CliWithoutOrWithUnknownCommandIsAUsageError) {
+  EXPECT_EQ(runProcess({HYBRIDARM_CLI}).exit_code, 2);
+  const auto r = runProcess({HYBRIDARM_CLI, "frobnicate"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown command 'frobnicate'"), std::string::npos);
+}
+
+TEST(Executables, GuiVersionAndHelp) {
+  const auto v = runProcess({HYBRIDARM_GUI, "--version"});
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.out.find(std::string(core::kSoftwareVersion)), std::string::npos) << v.out;
+  const auto h = runProcess({HYBRIDARM_GUI, "--help"});
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("--profile"), std::string::npos);
+}
+
+TEST(Executables, GuiStartsOnTheSimulatedPlantAndQuits) {
+  // QT_QPA_PLATFORM=offscreen is set for every test by CTest.
+  const auto r = runProcess({HYBRIDARM_GUI, "--plant", "sim", "--quit-after", "300"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(Executables, GuiRefusesAnUnknownPlantAndABadProfile) {
+  const auto plant = runProcess({HYBRIDARM_GUI, "--plant", "warp"});
+  EXPECT_EQ(plant.exit_code, 2);
+  EXPECT_NE(plant.err.find("'warp' is not available"), std::string::npos) << plant.err;
+  const auto profile = runProcess({HYBRIDARM_GUI, "--profile", "/nonexistent/p.json"});
+  EXPECT_EQ(profile.exit_code, 2);
+  EXPECT_NE(profile.err.find("cannot open"), std::string::npos) << profile.err;
+}
+
+}  // namespace
+}  // namespace hybridarm
