@@ -257,7 +257,7 @@ Reproduction reproducePaper(const JointProfile& joint, double gravity_m_s2,
     Figure f = makeFigure("fig10b", "Fig. 10b  Motor torque Qm (16) at the motor axis", "torque [N m]", run_robot);
     f.references = {{dt.motor_nominal_torque_nm, "motor nominal torque (continuous limit)"},
                     {-dt.motor_nominal_torque_nm, ""},
-                    {dt.gearheadLimitedMotorTorqueNm(), "gearhead 7 N m output limit"},
+                    {dt.gearheadLimitedMotorTorqueNm(), "gearhead 7 N m output limit, at the motor axis"},
                     {-dt.gearheadLimitedMotorTorqueNm(), ""}};
     f.series.push_back(makeSeries(run_robot, "Qm", "Qm at the motor (16), " + pressuresText(robot.pa_kpa, robot.pb_kpa), qm));
     if (options.with_alternatives) {

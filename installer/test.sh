@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Sets everything up on a fresh Debian 12 machine, builds, and runs every test: the whole suite on
+# the dev preset, then the core and device tests again under AddressSanitizer + UBSan.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+installer/setup.sh
+jobs=$(nproc)
+
+echo "== dev build and the whole suite"
+installer/build.sh dev
+ctest --preset dev -j "$jobs"
+
+echo "== asan build (ASan + UBSan) and the core and device tests"
+installer/build.sh asan
+ctest --preset asan -j "$jobs" -L 'core|device'
