@@ -1,0 +1,65 @@
+#pragma once
+/// A headless session for `hybridarm-cli run` and batch studies: runs a ControlLoop for a given
+/// duration, consumes its UI telemetry ring in the caller's thread and sums the run up.
+/// Realtime: the loop runs on its own thread at its rate while the caller drains the ring.
+/// Simulated: the loop runs synchronously on the simulated clock, as fast as it goes, in chunks
+/// the ring can hold, so no sample is dropped.
+/// Units: SI (rad, N m), times ns; the CLI converts to degrees. Thread: runHeadless() blocks the
+/// caller for the run; `cancel` may be set from any thread or a signal handler. Not real-time
+/// code itself. Throws what ControlLoop's constructor, start() and runCycles() throw, and
+/// std::invalid_argument for a negative or non-finite duration.
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+
+#include "core/plant/plant.h"
+#include "core/rt/control_loop.h"
+#include "core/rt/cycle_handler.h"
+#include "core/rt/telemetry_sample.h"
+
+namespace hybridarm::core {
+
+struct HeadlessRunOptions {
+  double duration_s = 10.0;
+  bool realtime = false;    ///< true: wall-clock 1 kHz thread; false: simulated clock
+  ControlLoopOptions loop;  ///< rate, priority, memory lock; clock and max_cycles are set here
+  const std::atomic<bool>* cancel = nullptr;  ///< when it reads true, the run ends early
+};
+
+/// Extremes reached by one joint over the run, from the telemetry samples.
+struct JointRunFigures {
+  double peak_abs_motor_torque_command_nm = 0.0;  ///< max |CommandFrame motor_torque_nm|
+  double peak_abs_motor_torque_actual_nm = 0.0;   ///< max |sensors motor_torque_actual_nm|
+  bool truth_seen = false;                        ///< some sample had truth_valid
+  double peak_abs_qh_truth_nm = 0.0;              ///< max |truth interaction_torque_nm| (Qh)
+  bool angle_seen = false;                        ///< q_min_rad/q_max_rad are valid
+  double q_min_rad = 0.0;                         ///< measured angle range reached
+  double q_max_rad = 0.0;
+};
+
+/// What a run's telemetry says. add() takes samples in any order.
+struct TelemetryFigures {
+  std::uint64_t samples = 0;
+  std::uint64_t emergency_stop_cycles = 0;  ///< samples whose cycle saw the e-stop flag
+  std::uint64_t read_not_ok = 0;            ///< read_status other than kOk
+  std::uint64_t write_not_ok = 0;           ///< write_status other than kOk
+  std::size_t joint_count = 0;
+  std::array<JointRunFigures, kMaxJoints> joints{};
+
+  void add(const TelemetrySample& sample) noexcept;
+};
+
+struct HeadlessRunSummary {
+  bool realtime = false;
+  bool cancelled = false;
+  double loop_time_s = 0.0;    ///< cycles x period: the span of loop time covered
+  LoopStatus loop;             ///< final status: cycles, overruns, latency, RT grants, drops
+  TelemetryFigures telemetry;  ///< from the UI ring; loop.telemetry_dropped[kUi] were lost
+};
+
+HeadlessRunSummary runHeadless(Plant& plant, CycleHandler& handler,
+                               const HeadlessRunOptions& options);
+
+}  // namespace hybridarm::core
