@@ -10,8 +10,9 @@ add_executable(hybridarm-cli
   cli/main.cpp
   cli/reproduce_command.cpp
   cli/sweep_command.cpp
+  cli/balance_command.cpp
 )
-target_link_libraries(hybridarm-cli PRIVATE hybridarm_ui hybridarm_app_common hybridarm_warnings)
+target_link_libraries(hybridarm-cli PRIVATE hybridarm_ui hybridarm_app_common hybridarm_control hybridarm_warnings)
 
 install(TARGETS hybridarm hybridarm-cli RUNTIME DESTINATION bin)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/profiles/paper-j2.json DESTINATION share/hybridarm/profiles)

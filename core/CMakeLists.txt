@@ -26,7 +26,10 @@ target_link_libraries(hybridarm_core
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json hybridarm_warnings)
 
-# The real-time loop is its own target (core/rt) so the models stay free of threads and timers.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rt/CMakeLists.txt)
-  add_subdirectory(rt)
-endif()
+# The real-time loop (core/rt), the controller (core/control), the supervisor (core/safety) and the
+# session store (core/store, SQLite) are targets of their own so the models stay pure.
+foreach(part rt control safety store)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -28,6 +28,15 @@ inline bool parseOrHelp(QCommandLineParser& parser, const QStringList& args) {
   return true;
 }
 
+/// The option's value as a number, its default when not given.
+inline double numberValue(const QCommandLineParser& parser, const QString& name) {
+  bool ok = false;
+  const QString text = parser.value(name);
+  const double v = text.toDouble(&ok);
+  if (!ok) throw UsageError("--" + name.toStdString() + ": '" + text.toStdString() + "' is not a number");
+  return v;
+}
+
 inline double requireNumber(const QCommandLineParser& parser, const QString& name) {
   if (!parser.isSet(name)) throw UsageError("--" + name.toStdString() + " is required");
   bool ok = false;

@@ -17,6 +17,8 @@ constexpr const char* kUsage =
     "  reproduce --out DIR [--json]      the paper's Figures 5a-10b as CSV and PNG, and its claims\n"
     "  sweep --param NAME --from A --to B --steps K [--mode patient|robot] [--out FILE]\n"
     "                                    vary one parameter, report peak torques against the limits\n"
+    "  balance --q0 DEG [--load patient|robot] [--cocontraction KPA]\n"
+    "                                    bundle pressures that balance gravity at q0\n"
     "\n"
     "Every command takes --help and --profile FILE (default: the built-in paper-j2 profile).\n"
     "Options:\n"
@@ -51,6 +53,7 @@ int main(int argc, char* argv[]) {
   try {
     if (command == QLatin1String("reproduce")) return hybridarm::app::runReproduceCommand(args);
     if (command == QLatin1String("sweep")) return hybridarm::app::runSweepCommand(args);
+    if (command == QLatin1String("balance")) return hybridarm::app::runBalanceCommand(args);
     std::fprintf(stderr, "hybridarm-cli: unknown command '%s'\n\n%s", qPrintable(command), kUsage);
     return hybridarm::app::kExitUsage;
   } catch (const hybridarm::app::UsageError& e) {

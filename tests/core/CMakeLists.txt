@@ -11,6 +11,8 @@ hybridarm_add_test(NAME core_analysis_test LABELS "unit;core"
   SOURCES analysis/imposed_motion_test.cpp analysis/reproduction_test.cpp analysis/sweep_test.cpp
   LIBS hybridarm_core)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rt/CMakeLists.txt)
-  add_subdirectory(rt)
-endif()
+foreach(part rt control safety store)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

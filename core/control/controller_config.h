@@ -1,0 +1,77 @@
+#pragma once
+/// Settings of the hybrid impedance controller: therapy mode, impedance, trajectory, the
+/// pneumatic drive's share and the blending of changes. A value type; validation against the
+/// profile lives in validateControllerConfig(). Units SI (N m/rad, N m s/rad, rad), kPa, Hz, s.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "core/control/pressure_controller.h"
+#include "core/control/state_estimator.h"
+#include "core/control/trajectory.h"
+#include "core/model/load.h"
+#include "core/profile/device_profile.h"
+
+namespace hybridarm::core {
+
+enum class ControlMode : std::uint8_t {
+  kPatientInCharge,  ///< transparent: Q = Qr model (Qd = 0 or a low stiffness)
+  kRobotInCharge,    ///< trajectory following with Kd and Bd
+  kAssistResist,     ///< Kd as a spring toward the target plus a programmable resistive load
+};
+
+std::string_view controlModeName(ControlMode m);
+
+/// How the pneumatic drive's set-points are chosen.
+enum class PneumaticMode : std::uint8_t {
+  kLowFrequency,    ///< track the low-frequency part of the torque command (the paper's split)
+  kGravityBalance,  ///< hold the pressures that balance gravity at balance_q0_rad
+  kFixed,           ///< hold pa_kpa and pb_kpa as set
+};
+
+struct PneumaticConfig {
+  PneumaticMode mode = PneumaticMode::kLowFrequency;
+  double lowpass_hz = 0.5;          ///< cut-off of the low-frequency part (kLowFrequency)
+  double cocontraction_kpa = 20.0;  ///< pressure of the less loaded bundle: passive stiffness
+  double rate_limit_kpa_s = 300.0;  ///< slew limit of each set-point: the muscles are slow
+  double balance_q0_rad = 0.0;      ///< kGravityBalance
+  double pa_kpa = 0.0;              ///< kFixed
+  double pb_kpa = 0.0;              ///< kFixed
+};
+
+struct ResistiveLoad {
+  double viscous_nms_per_rad = 0.0;  ///< torque -B q' against the patient's motion
+  double constant_nm = 0.0;          ///< a constant torque against the motion (smoothed at rest)
+  double velocity_band_rad_s = 0.05; ///< tanh smoothing of the constant torque's sign
+};
+
+struct ControllerConfig {
+  ControlMode mode = ControlMode::kPatientInCharge;
+  double stiffness_nm_per_rad = 0.0;  ///< Kd in (4)
+  double damping_nms_per_rad = 0.0;   ///< Bd: the damping the paper omits (docs/control.md)
+  TrajectorySpec trajectory;          ///< the target motion (robot in charge, assist/resist)
+  ResistiveLoad resist;               ///< assist/resist only
+  bool use_arm_load = false;          ///< model the exoskeleton + arm (true) or the exoskeleton alone
+  double inertia_compensation = 0.9;  ///< share of QJm + QJl compensated in Qf, 0..1
+  PneumaticConfig pneumatic;
+  double blend_time_s = 0.5;          ///< bumpless transfer of a mode or parameter change
+  double approach_speed_rad_s = 0.5;  ///< peak speed of the move to a trajectory's start
+};
+
+/// Fixed settings of the loop: estimator and pressure loop.
+struct ControllerTuning {
+  EstimatorParams estimator;
+  PressureLoopParams pressure_loop;
+  double enable_ramp_s = 0.2;  ///< torque ramp-in after an enable
+};
+
+inline constexpr double kPatientInChargeMaxStiffness = 5.0;  ///< N m/rad: "a low stiffness"
+inline constexpr double kMaxStiffness = 500.0;               ///< N m/rad
+inline constexpr double kMaxDamping = 50.0;                  ///< N m s/rad
+
+/// The first problem with a configuration for this joint, as a sentence naming the field, its value
+/// and the allowed range (the UI shows it beside the field); nullopt when it can be applied.
+std::optional<std::string> checkControllerConfig(const ControllerConfig& config, const JointProfile& joint);
+
+}  // namespace hybridarm::core

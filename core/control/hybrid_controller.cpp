@@ -1,0 +1,190 @@
+#include "core/control/hybrid_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace hybridarm::core {
+namespace {
+
+// The controller's friction model smooths sign(q') of (11) over this band: with an estimated
+// velocity that dithers around zero, the printed sign() would toggle +/- Tc every cycle.
+constexpr double kFrictionBandRadS = 0.02;
+constexpr double kApproachMinDurationS = 0.3;
+constexpr double kApproachThresholdRad = 1e-4;
+
+}  // namespace
+
+HybridController::HybridController(const JointProfile& joint, double gravity_m_s2, double period_s,
+                                   const ControllerConfig& config, const ControllerTuning& tuning)
+    : joint_(joint.params),
+      loads_(joint.loads),
+      gravity_m_s2_(gravity_m_s2),
+      period_s_(period_s),
+      tuning_(tuning),
+      config_(config),
+      mounting_{joint.params.geometry.bundle_q_min_rad, joint.params.geometry.bundle_q_max_rad},
+      motor_limit_nm_(std::min(joint.params.drive_train.motor_peak_torque_nm,
+                               joint.params.drive_train.gearheadLimitedMotorTorqueNm())),
+      estimator_(tuning.estimator, period_s),
+      loop_a_(tuning.pressure_loop, period_s),
+      loop_b_(tuning.pressure_loop, period_s) {
+  if (auto error = checkControllerConfig(config, joint)) throw std::invalid_argument(*error);
+  if (!(tuning.enable_ramp_s > 0.0)) throw std::invalid_argument("enable_ramp_s must be positive");
+  refreshLoad();
+}
+
+void HybridController::refreshLoad() noexcept {
+  load_ = config_.use_arm_load ? loads_.exoskeleton_with_arm : loads_.exoskeleton;
+  lowpass_alpha_ = 1.0 - std::exp(-2.0 * std::numbers::pi * config_.pneumatic.lowpass_hz * period_s_);
+  balance_ = balanceGravity(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_, load_, gravity_m_s2_,
+                            config_.pneumatic.balance_q0_rad, config_.pneumatic.cocontraction_kpa);
+}
+
+bool HybridController::configure(const ControllerConfig& config) noexcept {
+  if (!std::isfinite(config.blend_time_s) || config.blend_time_s <= 0.0) return false;
+  const bool new_motion = config.mode != config_.mode ||
+                          !(config.trajectory == config_.trajectory);
+  config_ = config;
+  refreshLoad();
+  if (new_motion) restartTrajectory(estimator_.estimate().q_rad);
+  rebase_pending_ = true;  // the offset is taken at the next update, against the torque in force
+  return true;
+}
+
+void HybridController::start(const JointSensors& measured) noexcept {
+  estimator_.reset(measured.q_rad);
+  loop_a_.reset();
+  loop_b_.reset();
+  setpoint_a_kpa_ = measured.pa_kpa;
+  setpoint_b_kpa_ = measured.pb_kpa;
+  lowpass_q_nm_ = pneumaticTorque(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_, measured.pa_kpa,
+                                  measured.pb_kpa, measured.q_rad)
+                      .torque_nm;
+  restartTrajectory(measured.q_rad);
+  offset_nm_ = 0.0;
+  offset_step_nm_ = 0.0;
+  rebase_pending_ = false;
+  ramp_ = 0.0;
+  last_q_nm_ = 0.0;
+  last_qe_nm_ = 0.0;
+}
+
+void HybridController::restartTrajectory(double from_q_rad) noexcept {
+  trajectory_t_s_ = 0.0;
+  const double start = evaluateTrajectory(config_.trajectory, 0.0).q_rad;
+  approaching_ = std::abs(start - from_q_rad) > kApproachThresholdRad;
+  if (approaching_) approach_ = minimumJerkMove(from_q_rad, start, config_.approach_speed_rad_s, kApproachMinDurationS);
+}
+
+HybridController::Reference HybridController::reference() noexcept {
+  if (approaching_) {
+    const TrajectorySample s = evaluateTrajectory(approach_, trajectory_t_s_);
+    if (!s.finished) return {s.q_rad, s.qd_rad_s, s.qdd_rad_s2};
+    approaching_ = false;
+    trajectory_t_s_ = 0.0;
+  }
+  const TrajectorySample s = evaluateTrajectory(config_.trajectory, trajectory_t_s_);
+  return {s.q_rad, s.qd_rad_s, s.qdd_rad_s2};
+}
+
+double HybridController::feedForward(const JointKinematics& k, double c) const noexcept {
+  const auto& dt = joint_.drive_train;
+  const double inertia = motorInertiaTorque(dt, dt.gearRatio(), c, k.qdd_rad_s2) +   // (12)
+                         loadInertiaTorque(load_, k.qdd_rad_s2);                      // (13)
+  const double friction = dt.viscous_friction_nms * k.qd_rad_s +
+                          dt.coulomb_friction_nm * std::tanh(k.qd_rad_s / kFrictionBandRadS);  // (11)
+  return config_.inertia_compensation * inertia + friction + gravityTorque(load_, gravity_m_s2_, k.q_rad);  // (10)
+}
+
+void HybridController::updatePneumatics(const JointSensors& measured, double q_command_nm,
+                                        JointCommand& command) noexcept {
+  const auto& p = config_.pneumatic;
+  double target_a = p.pa_kpa;
+  double target_b = p.pb_kpa;
+  if (p.mode == PneumaticMode::kLowFrequency) {
+    lowpass_q_nm_ += lowpass_alpha_ * (q_command_nm - lowpass_q_nm_);
+    const PressurePair pair = allocatePressures(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_,
+                                                measured.q_rad, lowpass_q_nm_, p.cocontraction_kpa);
+    target_a = pair.pa_kpa;
+    target_b = pair.pb_kpa;
+  } else if (p.mode == PneumaticMode::kGravityBalance) {
+    target_a = balance_.pa_kpa;
+    target_b = balance_.pb_kpa;
+  }
+  const double max_step = p.rate_limit_kpa_s * period_s_;
+  setpoint_a_kpa_ += std::clamp(target_a - setpoint_a_kpa_, -max_step, max_step);
+  setpoint_b_kpa_ += std::clamp(target_b - setpoint_b_kpa_, -max_step, max_step);
+  command.bundle_a = loop_a_.update(setpoint_a_kpa_, measured.pa_kpa);
+  command.bundle_b = loop_b_.update(setpoint_b_kpa_, measured.pb_kpa);
+}
+
+void HybridController::update(const JointSensors& measured, JointCommand& command,
+                              JointControllerOutputs& outputs) noexcept {
+  const auto& dt = joint_.drive_train;
+  const double n = dt.gearRatio();
+  const JointEstimate& est = estimator_.update(measured.q_rad);
+  const bool tracks = config_.mode != ControlMode::kPatientInCharge || config_.stiffness_nm_per_rad > 0.0;
+  const Reference ref = tracks ? reference() : Reference{est.q_rad, est.qd_rad_s, est.qdd_rad_s2};
+  trajectory_t_s_ += period_s_;
+
+  // Feed-forward Qf = Qr (9): on the reference when the robot leads the motion, on the estimate
+  // when the patient does (transparency must follow the patient, not a plan).
+  const JointKinematics k_est{est.q_rad, est.qd_rad_s, est.qdd_rad_s2};
+  const JointKinematics k_ff =
+      config_.mode == ControlMode::kRobotInCharge ? JointKinematics{ref.q_rad, ref.qd_rad_s, ref.qdd_rad_s2} : k_est;
+  const double c_drive = efficiencyFunction(powerFlowDirection(last_qe_nm_, est.qd_rad_s), dt.gearhead_efficiency);
+  const double qf = feedForward(k_ff, c_drive);
+
+  double qd_term = 0.0;  // Qd of (4) with the damping Bd
+  if (tracks) {
+    qd_term = config_.stiffness_nm_per_rad * (ref.q_rad - est.q_rad) +
+              config_.damping_nms_per_rad * (ref.qd_rad_s - est.qd_rad_s);
+  }
+  double load_term = 0.0;
+  if (config_.mode == ControlMode::kAssistResist) {
+    const auto& r = config_.resist;
+    load_term = -(r.viscous_nms_per_rad * est.qd_rad_s + r.constant_nm * std::tanh(est.qd_rad_s / r.velocity_band_rad_s));
+  }
+  // (4) Q = Qd + Qf - Qh: the device has no interaction torque sensor, so the Qh term is zero,
+  // as in both of the paper's simulated modes (docs/control.md).
+  const double q_new = qd_term + qf + load_term;
+  if (rebase_pending_) {
+    offset_nm_ = last_q_nm_ - q_new;
+    offset_step_nm_ = std::abs(offset_nm_) * period_s_ / config_.blend_time_s;
+    rebase_pending_ = false;
+  }
+  offset_nm_ -= std::clamp(offset_nm_, -offset_step_nm_, offset_step_nm_);
+  const double q_cmd = q_new + offset_nm_;
+  last_q_nm_ = q_cmd;
+
+  updatePneumatics(measured, q_cmd, command);
+  const double qp = pneumaticTorque(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_, measured.pa_kpa,
+                                    measured.pb_kpa, measured.q_rad)
+                        .torque_nm;  // (1)-(3) on the measurements
+  // (5) Qe = Q - Qp. The enable ramp scales the motor's share only: at the first cycle the drives
+  // together still give the Qp the joint had while disabled, so enabling is bumpless.
+  ramp_ = std::min(1.0, ramp_ + period_s_ / tuning_.enable_ramp_s);
+  const double qe = ramp_ * (q_cmd - qp);
+  const double c = efficiencyFunction(powerFlowDirection(qe, est.qd_rad_s), dt.gearhead_efficiency);
+  const double qm = std::clamp(motorTorqueFromJoint(qe, c, n), -motor_limit_nm_, motor_limit_nm_);  // (16)
+  last_qe_nm_ = qe;
+
+  command.enable = true;
+  command.motor_torque_nm = qm;
+
+  // Telemetry: the model's Qr on the estimate, and Qh estimated as what the model cannot explain.
+  const double c_actual = efficiencyFunction(powerFlowDirection(measured.motor_torque_actual_nm, est.qd_rad_s),
+                                             dt.gearhead_efficiency);
+  const EvaluationConditions cond{n, c_drive, gravity_m_s2_, mounting_, 0.0, 0.0};
+  const double qr_model = resistanceTorque(joint_, load_, cond, k_est).total_nm;
+  outputs.target_q_rad = ref.q_rad;
+  outputs.qr_nm = qr_model;
+  outputs.qp_nm = qp;
+  outputs.qe_nm = qe;
+  outputs.qm_nm = qm;
+  outputs.qh_estimate_nm = qr_model - qp - measured.motor_torque_actual_nm * n / c_actual;
+}
+
+}  // namespace hybridarm::core

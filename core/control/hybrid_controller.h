@@ -1,0 +1,84 @@
+#pragma once
+/// The hybrid impedance controller of one joint (the paper's Figure 3): the joint torque command
+/// (4) Q = Qd + Qf - Qh with Qd = Kd (qd - q) + Bd (qd' - q'), the feed-forward Qf from the
+/// resistance model (9), the pneumatic drive taking the command's low-frequency part through a
+/// pressure allocator and pressure loops, and the motor taking Qe = Q - Qp (5) converted by (16).
+/// Units SI, pressures kPa. Thread: the real-time thread only. update() allocates nothing, takes
+/// no lock and never throws; the constructor throws std::invalid_argument for a bad configuration.
+
+#include "core/control/controller_config.h"
+#include "core/control/pressure_allocation.h"
+#include "core/control/pressure_controller.h"
+#include "core/control/state_estimator.h"
+#include "core/plant/plant.h"
+#include "core/rt/telemetry_sample.h"
+
+namespace hybridarm::core {
+
+class HybridController {
+ public:
+  HybridController(const JointProfile& joint, double gravity_m_s2, double period_s, const ControllerConfig& config,
+                   const ControllerTuning& tuning = {});
+
+  /// Takes a new configuration; the change blends in over config.blend_time_s (bumpless).
+  /// The configuration must have passed checkControllerConfig() on the non-real-time side (it
+  /// allocates); here only a non-positive blend time is refused (false, nothing changes).
+  bool configure(const ControllerConfig& config) noexcept;
+  [[nodiscard]] const ControllerConfig& config() const noexcept { return config_; }
+
+  /// Re-anchors on the measured state before the first update after an enable: estimator at the
+  /// measured angle, set-points at the measured pressures, torque ramping in, trajectory reached
+  /// by a minimum-jerk move from where the joint is.
+  void start(const JointSensors& measured) noexcept;
+
+  /// One control period: fills the joint's command and the telemetry outputs.
+  void update(const JointSensors& measured, JointCommand& command, JointControllerOutputs& outputs) noexcept;
+
+  /// Largest motor torque the controller will command: min(drive peak, gearhead limit) [N m].
+  [[nodiscard]] double motorTorqueLimitNm() const noexcept { return motor_limit_nm_; }
+  /// Where the current trajectory's clock stands [s] (0 during the approach move).
+  [[nodiscard]] double trajectoryTimeS() const noexcept { return trajectory_t_s_; }
+
+ private:
+  struct Reference {
+    double q_rad, qd_rad_s, qdd_rad_s2;
+  };
+  void restartTrajectory(double from_q_rad) noexcept;
+  Reference reference() noexcept;
+  double feedForward(const JointKinematics& k, double c) const noexcept;
+  void updatePneumatics(const JointSensors& measured, double q_command_nm, JointCommand& command) noexcept;
+  void refreshLoad() noexcept;
+
+  JointParams joint_;
+  JointLoads loads_;
+  double gravity_m_s2_;
+  double period_s_;
+  ControllerTuning tuning_;
+  ControllerConfig config_;
+  LoadParams load_;
+  BundleMounting mounting_;
+  double motor_limit_nm_;
+
+  JointStateEstimator estimator_;
+  PressureController loop_a_;
+  PressureController loop_b_;
+
+  TrajectorySpec approach_;
+  bool approaching_ = false;
+  double trajectory_t_s_ = 0.0;
+
+  bool rebase_pending_ = false;
+  double offset_nm_ = 0.0;
+  double offset_step_nm_ = 0.0;
+  double last_q_nm_ = 0.0;
+  double ramp_ = 0.0;
+
+  double lowpass_q_nm_ = 0.0;
+  double lowpass_alpha_ = 0.0;
+  double setpoint_a_kpa_ = 0.0;
+  double setpoint_b_kpa_ = 0.0;
+  PressurePair balance_;
+  double last_qe_nm_ = 0.0;
+};
+
+}  // namespace hybridarm::core

@@ -1,0 +1,46 @@
+#pragma once
+/// Reference motions for the controller: hold, the paper's harmonic motion, its rising-frequency
+/// sweep and point-to-point minimum-jerk moves. A value type evaluated at a time: real-time safe,
+/// no allocation, no throw. Units: rad, rad/s, rad/s^2, s.
+
+#include <cstdint>
+
+namespace hybridarm::core {
+
+enum class TrajectoryKind : std::uint8_t {
+  kHold,         ///< q = q_from for ever
+  kHarmonic,     ///< q = q0 + qm sin(w t), fixed w, for `duration_s`
+  kSweep,        ///< q = q0 + qm sin(phi(t)), instantaneous frequency rising linearly w0 -> w1
+  kMinimumJerk,  ///< q_from -> q_to over duration_s, 10 s^3 - 15 s^4 + 6 s^5
+};
+
+struct TrajectorySpec {
+  TrajectoryKind kind = TrajectoryKind::kHold;
+  double q0_rad = 0.0;             ///< centre (harmonic, sweep)
+  double qm_rad = 0.0;             ///< amplitude (harmonic, sweep)
+  double omega_start_rad_s = 1.0;  ///< sweep start; the harmonic's fixed frequency
+  double omega_end_rad_s = 6.0;    ///< sweep end
+  double duration_s = 5.0;         ///< harmonic/sweep length, min-jerk move time
+  double q_from_rad = 0.0;         ///< hold position, min-jerk start
+  double q_to_rad = 0.0;           ///< min-jerk end
+
+  bool operator==(const TrajectorySpec&) const = default;
+};
+
+struct TrajectorySample {
+  double q_rad = 0.0;
+  double qd_rad_s = 0.0;
+  double qdd_rad_s2 = 0.0;
+  bool finished = false;  ///< past the end: the sample holds the final position at rest
+};
+
+/// The reference at time t since the trajectory started. The sweep's phase is the integral of the
+/// instantaneous frequency, phi = w0 t + (w1 - w0) t^2 / (2 T), so its derivatives are exact; the
+/// paper's (6) with w = t has instantaneous frequency 2t instead (docs/control.md).
+TrajectorySample evaluateTrajectory(const TrajectorySpec& spec, double t_s) noexcept;
+
+/// Minimum-jerk move from `from` to `to` at a peak speed of at most `speed_rad_s` (duration
+/// 1.875 |to - from| / speed, at least min_duration_s).
+TrajectorySpec minimumJerkMove(double from_rad, double to_rad, double speed_rad_s, double min_duration_s);
+
+}  // namespace hybridarm::core

@@ -1,0 +1,159 @@
+#include "core/control/hybrid_controller.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/model/units.h"
+
+namespace hybridarm::core {
+namespace {
+
+class HybridControllerTest : public ::testing::Test {
+ protected:
+  JointProfile j2_ = defaultProfile().joints.front();
+  static constexpr double kT = 1e-3;
+
+  ControllerConfig robotHold(double q_deg) const {
+    ControllerConfig c;
+    c.mode = ControlMode::kRobotInCharge;
+    c.stiffness_nm_per_rad = 200.0;
+    c.damping_nms_per_rad = 8.0;
+    c.use_arm_load = true;
+    c.trajectory.kind = TrajectoryKind::kHold;
+    c.trajectory.q_from_rad = degToRad(q_deg);
+    c.pneumatic.mode = PneumaticMode::kFixed;
+    return c;
+  }
+  JointSensors at(double q_deg, double pa = 0.0, double pb = 0.0) const {
+    JointSensors s;
+    s.q_rad = degToRad(q_deg);
+    s.pa_kpa = pa;
+    s.pb_kpa = pb;
+    s.drive_state = DriveState::kEnabled;
+    return s;
+  }
+  /// Runs n cycles at a fixed measurement and returns the last outputs.
+  JointControllerOutputs run(HybridController& c, const JointSensors& s, int n, JointCommand* last = nullptr) {
+    JointCommand cmd;
+    JointControllerOutputs out;
+    for (int i = 0; i < n; ++i) c.update(s, cmd, out);
+    if (last != nullptr) *last = cmd;
+    return out;
+  }
+};
+
+TEST_F(HybridControllerTest, HoldAtRestCommandsGravityThroughEquations5And16) {
+  HybridController c(j2_, 9.81, kT, robotHold(235.0));
+  const auto s = at(235.0, 0.0, 100.0);
+  c.start(s);
+  JointCommand cmd;
+  const auto out = run(c, s, 1000, &cmd);
+  // At rest on target: Q = Qg(235 deg) = 9.705676 N m (arm load); Qp from the measured pressures.
+  const double qp = pneumaticTorque(j2_.params.pneumatics, 0.0315, {degToRad(180.0), degToRad(290.0)}, 0.0, 100.0,
+                                    degToRad(235.0)).torque_nm;
+  EXPECT_NEAR(out.qp_nm, qp, 1e-12);
+  EXPECT_NEAR(out.qe_nm, 9.705676 - qp, 1e-4);  // (5) Qe = Q - Qp
+  // q' = 0: zero power counts as motor driving, C = 1/eta: Qm = Qe / (0.89 * 20) (16)
+  EXPECT_NEAR(out.qm_nm, out.qe_nm / 0.89 / 20.0, 1e-9);
+  EXPECT_DOUBLE_EQ(cmd.motor_torque_nm, out.qm_nm);
+  EXPECT_TRUE(cmd.enable);
+}
+
+TEST_F(HybridControllerTest, TorqueRampsInAfterStart) {
+  HybridController c(j2_, 9.81, kT, robotHold(235.0));
+  const auto s = at(235.0);
+  c.start(s);
+  JointCommand cmd;
+  JointControllerOutputs out;
+  c.update(s, cmd, out);
+  const double first = std::abs(cmd.motor_torque_nm);
+  run(c, s, 400, &cmd);
+  EXPECT_LT(first, 0.01 * std::abs(cmd.motor_torque_nm));  // 1 ms of a 200 ms ramp
+}
+
+TEST_F(HybridControllerTest, MotorTorqueSaturatesAtTheGearheadLimit) {
+  ControllerConfig cfg = robotHold(280.0);
+  cfg.stiffness_nm_per_rad = 500.0;
+  HybridController c(j2_, 9.81, kT, cfg);
+  const auto s = at(185.0);  // 95 deg from the target: far beyond what the motor can give
+  c.start(s);
+  JointCommand cmd;
+  run(c, s, 7000, &cmd);  // past the 6.2 s approach move (1.875 * 95 deg / 0.5 rad/s)
+  EXPECT_NEAR(c.motorTorqueLimitNm(), 0.786517, 1e-6);  // min(0.868 peak, 7 / (10 * 0.89))
+  EXPECT_DOUBLE_EQ(cmd.motor_torque_nm, c.motorTorqueLimitNm());
+}
+
+TEST_F(HybridControllerTest, ParameterChangeBlendsWithoutATorqueStep) {
+  // Kd 200 -> 20 with the joint 10 deg off target: the spring torque falls by 180 * 0.1745 =
+  // 31.4 N m. Over a 0.5 s blend at 1 kHz no cycle may change Q by more than 31.4 / 500 plus the
+  // little the state changes (here none: the measurement is fixed).
+  HybridController c(j2_, 9.81, kT, robotHold(245.0));
+  const auto s = at(235.0);
+  c.start(s);
+  auto prev = run(c, s, 1000);  // past the enable ramp and the 0.65 s approach to 245 deg
+  ControllerConfig soft = robotHold(245.0);
+  soft.stiffness_nm_per_rad = 20.0;
+  ASSERT_TRUE(c.configure(soft));
+  double worst_step = 0.0;
+  JointCommand cmd;
+  JointControllerOutputs out;
+  for (int i = 0; i < 1000; ++i) {
+    c.update(s, cmd, out);
+    worst_step = std::max(worst_step, std::abs((out.qe_nm + out.qp_nm) - (prev.qe_nm + prev.qp_nm)));
+    prev = out;
+  }
+  EXPECT_LT(worst_step, 180.0 * degToRad(10.0) / 500.0 * 1.05);
+  // After the blend the new stiffness is fully in force: Q = Qg(245 deg) + 20 * 10 deg, the
+  // feed-forward being evaluated on the reference in robot-in-charge mode.
+  const double qg = gravityTorque(j2_.loads.exoskeleton_with_arm, 9.81, degToRad(245.0));
+  EXPECT_NEAR(out.qe_nm + out.qp_nm, qg + 20.0 * degToRad(10.0), 0.01);
+}
+
+TEST_F(HybridControllerTest, StartFromAnywhereApproachesTheTrajectoryWithoutAJump) {
+  ControllerConfig cfg = robotHold(235.0);
+  cfg.trajectory.kind = TrajectoryKind::kSweep;
+  cfg.trajectory.q0_rad = degToRad(235.0);
+  cfg.trajectory.qm_rad = degToRad(40.0);
+  cfg.trajectory.duration_s = 5.0;
+  HybridController c(j2_, 9.81, kT, cfg);
+  const auto s = at(200.0);
+  c.start(s);
+  JointCommand cmd;
+  JointControllerOutputs out;
+  c.update(s, cmd, out);
+  EXPECT_NEAR(radToDeg(out.target_q_rad), 200.0, 1e-3);  // the reference starts where the joint is
+}
+
+TEST_F(HybridControllerTest, LowFrequencyPneumaticsTakeTheSteadyTorque) {
+  ControllerConfig cfg = robotHold(235.0);
+  cfg.pneumatic.mode = PneumaticMode::kLowFrequency;
+  cfg.pneumatic.cocontraction_kpa = 0.0;
+  HybridController c(j2_, 9.81, kT, cfg);
+  const auto s = at(235.0);
+  c.start(s);
+  JointCommand cmd;
+  run(c, s, 20000, &cmd);  // 20 s: long after the 0.5 Hz low-pass and the 300 kPa/s slew
+  // The pressure loop asks for bundle b's pressure that balances Qg; a stays vented.
+  const auto expected = balanceGravity(j2_.params.pneumatics, 0.0315, {degToRad(180.0), degToRad(290.0)},
+                                       j2_.loads.exoskeleton_with_arm, 9.81, degToRad(235.0), 0.0);
+  EXPECT_NEAR(cmd.bundle_b.pressure_setpoint_kpa, expected.pb_kpa, 0.5);
+  EXPECT_NEAR(cmd.bundle_a.pressure_setpoint_kpa, 0.0, 0.5);
+  EXPECT_GT(cmd.bundle_b.inlet_opening, 0.0);  // measured 0 kPa: filling
+}
+
+TEST_F(HybridControllerTest, InvalidConfigurationIsRefusedWithTheReason) {
+  ControllerConfig cfg = robotHold(235.0);
+  cfg.mode = ControlMode::kPatientInCharge;
+  cfg.stiffness_nm_per_rad = 50.0;
+  const auto why = checkControllerConfig(cfg, j2_);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("stiffness Kd = 50"), std::string::npos) << *why;
+  EXPECT_NE(why->find("[0, 5]"), std::string::npos) << *why;
+  EXPECT_THROW(HybridController(j2_, 9.81, kT, cfg), std::invalid_argument);
+  cfg = robotHold(300.0);
+  EXPECT_NE(checkControllerConfig(cfg, j2_)->find("hold position"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hybridarm::core
