@@ -1,0 +1,2 @@
+hybridarm_add_bench(supervisor_bench supervisor_bench.cpp)
+target_link_libraries(supervisor_bench PRIVATE hybridarm_safety)

@@ -1,0 +1,53 @@
+#pragma once
+/// The typed faults of the safety supervisor: each latches the Fault state until an explicit reset
+/// (docs/safety.md gives the detection, the time, the reaction and what "cleared" means for each).
+/// The enumerators are in priority order: when several conditions hold in the same cycle, the
+/// lowest value is the one latched and reported. Pure functions; real-time safe, no throw.
+
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+namespace hybridarm::core {
+
+enum class FaultCode : std::uint8_t {
+  kNone = 0,
+  kEmergencyStop,      ///< the e-stop flag read first in the cycle
+  kDriveFault,         ///< the motor drive reports DriveState::kFault (detail: its error code)
+  kDriveNotFollowing,  ///< drive torque above the peak limit, or enabled although disabled
+  kDeviceLink,         ///< Plant::read() or write() returned ExchangeStatus::kFault
+  kDeviceWatchdog,     ///< missed or late exchanges, N in a row
+  kCycleTiming,        ///< overruns in a row, one long gap, or a deadline that did not advance
+  kSensorInvalid,      ///< NaN/inf in the frame, or the supervised joint missing from it
+  kSensorOutOfRange,   ///< a reading outside what the sensor and the mechanics allow
+  kSensorJump,         ///< a change between two frames faster than physically possible
+  kSensorStale,        ///< the frame's sequence did not advance on successful reads
+  kSensorFrozen,       ///< angle and both pressures bit-identical while the motor is commanded
+  kOverPressure,       ///< a measured bundle pressure above its maximum plus the fault margin
+  kJointHardLimit,     ///< the joint beyond a hard limit while the device drives it
+  kJointOverspeed,     ///< the supervisor's velocity estimate above the fault threshold
+  kControllerOutput,   ///< the controller's command non-finite or with an invalid mode
+};
+
+inline constexpr std::size_t kFaultCodeCount = 16;
+
+/// The bit of `code` in a condition mask (SupervisorStatus::conditions); 0 for kNone.
+[[nodiscard]] constexpr std::uint32_t faultBit(FaultCode code) noexcept {
+  return code == FaultCode::kNone ? 0U : (1U << static_cast<unsigned>(code));
+}
+
+/// The highest-priority fault in a condition mask, kNone for an empty mask.
+[[nodiscard]] FaultCode firstFault(std::uint32_t conditions) noexcept;
+
+/// A short technical name, snake_case, stable for logs and the recorder ("emergency_stop").
+[[nodiscard]] std::string_view technicalName(FaultCode code) noexcept;
+
+/// What happened and what to do, in words a clinician understands; one or two sentences.
+[[nodiscard]] std::string_view clinicianMessage(FaultCode code) noexcept;
+
+/// True for the faults whose reaction cuts the motor at once (drive disabled in the cycle that
+/// detects them) instead of braking and ramping: a drive that cannot be trusted to obey. The
+/// e-stop's reaction is configured (SafeStateParams::emergency_stop).
+[[nodiscard]] bool cutsMotorAtOnce(FaultCode code) noexcept;
+
+}  // namespace hybridarm::core

@@ -1,0 +1,143 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "core/model/units.h"
+#include "core/safety/fault_code.h"
+#include "core/safety/safety_limits.h"
+#include "core/safety/supervisor_status.h"
+#include "tests/core/safety/synthetic_cycle.h"
+
+namespace hybridarm::core {
+namespace {
+
+using testing::j2;
+
+std::string messageOf(const SafetyLimits& l) {
+  try {
+    validate(l);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SafetyLimits, DefaultsFollowTheProfile) {
+  const SafetyLimits l = defaultSafetyLimits(j2());
+  // Range 180..290 deg: walls 10 deg inside, hard limits 1 deg inside.
+  EXPECT_NEAR(radToDeg(l.range.soft_min_rad), 190.0, 1e-9);
+  EXPECT_NEAR(radToDeg(l.range.soft_max_rad), 280.0, 1e-9);
+  EXPECT_NEAR(radToDeg(l.range.hard_min_rad), 181.0, 1e-9);
+  EXPECT_NEAR(radToDeg(l.range.hard_max_rad), 289.0, 1e-9);
+  // Joint torque: the gearhead's 7 N m through the 2:1 belt.
+  EXPECT_NEAR(l.torque.joint_torque_nm, 14.0, 1e-12);
+  // K = 14 N m / 9 deg = 14 / 0.15708 = 89.13 N m/rad.
+  EXPECT_NEAR(l.range.wall_stiffness_nm_per_rad, 14.0 / degToRad(9.0), 1e-9);
+  EXPECT_NEAR(l.range.wall_stiffness_nm_per_rad, 89.13, 0.01);
+  // J = 0.594 + (1.70e-5 + 5.1e-7) 20^2 = 0.601 kg m^2; D = 2 sqrt(89.13 * 0.601) = 14.64.
+  EXPECT_NEAR(l.range.wall_damping_nms_per_rad, 14.64, 0.01);
+  EXPECT_NEAR(l.torque.motor_nominal_nm, 0.434, 1e-12);
+  // min(0.868, 7 / (10 * 0.89) = 0.7865).
+  EXPECT_NEAR(l.torque.motor_peak_nm, 7.0 / 8.9, 1e-12);
+  EXPECT_NEAR(l.velocity.limit_rad_s, std::numbers::pi, 1e-12);
+  EXPECT_NEAR(l.velocity.fault_rad_s, 1.5 * std::numbers::pi, 1e-12);
+  // 14 N m at 0.5 pi rad/s over the limit: 8.91 N m s/rad.
+  EXPECT_NEAR(l.velocity.brake_damping_nms_per_rad, 14.0 / (0.5 * std::numbers::pi), 1e-9);
+  EXPECT_DOUBLE_EQ(l.pressure.max_a_kpa, 600.0);
+  EXPECT_DOUBLE_EQ(l.pressure.max_b_kpa, 600.0);
+  EXPECT_DOUBLE_EQ(l.pressure.fault_margin_kpa, 60.0);
+  EXPECT_DOUBLE_EQ(l.plausibility.pressure_max_kpa, 900.0);
+  EXPECT_NO_THROW(validateForJoint(l, j2()));
+}
+
+TEST(SafetyLimits, ValidateNamesTheField) {
+  const SafetyLimits good = defaultSafetyLimits(j2());
+  SafetyLimits l = good;
+  l.range.soft_min_rad = l.range.hard_min_rad - 0.01;
+  EXPECT_NE(messageOf(l).find("SafetyLimits.range.soft_min_rad"), std::string::npos)
+      << messageOf(l);
+  l = good;
+  l.velocity.fault_rad_s = l.velocity.limit_rad_s;
+  EXPECT_NE(messageOf(l).find("SafetyLimits.velocity.fault_rad_s"), std::string::npos);
+  l = good;
+  l.torque.motor_peak_nm = 0.3;
+  EXPECT_NE(messageOf(l).find("SafetyLimits.torque.motor_peak_nm"), std::string::npos);
+  l = good;
+  l.pressure.max_b_kpa = std::nan("");
+  EXPECT_NE(messageOf(l).find("SafetyLimits.pressure.max_b_kpa"), std::string::npos);
+  l = good;
+  l.plausibility.frozen_cycles = 0;
+  EXPECT_NE(messageOf(l).find("SafetyLimits.plausibility.frozen_cycles"), std::string::npos);
+  l = good;
+  l.watchdog.max_bad_exchanges = 0;
+  EXPECT_NE(messageOf(l).find("SafetyLimits.watchdog.max_bad_exchanges"), std::string::npos);
+  l = good;
+  l.safe_state.vent_exhaust_opening = 1.5;
+  EXPECT_NE(messageOf(l).find("SafetyLimits.safe_state.vent_exhaust_opening"), std::string::npos);
+}
+
+TEST(SafetyLimits, ValidateForJointRejectsLimitsAboveTheRatings) {
+  const SafetyLimits good = defaultSafetyLimits(j2());
+  SafetyLimits l = good;
+  l.torque.motor_peak_nm = 0.85;  // above the gearhead-limited 0.787
+  EXPECT_THROW(validateForJoint(l, j2()), std::invalid_argument);
+  l = good;
+  l.pressure.max_a_kpa = 700.0;
+  l.plausibility.pressure_max_kpa = 1000.0;
+  EXPECT_NO_THROW(validate(l));
+  EXPECT_THROW(validateForJoint(l, j2()), std::invalid_argument);
+  l = good;
+  l.range.hard_min_rad = j2().params.geometry.range_min_rad - 0.01;
+  EXPECT_THROW(validateForJoint(l, j2()), std::invalid_argument);
+}
+
+TEST(SafetyLimits, SupervisorConstructorRejectsBadArguments) {
+  const SafetyLimits good = defaultSafetyLimits(j2());
+  EXPECT_THROW(SafetySupervisor(j2(), good, 0.0), std::invalid_argument);
+  EXPECT_THROW(SafetySupervisor(j2(), good, 1e-3, kMaxJoints), std::invalid_argument);
+  SafetyLimits l = good;
+  l.velocity.filter_cutoff_hz = 600.0;  // above Nyquist at 1 kHz
+  EXPECT_THROW(SafetySupervisor(j2(), l, 1e-3), std::invalid_argument);
+}
+
+TEST(FaultCodes, EveryCodeHasAUniqueNameAndAMessage) {
+  for (std::size_t i = 0; i < kFaultCodeCount; ++i) {
+    const auto code = static_cast<FaultCode>(i);
+    EXPECT_FALSE(technicalName(code).empty());
+    if (code != FaultCode::kNone) {
+      EXPECT_GT(clinicianMessage(code).size(), 60U);
+    }
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_NE(technicalName(code), technicalName(static_cast<FaultCode>(j)));
+  }
+  EXPECT_EQ(technicalName(FaultCode::kEmergencyStop), "emergency_stop");
+  EXPECT_NE(clinicianMessage(FaultCode::kEmergencyStop).find("Reset"), std::string_view::npos);
+}
+
+TEST(FaultCodes, FirstFaultIsTheHighestPriority) {
+  EXPECT_EQ(firstFault(0), FaultCode::kNone);
+  EXPECT_EQ(firstFault(faultBit(FaultCode::kSensorJump) | faultBit(FaultCode::kEmergencyStop)),
+            FaultCode::kEmergencyStop);
+  EXPECT_EQ(firstFault(faultBit(FaultCode::kControllerOutput)), FaultCode::kControllerOutput);
+  EXPECT_TRUE(cutsMotorAtOnce(FaultCode::kDriveFault));
+  EXPECT_FALSE(cutsMotorAtOnce(FaultCode::kEmergencyStop));  // configured: SafeStateParams
+  EXPECT_FALSE(cutsMotorAtOnce(FaultCode::kSensorInvalid));
+}
+
+TEST(SupervisorStatus, NamesAndStateCode) {
+  EXPECT_EQ(stateName(SupervisorState::kFault), "fault");
+  EXPECT_EQ(requestName(SupervisorRequest::kReset), "reset");
+  EXPECT_EQ(phaseName(SafeStatePhase::kVent), "vent");
+  EXPECT_EQ(limitName(SafetyLimit::kUnsupervisedJoint), "unsupervised_joint");
+  SupervisorStatus s;
+  s.state = SupervisorState::kFault;
+  s.phase = SafeStatePhase::kHold;
+  s.fault = FaultCode::kSensorJump;
+  EXPECT_EQ(stateCode(s), 4U | (3U << 8U) | (9U << 16U));
+}
+
+}  // namespace
+}  // namespace hybridarm::core

@@ -1,0 +1,339 @@
+// Every rule triggered in closed loop with the simulated exoskeleton (device/sim), through the real
+// ControlLoop on its simulated clock: the reaction, its timing in cycles, and what the arm does.
+// Cycle i of the loop is row i of the log and read i of the plant decorator.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tests/core/safety/sim_rig.h"
+
+namespace hybridarm::core {
+namespace {
+
+using testing::CycleRow;
+using testing::RigOptions;
+using testing::SimRig;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+bool limited(const CycleRow& r, SafetyLimit l) { return (r.limits & limitBit(l)) != 0; }
+bool faulted(const CycleRow& r) { return r.state == SupervisorState::kFault; }
+
+void constantTorque(SimRig& rig, double torque_nm) {
+  rig.handler.law = [torque_nm](const SensorFrame&, JointCommand& c) {
+    c.enable = true;
+    c.motor_torque_nm = torque_nm;
+  };
+}
+
+double maxOf(const SimRig& rig, std::size_t from, std::size_t to, double (*f)(const CycleRow&)) {
+  double m = -1e300;
+  for (std::size_t i = from; i < to && i < rig.rows().size(); ++i)
+    m = std::max(m, f(rig.rows()[i]));
+  return m;
+}
+
+TEST(SimSupervisor, AConstantTorqueTowardsTheUpperEndIsHeldByTheVelocityLimitAndTheWall) {
+  SimRig rig;
+  constantTorque(rig, 0.3);  // 5.3 N m at the joint against 1.4 N m of gravity
+  rig.armAndStart();
+  rig.run(1500);
+  const SafetyLimits& l = rig.limits();
+  EXPECT_EQ(rig.find(faulted), rig.rows().size());
+  EXPECT_NE(rig.find([](const CycleRow& r) { return limited(r, SafetyLimit::kVelocity); }),
+            rig.rows().size());
+  EXPECT_NE(rig.find([](const CycleRow& r) { return limited(r, SafetyLimit::kSoftWallUpper); }),
+            rig.rows().size());
+  // The velocity limit holds the joint near pi rad/s: the filter's lag lets the truth overshoot a
+  // little, far below the fault threshold of 1.5 pi.
+  const double qd_max =
+      maxOf(rig, 0, rig.rows().size(), [](const CycleRow& r) { return r.qd_rad_s; });
+  EXPECT_LT(qd_max, 3.4);
+  EXPECT_LT(maxOf(rig, 0, rig.rows().size(), [](const CycleRow& r) { return r.qd_estimate_rad_s; }),
+            l.velocity.fault_rad_s);
+  // The wall stops it 1-3 deg inside the wall zone (equilibrium of the faded command, the
+  // spring and gravity), far from the hard limit 8 deg further out.
+  const double q_max = maxOf(rig, 0, rig.rows().size(), [](const CycleRow& r) { return r.q_rad; });
+  EXPECT_LT(q_max, l.range.soft_max_rad + 3.0 * kDeg);
+  const CycleRow& end = rig.rows().back();
+  EXPECT_GT(end.q_rad, l.range.soft_max_rad);
+  EXPECT_LT(std::abs(end.qd_rad_s), 0.05);
+}
+
+TEST(SimSupervisor, AConstantTorqueTowardsTheLowerEndIsHeldTooWithGravityHelpingIt) {
+  SimRig rig;
+  constantTorque(rig, -0.3);
+  rig.armAndStart();
+  rig.run(1500);
+  const SafetyLimits& l = rig.limits();
+  EXPECT_EQ(rig.find(faulted), rig.rows().size());
+  const double q_min =
+      -maxOf(rig, 0, rig.rows().size(), [](const CycleRow& r) { return -r.q_rad; });
+  EXPECT_GT(q_min, l.range.hard_min_rad + 4.0 * kDeg);
+  EXPECT_LT(rig.rows().back().q_rad, l.range.soft_min_rad);
+}
+
+TEST(SimSupervisor, APatientWhoThrowsTheArmTripsOverspeedWithinSixCycles) {
+  SimRig rig;
+  rig.plant.setHuman(0, {device::HumanMode::kActivePatient});  // up to 30 N m
+  device::TargetMotion t;
+  t.hold_angle_rad = 235.0 * kDeg;
+  rig.plant.setTarget(0, t);
+  constantTorque(rig, 0.0);
+  rig.armAndStart();
+  rig.run(50);
+  t.hold_angle_rad = 170.0 * kDeg;
+  rig.plant.setTarget(0, t);
+  rig.run(600);
+  const double threshold = rig.limits().velocity.fault_rad_s;
+  const std::size_t crossed =
+      rig.find([threshold](const CycleRow& r) { return std::abs(r.qd_rad_s) > threshold; });
+  const std::size_t fault = rig.find(faulted);
+  ASSERT_LT(fault, rig.rows().size());
+  EXPECT_EQ(rig.rows()[fault].fault, FaultCode::kJointOverspeed);
+  // The filtered difference lags the truth by about its time constant, 3.2 ms.
+  EXPECT_GE(fault, crossed);
+  EXPECT_LE(fault - crossed, 6U);
+  // The reaction brakes against the motion (q falling: positive torque) in the fault's cycle.
+  EXPECT_GT(rig.rows()[fault].torque_nm, 0.0);
+  EXPECT_EQ(rig.rows()[fault].phase, SafeStatePhase::kBrake);
+  // The patient wins against the brake and the arm reaches the end stop; once still the drive is
+  // disabled, within the brake and ramp times.
+  const std::size_t off = rig.find([](const CycleRow& r) { return !r.enable; }, fault);
+  ASSERT_LT(off, rig.rows().size());
+  EXPECT_LE(off - fault, 2200U);
+  RecordProperty("overspeed_detect_cycles", std::to_string(fault - crossed));
+  RecordProperty("overspeed_drive_off_cycles", std::to_string(off - fault));
+}
+
+TEST(SimSupervisor, APatientPushingThroughTheWallTripsTheHardLimit) {
+  SimRig rig;
+  device::HumanParams h;
+  h.mode = device::HumanMode::kActivePatient;
+  h.stiffness_nm_per_rad = 100.0;  // slow and strong: 20 N m against the wall's 14
+  h.damping_nms_per_rad = 100.0;
+  h.max_torque_nm = 20.0;
+  rig.plant.setHuman(0, h);
+  device::TargetMotion t;
+  t.hold_angle_rad = 235.0 * kDeg;
+  rig.plant.setTarget(0, t);
+  constantTorque(rig, 0.0);
+  rig.armAndStart();
+  t.hold_angle_rad = 170.0 * kDeg;
+  rig.plant.setTarget(0, t);
+  rig.runUntil(faulted, 8000);
+  const SafetyLimits& l = rig.limits();
+  const std::size_t fault = rig.find(faulted);
+  ASSERT_LT(fault, rig.rows().size());
+  EXPECT_EQ(rig.rows()[fault].fault, FaultCode::kJointHardLimit);
+  // Detected in the first cycle whose measured angle is beyond the limit (encoder LSB 4.8e-5 rad).
+  EXPECT_LT(rig.rows()[fault].q_rad, l.range.hard_min_rad + 1e-4);
+  EXPECT_GT(rig.rows()[fault - 1].q_rad, l.range.hard_min_rad - 1e-3);
+  const std::size_t wall =
+      rig.find([](const CycleRow& r) { return limited(r, SafetyLimit::kSoftWallLower); });
+  EXPECT_LT(wall, fault);
+  RecordProperty("hard_limit_fault_cycle", std::to_string(fault));
+  // It was slow: no overspeed on the way.
+  EXPECT_LT(maxOf(rig, 0, fault, [](const CycleRow& r) { return std::abs(r.qd_rad_s); }),
+            l.velocity.limit_rad_s);
+}
+
+/// Moves the arm up slowly at a near-constant motor torque, then corrupts the plant from `cycle`.
+SimRig& slowRise(SimRig& rig) {
+  constantTorque(rig, 0.1);  // 1.78 N m at the joint against 1.36 N m of gravity
+  rig.armAndStart();
+  return rig;
+}
+
+TEST(SimSupervisor, ANaNAngleFaultsInItsCycleAndTheBrakeUsesTheDrivesVelocity) {
+  SimRig rig;
+  slowRise(rig);
+  rig.faulty.nan_from = 400;
+  rig.run(2600);
+  const std::size_t fault = rig.find(faulted);
+  ASSERT_EQ(fault, 400U);
+  EXPECT_EQ(rig.rows()[fault].fault, FaultCode::kSensorInvalid);
+  EXPECT_EQ(rig.status().fault_detail, static_cast<std::uint32_t>(SensorChannel::kAngle));
+  // Moving up (q' > 0): the brake pushes down, on the drive's velocity (the angle is NaN).
+  ASSERT_GT(rig.rows()[fault].qd_rad_s, 0.2);
+  EXPECT_LT(rig.rows()[fault].torque_nm, 0.0);
+  const std::size_t off = rig.find([](const CycleRow& r) { return !r.enable; }, fault);
+  EXPECT_LE(off - fault, 2200U);
+  RecordProperty("nan_drive_off_cycles", std::to_string(off - fault));
+}
+
+TEST(SimSupervisor, AFrozenFrameFaultsOnTheHundredthIdenticalFrame) {
+  SimRig rig;
+  slowRise(rig);
+  rig.faulty.freeze_from = 300;
+  rig.run(500);
+  // Frames 300, 301, ... repeat frame 299: the 100th identical one is frame 399.
+  EXPECT_EQ(rig.find(faulted), 399U);
+  EXPECT_EQ(rig.status().fault, FaultCode::kSensorFrozen);
+}
+
+TEST(SimSupervisor, MissedReadsTripTheWatchdogOnTheThirdAndTheTorqueRampsOut) {
+  SimRig rig;
+  slowRise(rig);
+  rig.faulty.missed_from = 300;
+  rig.run(700);
+  const std::size_t fault = rig.find(faulted);
+  EXPECT_EQ(fault, 302U);
+  EXPECT_EQ(rig.status().fault, FaultCode::kDeviceWatchdog);
+  // No fresh velocity to brake on: the last torque (0.1 N m) ramps out at 3.9e-3 N m per cycle.
+  const double slew =
+      rig.limits().torque.motor_peak_nm * 1e-3 / rig.limits().safe_state.ramp_time_s;
+  EXPECT_EQ(rig.rows()[fault].phase, SafeStatePhase::kRamp);
+  EXPECT_NEAR(rig.rows()[fault].torque_nm, 0.1 - slew, 1e-9);
+  const std::size_t off = rig.find([](const CycleRow& r) { return !r.enable; }, fault);
+  EXPECT_EQ(off - fault, static_cast<std::size_t>(std::ceil(0.1 / slew)) - 1);
+}
+
+TEST(SimSupervisor, ReliefHoldsAMuscleBelowItsMaximumOnAnOverPressuredSupply) {
+  RigOptions o;
+  o.sim.pneumatics.gas.supply_pressure_kpa = 800.0;  // a regulator set too high
+  SimRig rig(o);
+  rig.plant.setJointLocked(0, true);
+  rig.handler.law = [](const SensorFrame&, JointCommand& c) { c.bundle_b.inlet_opening = 1.0; };
+  rig.armAndStart();
+  rig.run(3000);
+  EXPECT_EQ(rig.find(faulted), rig.rows().size());
+  EXPECT_NE(rig.find([](const CycleRow& r) { return limited(r, SafetyLimit::kPressureReliefB); }),
+            rig.rows().size());
+  const double pb_max =
+      maxOf(rig, 0, rig.rows().size(), [](const CycleRow& r) { return r.pb_kpa; });
+  // Noise (0.3 kPa) and one cycle of filling (< 3 kPa) above the 600 kPa threshold.
+  EXPECT_LT(pb_max, 605.0);
+  EXPECT_GT(pb_max, 600.0);
+}
+
+/// The fastest motion the supervisor allows (the velocity limit) with the patient's arm in the
+/// exoskeleton, balanced by bundle b, and an e-stop at 245 deg. Returns the e-stop's cycle.
+std::size_t emergencyStopAtTheFastestMotion(SimRig& rig) {
+  const JointProfile j = rig.joint();
+  const LoadParams load = j.loads.exoskeleton_with_arm;
+  rig.plant.setHuman(0, {device::HumanMode::kPassiveArm});
+  rig.handler.law = [j, load](const SensorFrame& f, JointCommand& c) {
+    c.enable = true;
+    c.motor_torque_nm = 0.6;
+    c.bundle_a = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0, 0.0};
+    c.bundle_b = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0,
+                  testing::balancePbKpa(j, load, f.joints[0].q_rad)};
+  };
+  rig.armAndStart();
+  rig.runUntil([](const CycleRow& r) { return r.q_rad > 245.0 * kDeg; }, 3000);
+  rig.emergencyStop();
+  rig.run(1);
+  return rig.rows().size() - 1;
+}
+
+RigOptions armAt200() {
+  RigOptions o;
+  o.load = device::LoadChoice::kExoskeletonWithArm;
+  o.q0_deg = 200.0;
+  const JointProfile j = defaultProfile().joints.at(0);
+  o.pb0_kpa = testing::balancePbKpa(j, j.loads.exoskeleton_with_arm, 200.0 * kDeg);
+  return o;
+}
+
+struct Excursion {
+  double up_rad = 0.0;
+  double down_rad = 0.0;
+};
+
+Excursion excursionAfter(const SimRig& rig, std::size_t from, std::size_t cycles) {
+  Excursion e;
+  const double q0 = rig.rows()[from].q_rad;
+  for (std::size_t i = from; i < from + cycles && i < rig.rows().size(); ++i) {
+    e.up_rad = std::max(e.up_rad, rig.rows()[i].q_rad - q0);
+    e.down_rad = std::max(e.down_rad, q0 - rig.rows()[i].q_rad);
+  }
+  return e;
+}
+
+TEST(SimSupervisor, AfterAnEmergencyStopAtTheFastestMotionTheArmStaysWithinTheBound) {
+  SimRig rig(armAt200());
+  const std::size_t stop = emergencyStopAtTheFastestMotion(rig);
+  const CycleRow& at = rig.rows()[stop];
+  ASSERT_GT(at.qd_rad_s, 3.0);  // at the velocity limit
+  EXPECT_EQ(at.state, SupervisorState::kFault);
+  EXPECT_EQ(at.fault, FaultCode::kEmergencyStop);
+  EXPECT_EQ(at.phase, SafeStatePhase::kBrake);
+  // In the cycle that read the flag: full braking (joint limit, load driving the motor) and both
+  // bundles closed on their air.
+  EXPECT_NEAR(at.torque_nm, -14.0 * 0.89 / 20.0, 1e-9);
+  EXPECT_EQ(at.bundle_a.mode, BundleCommandMode::kValves);
+  EXPECT_EQ(at.bundle_b.inlet_opening + at.bundle_b.exhaust_opening, 0.0);
+  rig.run(6000);
+  // docs/safety.md, "The e-stop": from 245 deg at pi rad/s the brake stops the arm within 11 deg,
+  // and it creeps, damped, onto the balance its held air gives it (234 deg) before the drive is
+  // disabled; it never swings.
+  const Excursion e = excursionAfter(rig, stop, 5000);
+  EXPECT_LT(e.up_rad, 12.0 * kDeg);
+  EXPECT_LT(e.down_rad, 13.0 * kDeg);
+  const std::size_t off = rig.find([](const CycleRow& r) { return !r.enable; }, stop);
+  EXPECT_LE(off - stop, 2200U);  // brake_time_s + ramp_time_s
+  RecordProperty("estop_drive_off_cycles", std::to_string(off - stop));
+  RecordProperty("estop_brake_up_deg", std::to_string(e.up_rad / kDeg));
+  RecordProperty("estop_brake_down_deg", std::to_string(e.down_rad / kDeg));
+}
+
+TEST(SimSupervisor, AnEmergencyStopThatCutsTheMotorLetsTheArmSwingFarther) {
+  // The alternative the e-stop does not use by default (docs/safety.md "The e-stop").
+  SafetyLimits cut = defaultSafetyLimits(defaultProfile().joints.at(0));
+  cut.safe_state.emergency_stop = EmergencyStopReaction::kCutMotor;
+  SimRig rig(armAt200(), &cut);
+  const std::size_t stop = emergencyStopAtTheFastestMotion(rig);
+  EXPECT_FALSE(rig.rows()[stop].enable);
+  rig.run(6000);
+  const Excursion e = excursionAfter(rig, stop, 5000);
+  EXPECT_GT(e.up_rad, 25.0 * kDeg);  // about 32 deg up, then swings of +-30 deg on the air spring
+  RecordProperty("estop_cut_up_deg", std::to_string(e.up_rad / kDeg));
+  RecordProperty("estop_cut_down_deg", std::to_string(e.down_rad / kDeg));
+}
+
+TEST(SimSupervisor, AfterTheHoldTimeTheBundlesVentAndTheArmSettlesSlowly) {
+  SimRig rig(armAt200());
+  const std::size_t stop = emergencyStopAtTheFastestMotion(rig);
+  rig.run(20000);
+  const std::size_t off = rig.find([](const CycleRow& r) { return !r.enable; }, stop);
+  const std::size_t vent =
+      rig.find([](const CycleRow& r) { return r.phase == SafeStatePhase::kVent; }, stop);
+  ASSERT_LT(vent, rig.rows().size());
+  EXPECT_NEAR(static_cast<double>(vent - off), 3000.0, 2.0);  // hold_time_s
+  for (std::size_t i = stop; i < vent; ++i) {
+    ASSERT_EQ(rig.rows()[i].bundle_b.exhaust_opening, 0.0) << i;
+  }
+  EXPECT_DOUBLE_EQ(rig.rows()[vent].bundle_b.exhaust_opening, 0.05);
+  // Venting through 5 % of the exhaust the arm goes down slowly, and ends at rest low in its range.
+  const double qd_max =
+      maxOf(rig, vent, rig.rows().size(), [](const CycleRow& r) { return std::abs(r.qd_rad_s); });
+  EXPECT_LT(qd_max, 0.5);
+  RecordProperty("vent_max_speed_rad_s", std::to_string(qd_max));
+  EXPECT_LT(rig.rows().back().q_rad, rig.rows()[vent].q_rad - 20.0 * kDeg);
+}
+
+TEST(SimSupervisor, AStopRequestBrakesTheArmThenReadyHoldsIt) {
+  SimRig rig;
+  constantTorque(rig, 0.3);
+  rig.armAndStart();
+  rig.run(150);  // moving up at the velocity limit
+  ASSERT_GT(rig.rows().back().qd_rad_s, 2.5);
+  rig.request(SupervisorRequest::kStop);
+  rig.runUntil([](const CycleRow& r) { return r.state == SupervisorState::kReady; }, 3000);
+  const std::size_t stop =
+      rig.find([](const CycleRow& r) { return r.state == SupervisorState::kStopping; });
+  const std::size_t ready =
+      rig.find([](const CycleRow& r) { return r.state == SupervisorState::kReady; }, stop);
+  ASSERT_LT(ready, rig.rows().size());
+  EXPECT_EQ(rig.rows()[stop].phase, SafeStatePhase::kBrake);
+  EXPECT_LT(rig.rows()[stop].torque_nm, 0.0);
+  EXPECT_LE(ready - stop, 2200U);
+  RecordProperty("stop_to_ready_cycles", std::to_string(ready - stop));
+  EXPECT_FALSE(rig.handler.supervisor.controllerMayDrive());
+  EXPECT_EQ(rig.find(faulted), rig.rows().size());
+}
+
+}  // namespace
+}  // namespace hybridarm::core
