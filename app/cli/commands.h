@@ -9,5 +9,6 @@ namespace hybridarm::app {
 int runReproduceCommand(const QStringList& args);
 int runSweepCommand(const QStringList& args);
 int runBalanceCommand(const QStringList& args);
+int runRunCommand(const QStringList& args);
 
 }  // namespace hybridarm::app

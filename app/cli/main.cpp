@@ -17,6 +17,8 @@ constexpr const char* kUsage =
     "  reproduce --out DIR [--json]      the paper's Figures 5a-10b as CSV and PNG, and its claims\n"
     "  sweep --param NAME --from A --to B --steps K [--mode patient|robot] [--out FILE]\n"
     "                                    vary one parameter, report peak torques against the limits\n"
+    "  run --duration S [--mode passive|patient|robot|assist] [--realtime] [--seed N] [--plant sim]\n"
+    "                                    a session on the simulated exoskeleton, and its figures\n"
     "  balance --q0 DEG [--load patient|robot] [--cocontraction KPA]\n"
     "                                    bundle pressures that balance gravity at q0\n"
     "\n"
@@ -54,6 +56,7 @@ int main(int argc, char* argv[]) {
     if (command == QLatin1String("reproduce")) return hybridarm::app::runReproduceCommand(args);
     if (command == QLatin1String("sweep")) return hybridarm::app::runSweepCommand(args);
     if (command == QLatin1String("balance")) return hybridarm::app::runBalanceCommand(args);
+    if (command == QLatin1String("run")) return hybridarm::app::runRunCommand(args);
     std::fprintf(stderr, "hybridarm-cli: unknown command '%s'\n\n%s", qPrintable(command), kUsage);
     return hybridarm::app::kExitUsage;
   } catch (const hybridarm::app::UsageError& e) {

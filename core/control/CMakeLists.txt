@@ -7,6 +7,9 @@ add_library(hybridarm_control STATIC
   pressure_controller.cpp
   controller_config.cpp
   hybrid_controller.cpp
+  control_figures.cpp
+  therapy_handler.cpp
+  control_facade.cpp
 )
 add_library(hybridarm::control ALIAS hybridarm_control)
-target_link_libraries(hybridarm_control PUBLIC hybridarm_core hybridarm_rt PRIVATE hybridarm_warnings)
+target_link_libraries(hybridarm_control PUBLIC hybridarm_core hybridarm_rt hybridarm_safety PRIVATE hybridarm_warnings)

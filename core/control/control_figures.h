@@ -14,10 +14,14 @@ namespace hybridarm::core {
 struct ControlFigures {
   std::uint64_t samples = 0;
   std::uint64_t driven_samples = 0;   ///< samples in which the controller drove the joint
+  std::uint64_t following_samples = 0;  ///< driven and on the trajectory (tracking is measured)
   bool qh_from_truth = true;          ///< Qh from the simulation's truth, else the estimate
   double peak_qh_nm = 0.0;            ///< max |Qh|
   double rms_qh_nm = 0.0;
-  double peak_tracking_error_rad = 0.0;  ///< max |q - q_target| while driven
+  std::uint64_t free_samples = 0;     ///< samples inside the free range (no wall, no end stop)
+  double peak_qh_free_nm = 0.0;       ///< max |Qh| inside the free range: the transparency figure
+  double rms_qh_free_nm = 0.0;
+  double peak_tracking_error_rad = 0.0;  ///< max |q - q_target| while following the trajectory
   double rms_tracking_error_rad = 0.0;
   double peak_motor_torque_nm = 0.0;  ///< max |Qm| commanded
   double rms_motor_torque_nm = 0.0;
@@ -35,8 +39,11 @@ class ControlFiguresAccumulator {
  public:
   /// `driven_state_code`: the ControllerOutputs::state_code of a driven cycle; a sample counts
   /// as driven when its command enables the drive and its state code equals it.
-  ControlFiguresAccumulator(std::size_t joint, std::uint32_t driven_state_code)
-      : joint_(joint), driven_code_(driven_state_code) {}
+  /// The free range [free_min_rad, free_max_rad]: where neither a virtual wall nor an end stop
+  /// acts, so Qh there measures the exoskeleton's impedance alone.
+  ControlFiguresAccumulator(std::size_t joint, std::uint32_t driven_state_code, double free_min_rad = -1e9,
+                            double free_max_rad = 1e9)
+      : joint_(joint), driven_code_(driven_state_code), free_min_rad_(free_min_rad), free_max_rad_(free_max_rad) {}
 
   void add(const TelemetrySample& s) noexcept;
   [[nodiscard]] ControlFigures figures() const noexcept;
@@ -44,8 +51,11 @@ class ControlFiguresAccumulator {
  private:
   std::size_t joint_;
   std::uint32_t driven_code_;
+  double free_min_rad_;
+  double free_max_rad_;
   ControlFigures f_;
   double sum_qh2_ = 0.0;
+  double sum_qh2_free_ = 0.0;
   double sum_err2_ = 0.0;
   double sum_qm2_ = 0.0;
   double sum_qp2_ = 0.0;

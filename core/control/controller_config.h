@@ -53,7 +53,7 @@ struct ControllerConfig {
   TrajectorySpec trajectory;          ///< the target motion (robot in charge, assist/resist)
   ResistiveLoad resist;               ///< assist/resist only
   bool use_arm_load = false;          ///< model the exoskeleton + arm (true) or the exoskeleton alone
-  double inertia_compensation = 0.9;  ///< share of QJm + QJl compensated in Qf, 0..1
+  double inertia_compensation = 1.0;  ///< share of QJm + QJl compensated in Qf, 0..1
   PneumaticConfig pneumatic;
   double blend_time_s = 0.5;          ///< bumpless transfer of a mode or parameter change
   double approach_speed_rad_s = 0.5;  ///< peak speed of the move to a trajectory's start

@@ -81,12 +81,12 @@ void HybridController::restartTrajectory(double from_q_rad) noexcept {
 HybridController::Reference HybridController::reference() noexcept {
   if (approaching_) {
     const TrajectorySample s = evaluateTrajectory(approach_, trajectory_t_s_);
-    if (!s.finished) return {s.q_rad, s.qd_rad_s, s.qdd_rad_s2};
+    if (!s.finished) return {s.q_rad, s.qd_rad_s, s.qdd_rad_s2, false};
     approaching_ = false;
     trajectory_t_s_ = 0.0;
   }
   const TrajectorySample s = evaluateTrajectory(config_.trajectory, trajectory_t_s_);
-  return {s.q_rad, s.qd_rad_s, s.qdd_rad_s2};
+  return {s.q_rad, s.qd_rad_s, s.qdd_rad_s2, s.finished};
 }
 
 double HybridController::feedForward(const JointKinematics& k, double c) const noexcept {
@@ -126,7 +126,7 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
   const double n = dt.gearRatio();
   const JointEstimate& est = estimator_.update(measured.q_rad);
   const bool tracks = config_.mode != ControlMode::kPatientInCharge || config_.stiffness_nm_per_rad > 0.0;
-  const Reference ref = tracks ? reference() : Reference{est.q_rad, est.qd_rad_s, est.qdd_rad_s2};
+  const Reference ref = tracks ? reference() : Reference{est.q_rad, est.qd_rad_s, est.qdd_rad_s2, false};
   trajectory_t_s_ += period_s_;
 
   // Feed-forward Qf = Qr (9): on the reference when the robot leads the motion, on the estimate
@@ -185,6 +185,10 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
   outputs.qe_nm = qe;
   outputs.qm_nm = qm;
   outputs.qh_estimate_nm = qr_model - qp - measured.motor_torque_actual_nm * n / c_actual;
+  ControllerPhase phase = ControllerPhase::kFollowing;
+  if (ramp_ < 1.0 || approaching_) phase = ControllerPhase::kEngaging;
+  else if (ref.finished) phase = ControllerPhase::kFinished;
+  outputs.phase = static_cast<std::uint32_t>(phase);
 }
 
 }  // namespace hybridarm::core

@@ -15,6 +15,14 @@
 
 namespace hybridarm::core {
 
+/// Where the controller stands, reported as JointControllerOutputs::phase.
+enum class ControllerPhase : std::uint32_t {
+  kIdle = 0,        ///< not driving
+  kEngaging = 1,    ///< enable ramp or the approach move to the trajectory's start
+  kFollowing = 2,   ///< on the trajectory (or transparent, patient in charge)
+  kFinished = 3,    ///< past the trajectory's end, holding its final point
+};
+
 class HybridController {
  public:
   HybridController(const JointProfile& joint, double gravity_m_s2, double period_s, const ControllerConfig& config,
@@ -42,6 +50,7 @@ class HybridController {
  private:
   struct Reference {
     double q_rad, qd_rad_s, qdd_rad_s2;
+    bool finished;
   };
   void restartTrajectory(double from_q_rad) noexcept;
   Reference reference() noexcept;

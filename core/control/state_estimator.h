@@ -8,7 +8,7 @@
 namespace hybridarm::core {
 
 struct EstimatorParams {
-  double bandwidth_hz = 25.0;  ///< w_o / (2 pi): higher follows faster, passes more noise
+  double bandwidth_hz = 40.0;  ///< w_o / (2 pi): higher follows faster, passes more noise
 };
 
 struct JointEstimate {

@@ -8,11 +8,32 @@ namespace {
 
 TrajectorySample holdAt(double q) { return {q, 0.0, 0.0, true}; }
 
+/// The fade-in envelope a(t) = qm smoothstep(t / T) and its first two derivatives.
+struct Envelope {
+  double a, da, dda;
+};
+
+Envelope envelope(const TrajectorySpec& s, double t) {
+  if (s.fade_in_s <= 0.0 || t >= s.fade_in_s) return {s.qm_rad, 0.0, 0.0};
+  const double big_t = s.fade_in_s;
+  const double x = t / big_t;
+  return {s.qm_rad * x * x * (3.0 - 2.0 * x), s.qm_rad * 6.0 * x * (1.0 - x) / big_t,
+          s.qm_rad * 6.0 * (1.0 - 2.0 * x) / (big_t * big_t)};
+}
+
+/// q0 + a(t) sin(phi(t)) with phi' = w, phi'' = dw: product rule, exact.
+TrajectorySample modulated(const TrajectorySpec& s, double t, double phi, double w, double dw) {
+  const Envelope e = envelope(s, t);
+  const double sn = std::sin(phi);
+  const double cs = std::cos(phi);
+  return {s.q0_rad + e.a * sn, e.da * sn + e.a * w * cs,
+          e.dda * sn + 2.0 * e.da * w * cs + e.a * (dw * cs - w * w * sn), false};
+}
+
 TrajectorySample harmonic(const TrajectorySpec& s, double t) {
-  if (t >= s.duration_s) return holdAt(s.q0_rad + s.qm_rad * std::sin(s.omega_start_rad_s * s.duration_s));
   const double w = s.omega_start_rad_s;
-  return {s.q0_rad + s.qm_rad * std::sin(w * t), s.qm_rad * w * std::cos(w * t),
-          -s.qm_rad * w * w * std::sin(w * t), false};
+  if (t >= s.duration_s) return holdAt(s.q0_rad + envelope(s, s.duration_s).a * std::sin(w * s.duration_s));
+  return modulated(s, t, w * t, w, 0.0);
 }
 
 TrajectorySample sweep(const TrajectorySpec& s, double t) {
@@ -20,10 +41,9 @@ TrajectorySample sweep(const TrajectorySpec& s, double t) {
   const double slope = (s.omega_end_rad_s - s.omega_start_rad_s) / big_t;  // d(omega)/dt
   const double tc = std::min(t, big_t);
   const double phi = s.omega_start_rad_s * tc + 0.5 * slope * tc * tc;
-  if (t >= big_t) return holdAt(s.q0_rad + s.qm_rad * std::sin(phi));
+  if (t >= big_t) return holdAt(s.q0_rad + envelope(s, big_t).a * std::sin(phi));
   const double w = s.omega_start_rad_s + slope * t;  // instantaneous frequency phi'
-  return {s.q0_rad + s.qm_rad * std::sin(phi), s.qm_rad * w * std::cos(phi),
-          s.qm_rad * (slope * std::cos(phi) - w * w * std::sin(phi)), false};
+  return modulated(s, t, phi, w, slope);
 }
 
 TrajectorySample minimumJerk(const TrajectorySpec& s, double t) {

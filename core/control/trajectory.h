@@ -23,6 +23,9 @@ struct TrajectorySpec {
   double duration_s = 5.0;         ///< harmonic/sweep length, min-jerk move time
   double q_from_rad = 0.0;         ///< hold position, min-jerk start
   double q_to_rad = 0.0;           ///< min-jerk end
+  /// Harmonic/sweep: the amplitude rises from 0 to qm over this time with a smoothstep
+  /// 3s^2 - 2s^3, so the motion starts at rest instead of with q' = qm w0 (0: no fade, as (6)).
+  double fade_in_s = 0.0;
 
   bool operator==(const TrajectorySpec&) const = default;
 };

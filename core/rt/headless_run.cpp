@@ -21,9 +21,12 @@ bool cancelled(const HeadlessRunOptions& options) {
 }
 
 void drain(SpscRing<TelemetrySample>& ring, std::span<TelemetrySample> buffer,
-           TelemetryFigures& figures) {
+           TelemetryFigures& figures, const HeadlessRunOptions& options) {
   for (std::size_t n = ring.popBatch(buffer); n > 0; n = ring.popBatch(buffer)) {
-    for (std::size_t i = 0; i < n; ++i) figures.add(buffer[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      figures.add(buffer[i]);
+      if (options.on_sample) options.on_sample(buffer[i]);
+    }
   }
 }
 
@@ -74,10 +77,11 @@ HeadlessRunSummary runHeadless(Plant& plant, CycleHandler& handler,
   SpscRing<TelemetrySample>& ring = loop.telemetry(TelemetryChannel::kUi);
   std::vector<TelemetrySample> buffer(std::min<std::size_t>(ring.capacity(), 256));
 
+  if (options.before_start) options.before_start(loop);
   if (options.realtime) {
     loop.start();
     while (loop.running() && !cancelled(options)) {
-      drain(ring, buffer, summary.telemetry);
+      drain(ring, buffer, summary.telemetry, options);
       std::this_thread::sleep_for(kDrainInterval);
     }
   } else {
@@ -86,12 +90,13 @@ HeadlessRunSummary runHeadless(Plant& plant, CycleHandler& handler,
       const std::uint64_t n = std::min(chunk, total - done);
       loop.runCycles(n);
       done += n;
-      drain(ring, buffer, summary.telemetry);
+      drain(ring, buffer, summary.telemetry, options);
     }
   }
   summary.cancelled = cancelled(options) && loop.cycles() < total;
   loop.stop();
-  drain(ring, buffer, summary.telemetry);
+  drain(ring, buffer, summary.telemetry, options);
+  if (options.after_stop) options.after_stop(loop);
   summary.loop = loop.status();
   summary.loop_time_s =
       static_cast<double>(summary.loop.cycles) * static_cast<double>(loop.periodNs()) * 1e-9;

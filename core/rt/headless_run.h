@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 
 #include "core/plant/plant.h"
 #include "core/rt/control_loop.h"
@@ -26,6 +27,12 @@ struct HeadlessRunOptions {
   bool realtime = false;    ///< true: wall-clock 1 kHz thread; false: simulated clock
   ControlLoopOptions loop;  ///< rate, priority, memory lock; clock and max_cycles are set here
   const std::atomic<bool>* cancel = nullptr;  ///< when it reads true, the run ends early
+  /// Called in the caller's thread for every UI telemetry sample, in order (e.g. run figures).
+  std::function<void(const TelemetrySample&)> on_sample;
+  /// Called with the loop before its first cycle and after it has stopped (e.g. to start and
+  /// stop a recorder on the loop's recorder ring).
+  std::function<void(ControlLoop&)> before_start;
+  std::function<void(ControlLoop&)> after_stop;
 };
 
 /// Extremes reached by one joint over the run, from the telemetry samples.

@@ -22,11 +22,14 @@ struct JointControllerOutputs {
   double qe_nm = 0.0;           ///< Qe (5)/(15), torque asked of the electric drive at the joint
   double qm_nm = 0.0;           ///< Qm (16), the same at the motor axis
   double qh_estimate_nm = 0.0;  ///< the controller's estimate of the patient's torque Qh (14)
+  std::uint32_t phase = 0;      ///< handler-defined (the controller's phase); 0 when idle
 };
 
 struct ControllerOutputs {
   std::array<JointControllerOutputs, kMaxJoints> joints{};
-  std::uint32_t state_code = 0;  ///< handler-defined (the supervisor's state); 0 for passive
+  std::uint32_t state_code = 0;     ///< handler-defined (the supervisor's state); 0 for passive
+  std::uint32_t fault_code = 0;     ///< handler-defined (the latched fault); 0 for none
+  std::uint32_t active_limits = 0;  ///< handler-defined bits (the limits that acted this cycle)
 };
 
 struct TelemetrySample {

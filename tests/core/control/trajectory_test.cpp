@@ -45,6 +45,19 @@ TEST(Trajectory, SweepInstantaneousFrequencyEndsAtOmegaEnd) {
   EXPECT_TRUE(evaluateTrajectory(s, 5.5).finished);
 }
 
+TEST(Trajectory, FadedSweepStartsAtRestWithExactDerivatives) {
+  TrajectorySpec s{TrajectoryKind::kSweep, 4.1, 0.7, 1.0, 6.0, 5.0, 0.0, 0.0, 1.0};
+  const auto start = evaluateTrajectory(s, 0.0);
+  EXPECT_DOUBLE_EQ(start.q_rad, 4.1);
+  EXPECT_DOUBLE_EQ(start.qd_rad_s, 0.0);
+  EXPECT_DOUBLE_EQ(start.qdd_rad_s2, 0.0);
+  expectConsistentDerivatives(s, 5.0);
+  // After the fade the motion is the plain sweep.
+  TrajectorySpec plain = s;
+  plain.fade_in_s = 0.0;
+  EXPECT_DOUBLE_EQ(evaluateTrajectory(s, 2.5).q_rad, evaluateTrajectory(plain, 2.5).q_rad);
+}
+
 TEST(Trajectory, HarmonicDerivativesAreExact) {
   TrajectorySpec s{TrajectoryKind::kHarmonic, 4.1, 0.5, 3.0, 3.0, 4.0, 0.0, 0.0};
   expectConsistentDerivatives(s, 4.0);

@@ -1,0 +1,188 @@
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <cstdio>
+
+#include "app/cli/cli_support.h"
+#include "app/cli/commands.h"
+#include "app/common/profile_option.h"
+#include "app/session/run_session.h"
+#include "core/control/control_figures.h"
+#include "core/model/units.h"
+#include "core/rt/headless_run.h"
+#include "core/rt/passive_handler.h"
+
+namespace hybridarm::app {
+namespace {
+
+QString modeChoices() { return QStringLiteral("passive, patient, robot, assist"); }
+
+void addRunOptions(QCommandLineParser& p) {
+  p.addOption({QStringLiteral("plant"), QStringLiteral("Exoskeleton: sim (default)."), QStringLiteral("KIND"),
+               QStringLiteral("sim")});
+  p.addOption({QStringLiteral("mode"), QStringLiteral("passive (drives off), patient, robot or assist."),
+               QStringLiteral("MODE"), QStringLiteral("passive")});
+  p.addOption({QStringLiteral("duration"), QStringLiteral("Session length [s] of plant time."), QStringLiteral("S")});
+  p.addOption({QStringLiteral("realtime"), QStringLiteral("Run at 1 kHz on the wall clock (default: simulation clock).")});
+  p.addOption({QStringLiteral("seed"), QStringLiteral("Seed of the simulated sensor noise."), QStringLiteral("N"),
+               QStringLiteral("1")});
+  p.addOption({QStringLiteral("profile"), QStringLiteral("Device profile (default: built-in paper-j2)."),
+               QStringLiteral("FILE")});
+  p.addOption({QStringLiteral("patient"), QStringLiteral("none, passive (relaxed arm) or active (follows the sweep)."),
+               QStringLiteral("KIND")});
+  p.addOption({QStringLiteral("kd"), QStringLiteral("Stiffness Kd [N m/rad]."), QStringLiteral("V")});
+  p.addOption({QStringLiteral("bd"), QStringLiteral("Damping Bd [N m s/rad]."), QStringLiteral("V")});
+  p.addOption({QStringLiteral("q0"), QStringLiteral("Centre of the sweep [deg] (235)."), QStringLiteral("DEG")});
+  p.addOption({QStringLiteral("qm"), QStringLiteral("Amplitude of the sweep [deg] (55 patient, 40 robot)."),
+               QStringLiteral("DEG")});
+  p.addOption({QStringLiteral("omega-max"), QStringLiteral("Final frequency of the sweep [rad/s] (6)."),
+               QStringLiteral("W")});
+  p.addOption({QStringLiteral("pneumatics"),
+               QStringLiteral("lowfreq (default), balance (gravity at q0), fixed (--pa/--pb) or off."),
+               QStringLiteral("KIND")});
+  p.addOption({QStringLiteral("pa"), QStringLiteral("Bundle a pressure with --pneumatics fixed [kPa]."), QStringLiteral("KPA")});
+  p.addOption({QStringLiteral("pb"), QStringLiteral("Bundle b pressure with --pneumatics fixed [kPa]."), QStringLiteral("KPA")});
+  p.addOption({QStringLiteral("cocontraction"), QStringLiteral("Co-contraction pressure [kPa]."), QStringLiteral("KPA")});
+  p.addOption({QStringLiteral("velocity-limit"),
+               QStringLiteral("Supervisor's joint-velocity limit [rad/s] (default pi; the paper's sweep needs 6.5)."),
+               QStringLiteral("W")});
+  p.addOption({QStringLiteral("json"), QStringLiteral("Print the summary as JSON.")});
+}
+
+RunRequest requestFrom(const QCommandLineParser& p) {
+  RunRequest r;
+  const QString mode = p.value(QStringLiteral("mode"));
+  const auto parsed = parseRunMode(mode.toStdString());
+  if (!parsed) throw UsageError("--mode: '" + mode.toStdString() + "' is not one of " + modeChoices().toStdString());
+  r.mode = *parsed;
+  if (p.value(QStringLiteral("plant")) != QLatin1String("sim")) {
+    throw UsageError("--plant: '" + p.value(QStringLiteral("plant")).toStdString() + "' is not available; the choices are: sim");
+  }
+  r.duration_s = requireNumber(p, QStringLiteral("duration"));
+  if (!(r.duration_s > 0.0) || r.duration_s > 24.0 * 3600.0) throw UsageError("--duration must lie in (0, 86400] s");
+  const QString seed = p.value(QStringLiteral("seed"));
+  bool ok = false;
+  r.seed = seed.toULongLong(&ok);
+  if (!ok) throw UsageError("--seed: '" + seed.toStdString() + "' is not a non-negative integer");
+  r.realtime = p.isSet(QStringLiteral("realtime"));
+  if (p.isSet(QStringLiteral("patient"))) {
+    const auto patient = parsePatientKind(p.value(QStringLiteral("patient")).toStdString());
+    if (!patient) throw UsageError("--patient: '" + p.value(QStringLiteral("patient")).toStdString() + "' is not one of none, passive, active");
+    r.patient = *patient;
+  }
+  const auto number = [&](const char* name, std::optional<double>& into, bool degrees) {
+    if (p.isSet(QLatin1String(name))) {
+      const double v = numberValue(p, QLatin1String(name));
+      into = degrees ? core::degToRad(v) : v;
+    }
+  };
+  number("kd", r.stiffness_nm_per_rad, false);
+  number("bd", r.damping_nms_per_rad, false);
+  number("q0", r.q0_rad, true);
+  number("qm", r.qm_rad, true);
+  number("omega-max", r.omega_max_rad_s, false);
+  number("pa", r.pa_kpa, false);
+  number("pb", r.pb_kpa, false);
+  number("cocontraction", r.cocontraction_kpa, false);
+  number("velocity-limit", r.velocity_limit_rad_s, false);
+  if (p.isSet(QStringLiteral("pneumatics"))) {
+    const auto kind = parsePneumaticsKind(p.value(QStringLiteral("pneumatics")).toStdString());
+    if (!kind) throw UsageError("--pneumatics: '" + p.value(QStringLiteral("pneumatics")).toStdString() + "' is not one of lowfreq, balance, fixed, off");
+    r.pneumatics = *kind;
+  }
+  return r;
+}
+
+double deg(double rad) { return core::radToDeg(rad); }
+
+}  // namespace
+
+int runRunCommand(const QStringList& args) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral(
+      "Runs a session on the simulated exoskeleton and prints its figures: cycles, latency (with "
+      "--realtime), peak and RMS interaction torque Qh, tracking error, peak motor torque, the pneumatic "
+      "share, the supervisor's faults."));
+  parser.addHelpOption();
+  addRunOptions(parser);
+  if (!parseOrHelp(parser, args)) return kExitOk;
+  const RunRequest request = requestFrom(parser);
+  const LoadedProfile loaded = loadProfileOption(parser.value(QStringLiteral("profile")));
+
+  RunSession session = [&] {
+    try {
+      return makeRunSession(loaded.profile, request);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }();
+  core::ControlFiguresAccumulator figures(0, kDrivenStateCode);
+  core::HeadlessRunOptions options;
+  options.duration_s = request.duration_s;
+  options.realtime = request.realtime;
+  options.loop.rate_hz = 1.0 / session.plant->periodSeconds();
+  SessionEvents events;
+  options.on_sample = [&](const core::TelemetrySample& s) {
+    figures.add(s);
+    if ((s.cycle & 255U) == 0) drainEvents(session, events);
+  };
+  const core::HeadlessRunSummary summary = core::runHeadless(*session.plant, session.handler(), options);
+  drainEvents(session, events);
+  const core::ControlFigures f = figures.figures();
+
+  const auto& lat = summary.loop.wake_latency;
+  if (parser.isSet(QStringLiteral("json"))) {
+    QJsonObject o{{"mode", QString::fromStdString(std::string(runModeName(request.mode)))},
+                  {"cycles", static_cast<qint64>(summary.loop.cycles)},
+                  {"plant_time_s", summary.loop_time_s},
+                  {"realtime", request.realtime},
+                  {"latency_p50_us", static_cast<double>(lat.p50_ns) * 1e-3},
+                  {"latency_p99_us", static_cast<double>(lat.p99_ns) * 1e-3},
+                  {"latency_max_us", static_cast<double>(lat.max_ns) * 1e-3},
+                  {"overruns", static_cast<qint64>(summary.loop.overruns)},
+                  {"peak_qh_nm", f.peak_qh_nm},
+                  {"rms_qh_nm", f.rms_qh_nm},
+                  {"rms_tracking_error_deg", deg(f.rms_tracking_error_rad)},
+                  {"peak_tracking_error_deg", deg(f.peak_tracking_error_rad)},
+                  {"peak_motor_torque_nm", f.peak_motor_torque_nm},
+                  {"rms_qp_nm", f.rms_qp_nm},
+                  {"rms_qe_nm", f.rms_qe_nm},
+                  {"pneumatic_share", f.pneumatic_share},
+                  {"q_min_deg", deg(f.q_min_rad)},
+                  {"q_max_deg", deg(f.q_max_rad)},
+                  {"faults", static_cast<qint64>(events.faults)},
+                  {"final_state", QString::fromStdString(events.final_state)}};
+    std::fputs(QJsonDocument(o).toJson(QJsonDocument::Indented).constData(), stdout);
+    return kExitOk;
+  }
+  std::printf("session: mode %s, %s clock, %.3f s of plant time, %llu cycles\n",
+              std::string(runModeName(request.mode)).c_str(), request.realtime ? "wall" : "simulation",
+              summary.loop_time_s, static_cast<unsigned long long>(summary.loop.cycles));
+  if (request.realtime) {
+    std::printf("loop: wake-up latency p50 %.1f us, p99 %.1f us, max %.1f us; overruns %llu; real-time priority %s; memory %s\n",
+                static_cast<double>(lat.p50_ns) * 1e-3, static_cast<double>(lat.p99_ns) * 1e-3, static_cast<double>(lat.max_ns) * 1e-3,
+                static_cast<unsigned long long>(summary.loop.overruns),
+                summary.loop.rt_priority_granted ? "granted" : "refused (normal priority)",
+                summary.loop.memory_locked ? "locked" : "not locked");
+  }
+  std::printf("range reached: %.2f .. %.2f deg\n", deg(f.q_min_rad), deg(f.q_max_rad));
+  std::printf("interaction torque Qh%s: peak %.3f N m, RMS %.3f N m\n", f.qh_from_truth ? " (simulated)" : " (estimated)",
+              f.peak_qh_nm, f.rms_qh_nm);
+  if (f.driven_samples > 0) {
+    std::printf("tracking error: RMS %.3f deg, peak %.3f deg\n", deg(f.rms_tracking_error_rad),
+                deg(f.peak_tracking_error_rad));
+    std::printf("joint torque RMS: pneumatic Qp %.3f N m, electric Qe %.3f N m; pneumatic share %.1f %%\n", f.rms_qp_nm,
+                f.rms_qe_nm, 100.0 * f.pneumatic_share);
+  }
+  std::printf("motor torque Qm: peak %.4f N m, RMS %.4f N m (nominal %.3f, limit %.3f N m)\n", f.peak_motor_torque_nm,
+              f.rms_motor_torque_nm, session.joint.params.drive_train.motor_nominal_torque_nm, session.motor_limit_nm);
+  std::printf("supervisor: final state %s, faults %llu%s%s\n", events.final_state.c_str(),
+              static_cast<unsigned long long>(events.faults), events.first_fault.empty() ? "" : ", first: ",
+              events.first_fault.c_str());
+  if (summary.loop.telemetry_dropped[0] > 0) {
+    std::printf("warning: %llu telemetry samples were dropped; the figures above miss them\n",
+                static_cast<unsigned long long>(summary.loop.telemetry_dropped[0]));
+  }
+  return kExitOk;
+}
+
+}  // namespace hybridarm::app

@@ -1,0 +1,80 @@
+#pragma once
+/// The wiring of a headless session on the simulated exoskeleton: the plant with its patient, and
+/// the cycle handler for the chosen mode, from a RunRequest (what `hybridarm-cli run` parses and
+/// the acceptance tests build). No Qt: the CLI, the GUI and the tests share it.
+/// Units SI (rad, N m), pressures kPa. Not real-time; makeRunSession() throws
+/// std::invalid_argument with a clear message for a request that cannot run.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "core/control/therapy_handler.h"
+#include "core/rt/passive_handler.h"
+#include "device/sim/simulated_plant.h"
+
+namespace hybridarm::app {
+
+enum class RunMode : std::uint8_t { kPassive, kPatient, kRobot, kAssist };
+enum class PatientKind : std::uint8_t { kNone, kPassiveArm, kActive };
+enum class PneumaticsKind : std::uint8_t { kLowFrequency, kBalance, kFixed, kOff };
+
+std::optional<RunMode> parseRunMode(std::string_view name);
+std::string_view runModeName(RunMode mode);
+std::optional<PatientKind> parsePatientKind(std::string_view name);
+std::optional<PneumaticsKind> parsePneumaticsKind(std::string_view name);
+
+/// A session to run. Unset optionals take the mode's defaults (docs/control.md "Headless runs").
+struct RunRequest {
+  RunMode mode = RunMode::kPassive;
+  double duration_s = 10.0;
+  std::uint64_t seed = 1;
+  bool realtime = false;
+  std::optional<PatientKind> patient;   ///< default: passive arm for robot, active otherwise
+  std::optional<double> stiffness_nm_per_rad;
+  std::optional<double> damping_nms_per_rad;
+  std::optional<double> q0_rad;          ///< default 235 deg
+  std::optional<double> qm_rad;          ///< default 40 deg (robot), 55 deg (others)
+  std::optional<double> omega_max_rad_s; ///< default 6 rad/s
+  double sweep_start_s = 1.0;            ///< plant time the sweep starts (the paper: t = 1 s)
+  double sweep_duration_s = 5.0;         ///< the paper: t = 1..6 s
+  double sweep_fade_in_s = 1.0;          ///< amplitude fade-in: the motion starts at rest
+  std::optional<PneumaticsKind> pneumatics;
+  std::optional<double> pa_kpa;
+  std::optional<double> pb_kpa;
+  std::optional<double> cocontraction_kpa;
+  /// The supervisor's joint-velocity limit [rad/s]; default: defaultSafetyLimits() (pi rad/s).
+  /// A sweep whose peak velocity qm * omega_max exceeds it is refused, not silently limited.
+  std::optional<double> velocity_limit_rad_s;
+};
+
+/// The supervisor state code of a driven cycle (ControllerOutputs::state_code).
+inline constexpr std::uint32_t kDrivenStateCode = static_cast<std::uint32_t>(core::SupervisorState::kRunning);
+
+struct RunSession {
+  core::JointProfile joint;
+  std::unique_ptr<device::SimulatedPlant> plant;
+  std::unique_ptr<core::PassiveHandler> passive;
+  std::unique_ptr<core::TherapyHandler> therapy;
+  double motor_limit_nm = 0.0;
+  [[nodiscard]] core::CycleHandler& handler() const;
+};
+
+/// The controller's configuration for the request (modes other than passive).
+core::ControllerConfig controllerConfigFor(const core::JointProfile& joint, const RunRequest& request);
+RunSession makeRunSession(const core::DeviceProfile& profile, const RunRequest& request);
+
+/// What the supervisor reported over the session, drained from the handler's event ring.
+struct SessionEvents {
+  std::uint64_t events = 0;
+  std::uint64_t faults = 0;
+  std::string first_fault;   ///< technical name and clinician's sentence of the first fault
+  std::string final_state;   ///< "Running", "Fault", ... or "passive"
+};
+/// Takes the events queued so far into `into`; call it from the consumer thread during the run
+/// (the ring holds TherapyHandlerOptions::event_capacity) and once after it.
+void drainEvents(RunSession& session, SessionEvents& into);
+
+}  // namespace hybridarm::app

@@ -1,0 +1,140 @@
+#include "core/control/therapy_handler.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace hybridarm::core {
+namespace {
+
+const JointProfile& jointAt(const DeviceProfile& profile, std::size_t index) {
+  if (index >= profile.joints.size()) throw std::invalid_argument("therapy handler: no such joint in the profile");
+  return profile.joints[index];
+}
+
+}  // namespace
+
+TherapyHandler::TherapyHandler(const DeviceProfile& profile, const ControllerConfig& initial,
+                               const SafetyLimits& limits, double period_s, const TherapyHandlerOptions& options,
+                               const ControllerTuning& tuning)
+    : joint_(jointAt(profile, options.joint_index)),
+      options_(options),
+      period_s_(period_s),
+      controller_(joint_, profile.gravity_m_s2, period_s, initial, tuning),
+      supervisor_(joint_, limits, period_s, options.joint_index),
+      black_box_(period_s),
+      mailbox_(8),
+      events_(nextPowerOfTwo(options.event_capacity)) {
+  arm_retry_cycles_ = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(options.arm_retry_s / period_s)));
+}
+
+std::optional<std::string> TherapyHandler::checkConfig(const ControllerConfig& config) const {
+  return checkControllerConfig(config, joint_);
+}
+
+std::optional<std::string> TherapyHandler::submitConfig(const ControllerConfig& config) {
+  if (auto why = checkConfig(config)) return why;
+  if (!mailbox_.push(config)) return std::string("the controller has not taken the previous settings yet; try again");
+  return std::nullopt;
+}
+
+void TherapyHandler::onStart(const LoopStartInfo& /*info*/) noexcept {
+  run_intent_ = options_.start_on_session_start;
+  driving_ = false;
+  next_arm_cycle_ = 0;
+}
+
+void TherapyHandler::onCommand(const LoopCommand& command) noexcept {
+  switch (static_cast<TherapyCommand>(command.code)) {
+    case TherapyCommand::kStart: run_intent_ = true; break;
+    case TherapyCommand::kStop:
+      run_intent_ = false;
+      supervisor_.request(SupervisorRequest::kStop);
+      break;
+    case TherapyCommand::kReset: supervisor_.request(SupervisorRequest::kReset); break;
+    case TherapyCommand::kDisarm:
+      run_intent_ = false;
+      supervisor_.request(SupervisorRequest::kDisarm);
+      break;
+    case TherapyCommand::kApplyConfig: {
+      ControllerConfig config;
+      while (mailbox_.pop(config)) controller_.configure(config);
+      break;
+    }
+    case TherapyCommand::kNone: break;
+  }
+}
+
+void TherapyHandler::pursueRunIntent(std::uint64_t cycle) noexcept {
+  const SupervisorState state = supervisor_.state();
+  if (state == SupervisorState::kFault) {
+    run_intent_ = false;  // after a fault the therapist resets and starts again, explicitly
+    return;
+  }
+  if (!run_intent_ || cycle < next_arm_cycle_) return;
+  if (state == SupervisorState::kDisabled) {
+    supervisor_.request(SupervisorRequest::kArm);
+    next_arm_cycle_ = cycle + arm_retry_cycles_;
+  } else if (state == SupervisorState::kReady) {
+    supervisor_.request(SupervisorRequest::kStart);
+    next_arm_cycle_ = cycle + arm_retry_cycles_;
+  }
+}
+
+void TherapyHandler::passiveOutputs(const JointSensors& s, JointControllerOutputs& o) const noexcept {
+  const auto& g = joint_.params.geometry;
+  o.target_q_rad = s.q_rad;
+  o.qp_nm = pneumaticTorque(joint_.params.pneumatics, g.pulley_radius_m, {g.bundle_q_min_rad, g.bundle_q_max_rad},
+                            s.pa_kpa, s.pb_kpa, s.q_rad)
+                .torque_nm;
+}
+
+void TherapyHandler::onCycle(const CycleInput& in, CommandFrame& out, ControllerOutputs& outputs) noexcept {
+  const std::size_t j = options_.joint_index;
+  const JointSensors& sensors = in.sensors->joints[j];
+  pursueRunIntent(in.cycle);
+  // A late frame still carries fresh sensors: driving on it avoids a one-cycle torque drop; the
+  // supervisor counts late exchanges against its watchdog.
+  const bool fresh = in.read_status == ExchangeStatus::kOk || in.read_status == ExchangeStatus::kLate;
+  if (supervisor_.controllerMayDrive() && fresh) {
+    if (!driving_) controller_.start(sensors);
+    driving_ = true;
+    controller_.update(sensors, out.joints[j], outputs.joints[j]);
+  } else {
+    driving_ = supervisor_.controllerMayDrive() && driving_;
+    passiveOutputs(sensors, outputs.joints[j]);
+  }
+  supervisor_.apply(in, out);
+  if (!supervisor_.controllerMayDrive()) driving_ = false;
+  const SupervisorStatus& status = supervisor_.status();
+  outputs.state_code = static_cast<std::uint32_t>(status.state);
+  outputs.fault_code = static_cast<std::uint32_t>(status.fault);
+  outputs.active_limits = status.active_limits;
+  if (driving_) outputs.joints[j].qm_nm = out.joints[j].motor_torque_nm;  // as limited
+  publish(in, out, outputs);
+}
+
+void TherapyHandler::publish(const CycleInput& in, const CommandFrame& out, const ControllerOutputs& outputs) noexcept {
+  const SupervisorStatus& status = supervisor_.status();
+  for (std::size_t i = 0; i < status.events_this_cycle && i < status.events.size(); ++i) {
+    const SupervisorEvent& e = status.events[i];
+    if (e.sequence <= last_event_sequence_) continue;
+    last_event_sequence_ = e.sequence;
+    events_.push(e);  // the black box triggers itself on the fault event (record() below)
+  }
+  record_.cycle = in.cycle;
+  record_.loop_time_ns = in.loop_time_ns;
+  record_.plant_time_ns = in.sensors->timestamp_ns;
+  record_.emergency_stop = in.emergency_stop;
+  record_.read_status = in.read_status;
+  record_.sensors = *in.sensors;
+  record_.command = out;
+  record_.outputs = outputs;
+  black_box_.record(record_, status);
+}
+
+void TherapyHandler::onStop() noexcept {
+  run_intent_ = false;
+  driving_ = false;
+}
+
+}  // namespace hybridarm::core

@@ -1,0 +1,8 @@
+# Closed-loop acceptance on the simulated exoskeleton (issue #4), on the simulation clock, and the
+# control facade over a real loop thread.
+hybridarm_add_test(NAME therapy_acceptance_test LABELS "integration;device"
+  SOURCES therapy_acceptance_test.cpp
+  LIBS hybridarm_session)
+hybridarm_add_test(NAME control_facade_test LABELS "integration;device"
+  SOURCES control_facade_test.cpp
+  LIBS hybridarm_session)

@@ -1,0 +1,99 @@
+// The control facade over a real-time loop thread on the simulated exoskeleton: commands in,
+// telemetry and status out, the e-stop from another thread, reset.
+#include "core/control/control_facade.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "app/session/run_session.h"
+#include "core/model/units.h"
+
+namespace hybridarm {
+namespace {
+
+using namespace std::chrono_literals;
+
+class ControlFacadeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    app::RunRequest r;
+    r.mode = app::RunMode::kRobot;
+    r.duration_s = 60.0;
+    session_ = app::makeRunSession(profile_, r);
+    core::ControlLoopOptions options;
+    options.request_rt_priority = false;  // a test on a shared VM: normal priority
+    options.lock_memory = false;
+    facade_ = std::make_unique<core::ControlFacade>(*session_.plant, *session_.therapy, options);
+  }
+  void TearDown() override { facade_->stopLoop(); }
+
+  /// Drains telemetry until `done` holds or the deadline passes; true if it held.
+  template <typename Pred>
+  bool drainUntil(Pred done, std::chrono::milliseconds deadline = 5000ms) {
+    const auto end = std::chrono::steady_clock::now() + deadline;
+    std::vector<core::TelemetrySample> buffer(256);
+    while (std::chrono::steady_clock::now() < end) {
+      const std::size_t n = facade_->drainTelemetry(buffer);
+      for (std::size_t i = 0; i < n; ++i) samples_ += 1;
+      if (done(facade_->status())) return true;
+      std::this_thread::sleep_for(5ms);  // polling interval of the consumer, not an assertion
+    }
+    return false;
+  }
+
+  core::DeviceProfile profile_ = core::defaultProfile();
+  app::RunSession session_;
+  std::unique_ptr<core::ControlFacade> facade_;
+  std::uint64_t samples_ = 0;
+};
+
+TEST_F(ControlFacadeTest, StartRunEmergencyStopResetStop) {
+  facade_->startLoop();
+  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.have_sample; }));
+  EXPECT_EQ(facade_->status().supervisor_state, core::SupervisorState::kDisabled);
+  ASSERT_TRUE(facade_->startTherapy());
+  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.supervisor_state == core::SupervisorState::kRunning; }));
+
+  // The e-stop from another thread, as a key handler or a watchdog thread would set it.
+  std::thread([this] { facade_->emergencyStop(); }).join();
+  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.supervisor_state == core::SupervisorState::kFault; }));
+  EXPECT_EQ(facade_->status().fault, core::FaultCode::kEmergencyStop);
+  EXPECT_TRUE(facade_->status().emergency_stop_latched);
+
+  ASSERT_TRUE(facade_->resetFault());
+  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.supervisor_state != core::SupervisorState::kFault; }));
+  EXPECT_FALSE(facade_->status().emergency_stop_latched);
+  EXPECT_GT(samples_, 0u);
+  std::vector<core::SupervisorEvent> events(64);
+  const std::size_t n = facade_->drainEvents(events);
+  bool fault_seen = false;
+  for (std::size_t i = 0; i < n; ++i) fault_seen |= events[i].kind == core::SupervisorEventKind::kFaultLatched;
+  EXPECT_TRUE(fault_seen);
+}
+
+TEST_F(ControlFacadeTest, RefusesAnInvalidConfigurationWithTheReason) {
+  core::ControllerConfig c = facade_->lastAppliedConfig();
+  c.stiffness_nm_per_rad = 900.0;
+  const auto why = facade_->applyConfig(c);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("stiffness Kd = 900"), std::string::npos) << *why;
+  EXPECT_NE(facade_->lastAppliedConfig().stiffness_nm_per_rad, 900.0);
+}
+
+TEST_F(ControlFacadeTest, ParameterChangeWhileRunningIsTaken) {
+  facade_->startLoop();
+  ASSERT_TRUE(facade_->startTherapy());
+  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.supervisor_state == core::SupervisorState::kRunning; }));
+  core::ControllerConfig c = facade_->lastAppliedConfig();
+  c.stiffness_nm_per_rad = 150.0;
+  EXPECT_FALSE(facade_->applyConfig(c).has_value());
+  EXPECT_DOUBLE_EQ(facade_->lastAppliedConfig().stiffness_nm_per_rad, 150.0);
+  ASSERT_TRUE(facade_->stopTherapy());
+  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.supervisor_state == core::SupervisorState::kReady; }));
+}
+
+}  // namespace
+}  // namespace hybridarm
