@@ -22,13 +22,16 @@ class ControlFacadeTest : public ::testing::Test {
     app::RunRequest r;
     r.mode = app::RunMode::kRobot;
     r.duration_s = 60.0;
+    r.velocity_limit_rad_s = 6.5;  // the robot's sweep peaks at 40 deg * 6 rad/s = 4.2 rad/s
     session_ = app::makeRunSession(profile_, r);
     core::ControlLoopOptions options;
     options.request_rt_priority = false;  // a test on a shared VM: normal priority
     options.lock_memory = false;
     facade_ = std::make_unique<core::ControlFacade>(*session_.plant, *session_.therapy, options);
   }
-  void TearDown() override { facade_->stopLoop(); }
+  void TearDown() override {
+    if (facade_) facade_->stopLoop();
+  }
 
   /// Drains telemetry until `done` holds or the deadline passes; true if it held.
   template <typename Pred>
