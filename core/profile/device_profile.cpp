@@ -7,33 +7,17 @@
 #include <sstream>
 
 #include "core/model/units.h"
+#include "core/profile/value_range.h"
 
 namespace hybridarm::core {
 namespace {
 
 using nlohmann::json;
 
-/// An allowed interval; open ends print as ( ).
-struct Range {
-  double lo;
-  double hi;
-  bool lo_open = false;
-  bool hi_open = false;
-  [[nodiscard]] bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-};
-
-std::string formatNumber(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+using Range = ValueRange;
 
 std::string describe(const Range& r, std::string_view unit) {
-  std::string s = (r.lo_open ? "(" : "[") + formatNumber(r.lo) + ", " + formatNumber(r.hi) +
-                  (r.hi_open ? ")" : "]");
+  std::string s = r.describe();
   if (!unit.empty()) s += std::string(" ") + std::string(unit);
   return s;
 }

@@ -6,31 +6,13 @@
 #include <stdexcept>
 
 #include "core/plant/plant.h"
+#include "core/profile/value_range.h"
 
 namespace hybridarm::device {
 namespace {
 
-std::string formatNumber(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-/// An allowed interval; open ends print as ( ).
-struct Range {
-  double lo;
-  double hi;
-  bool lo_open = false;
-  bool hi_open = false;
-  [[nodiscard]] bool contains(double v) const {
-    return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-  [[nodiscard]] std::string describe() const {
-    return (lo_open ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) +
-           (hi_open ? ")" : "]");
-  }
-};
+using core::formatNumber;
+using Range = core::ValueRange;
 
 void check(std::string_view field, double value, const Range& range, std::string_view unit) {
   if (range.contains(value)) return;
