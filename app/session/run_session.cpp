@@ -173,7 +173,7 @@ RunSession makeRunSession(const core::DeviceProfile& profile, const RunRequest& 
   }
   core::TherapyHandlerOptions options;
   options.joint_index = j;
-  options.start_on_session_start = true;
+  options.start_on_session_start = r.start_on_session_start;
   s.therapy = std::make_unique<core::TherapyHandler>(profile, config, limits, s.plant->periodSeconds(), options);
   return s;
 }

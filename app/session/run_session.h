@@ -48,6 +48,8 @@ struct RunRequest {
   /// The supervisor's joint-velocity limit [rad/s]; default: defaultSafetyLimits() (pi rad/s).
   /// A sweep whose peak velocity qm * omega_max exceeds it is refused, not silently limited.
   std::optional<double> velocity_limit_rad_s;
+  /// Start driving at the first cycle (headless runs); false waits for TherapyCommand::kStart.
+  bool start_on_session_start = true;
 };
 
 /// The supervisor state code of a driven cycle (ControllerOutputs::state_code).

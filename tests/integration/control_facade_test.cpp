@@ -1,5 +1,5 @@
-// The control facade over a real-time loop thread on the simulated exoskeleton: commands in,
-// telemetry and status out, the e-stop from another thread, reset.
+// The control facade over a loop thread on the simulated exoskeleton: commands in, telemetry and
+// status out, the e-stop from another thread, reset.
 #include "core/control/control_facade.h"
 
 #include <gtest/gtest.h>
@@ -23,9 +23,15 @@ class ControlFacadeTest : public ::testing::Test {
     r.mode = app::RunMode::kRobot;
     r.duration_s = 60.0;
     r.velocity_limit_rad_s = 6.5;  // the robot's sweep peaks at 40 deg * 6 rad/s = 4.2 rad/s
+    r.start_on_session_start = false;  // startTherapy() starts it
     session_ = app::makeRunSession(profile_, r);
     core::ControlLoopOptions options;
-    options.request_rt_priority = false;  // a test on a shared VM: normal priority
+    // The loop runs on its own thread, but on the simulation clock: this test is about the
+    // facade's commands, telemetry and status, and must not depend on the VM's wake-up latency
+    // (under ASan on a loaded machine the wall-clock loop overruns and the supervisor, rightly,
+    // faults on cycle timing).
+    options.clock = core::ClockMode::kSimulated;
+    options.request_rt_priority = false;
     options.lock_memory = false;
     facade_ = std::make_unique<core::ControlFacade>(*session_.plant, *session_.therapy, options);
   }
