@@ -142,6 +142,33 @@ TEST_F(HybridControllerTest, LowFrequencyPneumaticsTakeTheSteadyTorque) {
   EXPECT_GT(cmd.bundle_b.inlet_opening, 0.0);  // measured 0 kPa: filling
 }
 
+TEST_F(HybridControllerTest, ResistiveLoadOpposesThePatientsMotion) {
+  // Assist/resist with Kd = 0: the programmable load -(B q' + T tanh(q'/v)) against a joint
+  // moving at a steady +0.5 rad/s: -(2 * 0.5 + 1.5 * tanh(0.5 / 0.05)) = -2.5 N m on top of Qf.
+  ControllerConfig cfg;
+  cfg.mode = ControlMode::kAssistResist;
+  cfg.trajectory.kind = TrajectoryKind::kHold;
+  cfg.trajectory.q_from_rad = degToRad(235.0);
+  cfg.pneumatic.mode = PneumaticMode::kFixed;
+  cfg.resist = {2.0, 1.5, 0.05};
+  ControllerConfig free_cfg = cfg;
+  free_cfg.resist = {0.0, 0.0, 0.05};
+  HybridController resisting(j2_, 9.81, kT, cfg);
+  HybridController free_moving(j2_, 9.81, kT, free_cfg);
+  JointSensors s = at(230.0);
+  resisting.start(s);
+  free_moving.start(s);
+  JointCommand cmd;
+  JointControllerOutputs a;
+  JointControllerOutputs b;
+  for (int i = 0; i < 400; ++i) {
+    s.q_rad += 0.5 * kT;
+    resisting.update(s, cmd, a);
+    free_moving.update(s, cmd, b);
+  }
+  EXPECT_NEAR((a.qe_nm + a.qp_nm) - (b.qe_nm + b.qp_nm), -(2.0 * 0.5 + 1.5 * std::tanh(10.0)), 0.02);
+}
+
 TEST_F(HybridControllerTest, InvalidConfigurationIsRefusedWithTheReason) {
   ControllerConfig cfg = robotHold(235.0);
   cfg.mode = ControlMode::kPatientInCharge;

@@ -1,0 +1,2 @@
+hybridarm_add_bench(control_cycle_bench control_cycle_bench.cpp)
+target_link_libraries(control_cycle_bench PRIVATE hybridarm_control)
