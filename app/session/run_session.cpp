@@ -66,8 +66,7 @@ core::CycleHandler& RunSession::handler() const {
   return *passive;
 }
 
-core::ControllerConfig controllerConfigFor(const core::JointProfile& joint, const RunRequest& r) {
-  static_cast<void>(joint);
+core::ControllerConfig controllerConfigFor(const RunRequest& r) {
   core::ControllerConfig c;
   c.trajectory = sweepOf(r);
   c.use_arm_load = patientOf(r) == PatientKind::kPassiveArm;
@@ -154,7 +153,7 @@ RunSession makeRunSession(const core::DeviceProfile& profile, const RunRequest& 
     s.passive = std::make_unique<core::PassiveHandler>();
     return s;
   }
-  const core::ControllerConfig config = controllerConfigFor(*joint, r);
+  const core::ControllerConfig config = controllerConfigFor(r);
   if (auto why = core::checkControllerConfig(config, *joint)) throw std::invalid_argument(*why);
   core::SafetyLimits limits = core::defaultSafetyLimits(*joint);
   if (r.velocity_limit_rad_s) {

@@ -65,7 +65,7 @@ struct RunSession {
 };
 
 /// The controller's configuration for the request (modes other than passive).
-core::ControllerConfig controllerConfigFor(const core::JointProfile& joint, const RunRequest& request);
+core::ControllerConfig controllerConfigFor(const RunRequest& request);
 RunSession makeRunSession(const core::DeviceProfile& profile, const RunRequest& request);
 
 /// What the supervisor reported over the session, drained from the handler's event ring.
