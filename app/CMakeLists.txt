@@ -17,8 +17,10 @@ add_executable(hybridarm-cli
   cli/sweep_command.cpp
   cli/balance_command.cpp
   cli/run_command.cpp
+  cli/sessions_command.cpp
 )
-target_link_libraries(hybridarm-cli PRIVATE hybridarm_ui hybridarm_app_common hybridarm_session hybridarm_warnings)
+target_link_libraries(hybridarm-cli PRIVATE hybridarm_ui hybridarm_app_common hybridarm_session hybridarm_store
+                      hybridarm_warnings)
 
 install(TARGETS hybridarm hybridarm-cli RUNTIME DESTINATION bin)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/profiles/paper-j2.json DESTINATION share/hybridarm/profiles)

@@ -8,7 +8,7 @@ endfunction()
 hybridarm_add_bench(model_bench model_bench.cpp)
 target_link_libraries(model_bench PRIVATE hybridarm_core)
 
-foreach(part sim rt control safety store ui)
+foreach(part sim rt control safety store can ui)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

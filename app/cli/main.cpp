@@ -5,6 +5,7 @@
 
 #include "app/cli/cli_support.h"
 #include "app/cli/commands.h"
+#include "app/cli/sessions_command.h"
 #include "app/common/profile_option.h"
 #include "core/version.h"
 
@@ -18,9 +19,12 @@ constexpr const char* kUsage =
     "  sweep --param NAME --from A --to B --steps K [--mode patient|robot] [--out FILE]\n"
     "                                    vary one parameter, report peak torques against the limits\n"
     "  run --duration S [--mode passive|patient|robot|assist] [--realtime] [--seed N] [--plant sim]\n"
-    "                                    a session on the simulated exoskeleton, and its figures\n"
+    "               [--db FILE [--patient-code CODE] [--therapist NAME]]\n"
+    "                                    a session on the simulated exoskeleton, and its figures;\n"
+    "                                    with --db it is recorded in the session database\n"
     "  balance --q0 DEG [--load patient|robot] [--cocontraction KPA]\n"
     "                                    bundle pressures that balance gravity at q0\n"
+    "  sessions list|show|export ...     the recorded sessions: list, one in detail, CSV export\n"
     "\n"
     "Every command takes --help and --profile FILE (default: the built-in paper-j2 profile).\n"
     "Options:\n"
@@ -57,6 +61,7 @@ int main(int argc, char* argv[]) {
     if (command == QLatin1String("sweep")) return hybridarm::app::runSweepCommand(args);
     if (command == QLatin1String("balance")) return hybridarm::app::runBalanceCommand(args);
     if (command == QLatin1String("run")) return hybridarm::app::runRunCommand(args);
+    if (command == QLatin1String("sessions")) return hybridarm::app::runSessionsCommand(args);
     std::fprintf(stderr, "hybridarm-cli: unknown command '%s'\n\n%s", qPrintable(command), kUsage);
     return hybridarm::app::kExitUsage;
   } catch (const hybridarm::app::UsageError& e) {

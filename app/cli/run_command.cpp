@@ -1,6 +1,11 @@
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <cmath>
 #include <cstdio>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
 
 #include "app/cli/cli_support.h"
 #include "app/cli/commands.h"
@@ -10,6 +15,8 @@
 #include "core/model/units.h"
 #include "core/rt/headless_run.h"
 #include "core/rt/passive_handler.h"
+#include "core/store/session_recording.h"
+#include "core/store/session_store.h"
 
 namespace hybridarm::app {
 namespace {
@@ -46,6 +53,13 @@ void addRunOptions(QCommandLineParser& p) {
                QStringLiteral("Supervisor's joint-velocity limit [rad/s] (default pi; the paper's sweep needs 6.5)."),
                QStringLiteral("W")});
   p.addOption({QStringLiteral("json"), QStringLiteral("Print the summary as JSON.")});
+  p.addOption({QStringLiteral("db"), QStringLiteral("Record the session in this database (created if missing)."),
+               QStringLiteral("FILE")});
+  p.addOption({QStringLiteral("patient-code"),
+               QStringLiteral("Pseudonymous patient code the recorded session belongs to (created if new)."),
+               QStringLiteral("CODE"), QStringLiteral("SIM-CLI")});
+  p.addOption({QStringLiteral("therapist"), QStringLiteral("Who ran the recorded session."), QStringLiteral("NAME"),
+               QStringLiteral("hybridarm-cli")});
 }
 
 RunRequest requestFrom(const QCommandLineParser& p) {
@@ -94,6 +108,55 @@ RunRequest requestFrom(const QCommandLineParser& p) {
 
 double deg(double rad) { return core::radToDeg(rad); }
 
+QString jsonText(const QJsonObject& o) { return QString::fromUtf8(QJsonDocument(o).toJson(QJsonDocument::Compact)); }
+
+/// Every setting of the run as the database keeps it: the request as given, resolved defaults
+/// included where the request carries them.
+std::string parametersJson(const RunRequest& r) {
+  QJsonObject o{{"mode", QString::fromStdString(std::string(runModeName(r.mode)))},
+                {"duration_s", r.duration_s},
+                {"realtime", r.realtime},
+                {"seed", static_cast<qint64>(r.seed)}};
+  const auto put = [&](const char* name, const std::optional<double>& v) {
+    if (v) o.insert(QLatin1String(name), *v);
+  };
+  put("stiffness_nm_per_rad", r.stiffness_nm_per_rad);
+  put("damping_nms_per_rad", r.damping_nms_per_rad);
+  put("q0_rad", r.q0_rad);
+  put("qm_rad", r.qm_rad);
+  put("omega_max_rad_s", r.omega_max_rad_s);
+  put("pa_kpa", r.pa_kpa);
+  put("pb_kpa", r.pb_kpa);
+  put("cocontraction_kpa", r.cocontraction_kpa);
+  put("velocity_limit_rad_s", r.velocity_limit_rad_s);
+  return jsonText(QJsonObject{{"cli_run", o}}).toStdString();
+}
+
+/// The database side of `run --db`: opens (or creates) the store, closes sessions a crash left
+/// open, finds or creates the patient.
+struct CliRecording {
+  std::unique_ptr<core::SessionStore> store;
+  std::int64_t patient_id = 0;
+  std::vector<std::int64_t> recovered;
+  std::unique_ptr<core::SessionRecording> recording;
+};
+
+CliRecording openRecording(const QString& db, const QString& patient_code) {
+  if (patient_code.trimmed().isEmpty()) throw UsageError("--patient-code must not be empty");
+  CliRecording r;
+  r.store = core::SessionStore::open(db.toStdString());
+  r.recovered = r.store->recoverCrashedSessions();
+  const std::string code = patient_code.trimmed().toStdString();
+  if (const auto existing = r.store->findPatient(code)) {
+    r.patient_id = existing->id;
+  } else {
+    core::PatientInfo info;
+    info.code = code;
+    r.patient_id = r.store->createPatient(info);
+  }
+  return r;
+}
+
 }  // namespace
 
 int runRunCommand(const QStringList& args) {
@@ -115,18 +178,56 @@ int runRunCommand(const QStringList& args) {
       throw UsageError(e.what());
     }
   }();
+  std::optional<CliRecording> db;
+  if (parser.isSet(QStringLiteral("db"))) {
+    db = openRecording(parser.value(QStringLiteral("db")), parser.value(QStringLiteral("patient-code")));
+  }
+  const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(session.plant->periodSeconds() * 1e9));
+
   core::ControlFiguresAccumulator figures(0, kDrivenStateCode);
   core::HeadlessRunOptions options;
   options.duration_s = request.duration_s;
   options.realtime = request.realtime;
   options.loop.rate_hz = 1.0 / session.plant->periodSeconds();
   SessionEvents events;
+  std::function<void(const core::SupervisorEvent&)> record_event;
+  if (db) {
+    options.before_start = [&](core::ControlLoop& loop) {
+      core::SessionInfo info;
+      info.patient_id = db->patient_id;
+      info.therapist = parser.value(QStringLiteral("therapist")).toStdString();
+      info.started_unix_ns = core::unixNowNs();
+      info.device_kind = "sim";
+      info.device_name = std::string(session.plant->name());
+      info.profile_name = loaded.profile.name;
+      info.profile_json = loaded.json;
+      info.parameters_json = parametersJson(request);
+      info.mode = std::string(runModeName(request.mode));
+      info.rate_hz = 1.0 / session.plant->periodSeconds();
+      info.joint_names = {session.joint.params.name};
+      db->recording = core::SessionRecording::begin(*db->store, info,
+                                                    loop.telemetry(core::TelemetryChannel::kRecorder));
+    };
+    record_event = [&](const core::SupervisorEvent& e) {
+      db->recording->supervisorEvent(e, static_cast<std::int64_t>(e.cycle) * period_ns);
+    };
+  }
+  const auto poll = [&] {
+    drainEvents(session, events, record_event);
+    if (db && db->recording && session.therapy) db->recording->pollBlackBox(session.therapy->blackBox());
+  };
   options.on_sample = [&](const core::TelemetrySample& s) {
     figures.add(s);
-    if ((s.cycle & 255U) == 0) drainEvents(session, events);
+    if ((s.cycle & 255U) == 0) poll();
   };
   const core::HeadlessRunSummary summary = core::runHeadless(*session.plant, session.handler(), options);
-  drainEvents(session, events);
+  poll();
+  if (db && db->recording) {
+    const auto reason = events.faults > 0    ? core::EndReason::kFault
+                        : summary.cancelled ? core::EndReason::kStopped
+                                            : core::EndReason::kCompleted;
+    db->recording->finish(reason, core::unixNowNs(), session.therapy ? &session.therapy->blackBox() : nullptr);
+  }
   const core::ControlFigures f = figures.figures();
 
   const auto& lat = summary.loop.wake_latency;
@@ -151,6 +252,15 @@ int runRunCommand(const QStringList& args) {
                   {"q_max_deg", deg(f.q_max_rad)},
                   {"faults", static_cast<qint64>(events.faults)},
                   {"final_state", QString::fromStdString(events.final_state)}};
+    if (db && db->recording) {
+      const core::RecorderStatus rs = db->recording->recorderStatus();
+      o.insert(QStringLiteral("recorded_session_id"), static_cast<qint64>(db->recording->sessionId()));
+      o.insert(QStringLiteral("samples_written"), static_cast<qint64>(rs.samples_written));
+      o.insert(QStringLiteral("samples_dropped"), static_cast<qint64>(rs.samples_dropped));
+      o.insert(QStringLiteral("recording_incomplete"), rs.incomplete);
+      if (!db->recording->lastError().empty())
+        o.insert(QStringLiteral("recording_error"), QString::fromStdString(db->recording->lastError()));
+    }
     std::fputs(QJsonDocument(o).toJson(QJsonDocument::Indented).constData(), stdout);
     return kExitOk;
   }
@@ -178,6 +288,20 @@ int runRunCommand(const QStringList& args) {
   std::printf("supervisor: final state %s, faults %llu%s%s\n", events.final_state.c_str(),
               static_cast<unsigned long long>(events.faults), events.first_fault.empty() ? "" : ", first: ",
               events.first_fault.c_str());
+  if (db && db->recording) {
+    for (const std::int64_t id : db->recovered) {
+      std::printf("database: session %lld had been left open by a crash; closed as crashed\n",
+                  static_cast<long long>(id));
+    }
+    const core::RecorderStatus rs = db->recording->recorderStatus();
+    std::printf("recorded: session %lld in %s, %llu samples written, %llu dropped%s%s\n",
+                static_cast<long long>(db->recording->sessionId()), qPrintable(parser.value(QStringLiteral("db"))),
+                static_cast<unsigned long long>(rs.samples_written), static_cast<unsigned long long>(rs.samples_dropped),
+                rs.incomplete ? "; INCOMPLETE: " : "", rs.incomplete ? rs.incomplete_reason.c_str() : "");
+    if (!db->recording->lastError().empty()) {
+      std::printf("recording error: %s\n", db->recording->lastError().c_str());
+    }
+  }
   if (summary.loop.telemetry_dropped[0] > 0) {
     std::printf("warning: %llu telemetry samples were dropped; the figures above miss them\n",
                 static_cast<unsigned long long>(summary.loop.telemetry_dropped[0]));

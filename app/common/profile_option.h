@@ -11,6 +11,7 @@ namespace hybridarm::app {
 struct LoadedProfile {
   core::DeviceProfile profile;
   QString source;  ///< the file path, or "built-in paper-j2"
+  std::string json;  ///< the profile's text as loaded (what a recorded session keeps)
 };
 
 LoadedProfile loadProfileOption(const QString& path_or_empty);

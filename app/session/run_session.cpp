@@ -177,7 +177,8 @@ RunSession makeRunSession(const core::DeviceProfile& profile, const RunRequest& 
   return s;
 }
 
-void drainEvents(RunSession& session, SessionEvents& out) {
+void drainEvents(RunSession& session, SessionEvents& out,
+                 const std::function<void(const core::SupervisorEvent&)>& each) {
   if (!session.therapy) {
     out.final_state = "passive";
     return;
@@ -185,6 +186,7 @@ void drainEvents(RunSession& session, SessionEvents& out) {
   core::SupervisorEvent e;
   while (session.therapy->events().pop(e)) {
     ++out.events;
+    if (each) each(e);
     if (e.kind != core::SupervisorEventKind::kFaultLatched) continue;
     if (++out.faults == 1) {
       out.first_fault = std::string(core::technicalName(e.fault)) + ": " + std::string(core::clinicianMessage(e.fault));

@@ -6,6 +6,7 @@
 /// std::invalid_argument with a clear message for a request that cannot run.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -77,6 +78,8 @@ struct SessionEvents {
 };
 /// Takes the events queued so far into `into`; call it from the consumer thread during the run
 /// (the ring holds TherapyHandlerOptions::event_capacity) and once after it.
-void drainEvents(RunSession& session, SessionEvents& into);
+/// `each`, when given, sees every event in order (e.g. to record it).
+void drainEvents(RunSession& session, SessionEvents& into,
+                 const std::function<void(const core::SupervisorEvent&)>& each = {});
 
 }  // namespace hybridarm::app

@@ -1,0 +1,303 @@
+#include "app/cli/sessions_command.h"
+
+#include <QDateTime>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QStandardPaths>
+#include <QTimeZone>
+#include <cstdio>
+#include <fstream>
+
+#include "app/cli/cli_support.h"
+#include "app/common/profile_option.h"
+#include "core/store/csv_export.h"
+#include "core/store/session_review.h"
+
+namespace hybridarm::app {
+namespace {
+
+constexpr const char* kSessionsUsage =
+    "Usage: hybridarm-cli sessions list [--db FILE] [--patient CODE] [--from DATE] [--to DATE]\n"
+    "                                   [--mode MODE] [--end-reason REASON] [--open]\n"
+    "       hybridarm-cli sessions show ID [--db FILE]\n"
+    "       hybridarm-cli sessions export ID --csv FILE [--channels A,B,...] [--events FILE]\n"
+    "                                   [--pseudonymize] [--db FILE]\n"
+    "Times are UTC. Default database: ";
+
+QCommandLineOption dbOption() {
+  return {QStringLiteral("db"),
+          QStringLiteral("Session database (default: %1).").arg(defaultDatabasePath(false)),
+          QStringLiteral("FILE")};
+}
+
+QString databaseOf(const QCommandLineParser& parser) {
+  return parser.isSet(QStringLiteral("db")) ? parser.value(QStringLiteral("db"))
+                                            : defaultDatabasePath(false);
+}
+
+std::unique_ptr<core::SessionReview> openReview(const QString& path) {
+  if (!QFileInfo::exists(path)) {
+    throw core::StoreError(core::StoreErrorKind::kNotFound,
+                           "no session database at " + path.toStdString() +
+                               " (record a session first, or name the file with --db FILE)");
+  }
+  return core::SessionReview::open(path.toStdString());
+}
+
+/// Parses a subcommand that takes the session ID as its one positional argument.
+bool parseWithId(QCommandLineParser& parser, const QStringList& args, std::int64_t& id) {
+  parser.addPositionalArgument(QStringLiteral("ID"),
+                               QStringLiteral("The session's number, as `sessions list` shows."));
+  if (!parser.parse(args)) throw UsageError(parser.errorText().toStdString());
+  if (parser.isSet(QStringLiteral("help"))) {
+    std::fputs(qPrintable(parser.helpText()), stdout);
+    return false;
+  }
+  const QStringList positional = parser.positionalArguments();
+  if (positional.size() != 1) throw UsageError("expected one session ID, as `sessions list` shows");
+  bool ok = false;
+  id = positional.front().toLongLong(&ok);
+  if (!ok || id <= 0)
+    throw UsageError("'" + positional.front().toStdString() + "' is not a session ID");
+  return true;
+}
+
+std::string utc(std::int64_t unix_ns) {
+  return QDateTime::fromMSecsSinceEpoch(unix_ns / 1'000'000, QTimeZone::utc())
+      .toString(QStringLiteral("yyyy-MM-dd HH:mm:ss"))
+      .toStdString();
+}
+
+std::string duration(const core::SessionSummary& s) {
+  const auto seconds = static_cast<long long>(static_cast<double>(s.samples_written) / s.rate_hz);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02lld:%02lld:%02lld", seconds / 3600, seconds / 60 % 60,
+                seconds % 60);
+  return buf;
+}
+
+std::string recording(const core::SessionSummary& s) {
+  if (s.isOpen()) return "open";
+  return s.recordingComplete() ? "complete" : "incomplete";
+}
+
+/// DATE (YYYY-MM-DD) or DATETIME (YYYY-MM-DDTHH:MM:SS), UTC, as ns since 1970. A bare date as
+/// --to means the end of that day.
+std::int64_t parseInstant(const QString& text, const char* option, bool end_of_day) {
+  QDateTime t = QDateTime::fromString(text, Qt::ISODate);
+  const bool date_only = text.size() == 10;
+  if (!t.isValid())
+    throw UsageError(std::string("--") + option + ": '" + text.toStdString() +
+                     "' is not YYYY-MM-DD[THH:MM:SS]");
+  t.setTimeZone(QTimeZone::utc());
+  if (date_only && end_of_day) t = t.addDays(1).addMSecs(-1);
+  return t.toMSecsSinceEpoch() * 1'000'000 + (date_only && end_of_day ? 999'999 : 0);
+}
+
+int listSessions(const QStringList& args) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral("Lists the recorded sessions, oldest first."));
+  parser.addHelpOption();
+  parser.addOption(dbOption());
+  parser.addOption({QStringLiteral("patient"), QStringLiteral("Only this patient's sessions."),
+                    QStringLiteral("CODE")});
+  parser.addOption({QStringLiteral("from"), QStringLiteral("Started on or after (UTC)."),
+                    QStringLiteral("DATE")});
+  parser.addOption({QStringLiteral("to"), QStringLiteral("Started on or before (UTC)."),
+                    QStringLiteral("DATE")});
+  parser.addOption({QStringLiteral("mode"), QStringLiteral("Started in or switched to this mode."),
+                    QStringLiteral("MODE")});
+  parser.addOption({QStringLiteral("end-reason"),
+                    QStringLiteral("completed, stopped, fault or crashed."),
+                    QStringLiteral("REASON")});
+  parser.addOption(
+      {QStringLiteral("open"),
+       QStringLiteral("Only sessions not ended (recording now, or not yet recovered).")});
+  if (!parseOrHelp(parser, args)) return kExitOk;
+  core::SessionFilter filter;
+  if (parser.isSet(QStringLiteral("patient")))
+    filter.patient_code = parser.value(QStringLiteral("patient")).toStdString();
+  if (parser.isSet(QStringLiteral("from")))
+    filter.started_from_unix_ns = parseInstant(parser.value(QStringLiteral("from")), "from", false);
+  if (parser.isSet(QStringLiteral("to")))
+    filter.started_to_unix_ns = parseInstant(parser.value(QStringLiteral("to")), "to", true);
+  if (parser.isSet(QStringLiteral("mode")))
+    filter.mode = parser.value(QStringLiteral("mode")).toStdString();
+  if (parser.isSet(QStringLiteral("end-reason"))) {
+    const std::string text = parser.value(QStringLiteral("end-reason")).toStdString();
+    filter.end_reason = core::parseEndReason(text);
+    if (!filter.end_reason)
+      throw UsageError("--end-reason: '" + text +
+                       "' is not one of completed, stopped, fault, crashed");
+  }
+  filter.open_only = parser.isSet(QStringLiteral("open"));
+
+  const auto review = openReview(databaseOf(parser));
+  const auto sessions = review->listSessions(filter);
+  std::printf("%6s  %-12s  %-19s  %-8s  %-18s  %-9s  %10s  %s\n", "id", "patient", "started (UTC)",
+              "duration", "mode", "end", "samples", "recording");
+  for (const auto& s : sessions) {
+    std::printf("%6lld  %-12s  %-19s  %-8s  %-18s  %-9s  %10lld  %s\n",
+                static_cast<long long>(s.id), s.patient_code.c_str(),
+                utc(s.started_unix_ns).c_str(), duration(s).c_str(), s.mode.c_str(),
+                s.end_reason ? std::string(core::toString(*s.end_reason)).c_str() : "-",
+                static_cast<long long>(s.samples_written), recording(s).c_str());
+  }
+  std::printf("%zu session%s\n", sessions.size(), sessions.size() == 1 ? "" : "s");
+  return kExitOk;
+}
+
+int showSession(const QStringList& args) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      QStringLiteral("Shows one session: its setup, channels, events and parameter changes."));
+  parser.addHelpOption();
+  parser.addOption(dbOption());
+  std::int64_t id = 0;
+  if (!parseWithId(parser, args, id)) return kExitOk;
+  const auto review = openReview(databaseOf(parser));
+  const core::SessionDetails d = review->session(id);
+  const core::SessionSummary& s = d.summary;
+  const auto patient = review->patient(s.patient_id);
+  std::printf("session %lld\n", static_cast<long long>(s.id));
+  std::printf(
+      "  patient      %s%s\n", s.patient_code.c_str(),
+      patient && !patient->info.name.empty() ? (" (" + patient->info.name + ")").c_str() : "");
+  std::printf("  therapist    %s\n", s.therapist.c_str());
+  std::printf("  started      %s UTC\n", utc(s.started_unix_ns).c_str());
+  std::printf(
+      "  ended        %s\n",
+      s.ended_unix_ns
+          ? (utc(*s.ended_unix_ns) + " UTC, " + std::string(core::toString(*s.end_reason))).c_str()
+          : "- (open)");
+  std::printf("  recording    %s, %lld samples written, %lld dropped, %lld lost%s%s\n",
+              recording(s).c_str(), static_cast<long long>(s.samples_written),
+              static_cast<long long>(s.samples_dropped), static_cast<long long>(s.samples_lost),
+              s.incomplete_reason.empty() ? "" : ": ", s.incomplete_reason.c_str());
+  std::printf("  device       %s (%s), profile %s, %.0f Hz, mode %s\n", s.device_kind.c_str(),
+              s.device_name.c_str(), s.profile_name.c_str(), s.rate_hz, s.mode.c_str());
+  std::printf("  software     HybridArm %s\n", s.software_version.c_str());
+  std::printf("  parameters   %s\n", d.parameters_json.c_str());
+  const auto channels = review->channels(id);
+  std::printf("channels (%zu)\n", channels.size());
+  for (const auto& c : channels) {
+    std::printf("  %-28s %-8s %s  %s\n", c.name.c_str(), c.unit.c_str(),
+                std::string(core::dtypeName(c.type)).c_str(), c.description.c_str());
+  }
+  const auto events = review->events(id);
+  const auto changes = review->parameterChanges(id);
+  std::printf("events (%zu) and parameter changes (%zu)\n", events.size(), changes.size());
+  for (const auto& e : events) {
+    std::printf("  %14s s  %-14s %s%s  [%s%s%s]\n", core::formatSeconds(e.t_ns).c_str(),
+                std::string(core::toString(e.kind)).c_str(),
+                e.code ? ("#" + std::to_string(*e.code) + " ").c_str() : "", e.text.c_str(),
+                std::string(core::toString(e.actor)).c_str(), e.actor_name.empty() ? "" : " ",
+                e.actor_name.c_str());
+  }
+  for (const auto& c : changes) {
+    std::printf("  %14s s  %-14s %s: %s -> %s  [%s%s%s]\n", core::formatSeconds(c.t_ns).c_str(),
+                "parameter", c.name.c_str(),
+                c.old_value_json.empty() ? "-" : c.old_value_json.c_str(), c.new_value_json.c_str(),
+                std::string(core::toString(c.actor)).c_str(), c.actor_name.empty() ? "" : " ",
+                c.actor_name.c_str());
+  }
+  const auto boxes = review->blackBoxes(id);
+  if (!boxes.empty()) std::printf("black boxes: %zu (with the fault events)\n", boxes.size());
+  return kExitOk;
+}
+
+int exportSession(const QStringList& args) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral(
+      "Exports a session's samples as CSV: units in the header, SI values written losslessly "
+      "(angles in rad, pressures in kPa gauge); see docs/storage.md."));
+  parser.addHelpOption();
+  parser.addOption(dbOption());
+  parser.addOption({QStringLiteral("csv"), QStringLiteral("The samples file to write."),
+                    QStringLiteral("FILE")});
+  parser.addOption({QStringLiteral("channels"),
+                    QStringLiteral("Comma-separated channel names (default: all)."),
+                    QStringLiteral("A,B,...")});
+  parser.addOption({QStringLiteral("events"),
+                    QStringLiteral("Also write events and parameter changes to FILE."),
+                    QStringLiteral("FILE")});
+  parser.addOption(
+      {QStringLiteral("pseudonymize"),
+       QStringLiteral("Leave out names (patient, therapist, authors) and free-text notes.")});
+  std::int64_t id = 0;
+  if (!parseWithId(parser, args, id)) return kExitOk;
+  if (!parser.isSet(QStringLiteral("csv"))) throw UsageError("--csv FILE is required");
+  core::CsvExportOptions options;
+  options.pseudonymize = parser.isSet(QStringLiteral("pseudonymize"));
+  if (parser.isSet(QStringLiteral("channels"))) {
+    for (const QString& name :
+         parser.value(QStringLiteral("channels")).split(QLatin1Char(','), Qt::SkipEmptyParts)) {
+      options.channels.push_back(name.trimmed().toStdString());
+    }
+    if (options.channels.empty()) throw UsageError("--channels: no channel named");
+  }
+  const auto review = openReview(databaseOf(parser));
+  (void)review->session(id);  // an unknown session fails before any file is created
+
+  const QString csv_path = parser.value(QStringLiteral("csv"));
+  std::ofstream csv(csv_path.toStdString(), std::ios::binary | std::ios::trunc);
+  if (!csv) throw UsageError("--csv: cannot open '" + csv_path.toStdString() + "' for writing");
+  const std::uint64_t rows = core::exportSamplesCsv(*review, id, options, csv);
+  csv.close();
+  if (!csv) {
+    std::fprintf(stderr, "hybridarm-cli sessions export: error while writing %s\n",
+                 qPrintable(csv_path));
+    return kExitFailure;
+  }
+  std::printf("wrote %llu samples of session %lld to %s\n", static_cast<unsigned long long>(rows),
+              static_cast<long long>(id), qPrintable(csv_path));
+  if (parser.isSet(QStringLiteral("events"))) {
+    const QString events_path = parser.value(QStringLiteral("events"));
+    std::ofstream events(events_path.toStdString(), std::ios::binary | std::ios::trunc);
+    if (!events)
+      throw UsageError("--events: cannot open '" + events_path.toStdString() + "' for writing");
+    const std::uint64_t n = core::exportEventsCsv(*review, id, options, events);
+    events.close();
+    if (!events) {
+      std::fprintf(stderr, "hybridarm-cli sessions export: error while writing %s\n",
+                   qPrintable(events_path));
+      return kExitFailure;
+    }
+    std::printf("wrote %llu events and parameter changes to %s\n",
+                static_cast<unsigned long long>(n), qPrintable(events_path));
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+QString defaultDatabasePath(bool create_directory) {
+  const QString dir = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
+                      QStringLiteral("/HybridArm/hybridarm");
+  if (create_directory && !QFileInfo::exists(dir)) {
+    if (!QDir().mkpath(dir)) throw UsageError("cannot create the directory " + dir.toStdString());
+    QFile::setPermissions(dir,
+                          QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
+  }
+  return dir + QStringLiteral("/hybridarm.sqlite");
+}
+
+int runSessionsCommand(const QStringList& args) {
+  const QString sub = args.size() > 1 ? args.at(1) : QString();
+  if (sub.isEmpty() || sub == QLatin1String("-h") || sub == QLatin1String("--help") ||
+      sub == QLatin1String("help")) {
+    std::fprintf(sub.isEmpty() ? stderr : stdout, "%s%s\n", kSessionsUsage,
+                 qPrintable(defaultDatabasePath(false)));
+    return sub.isEmpty() ? kExitUsage : kExitOk;
+  }
+  QStringList rest = args;
+  rest.removeAt(1);
+  rest[0] = args.at(0) + QLatin1Char(' ') + sub;
+  if (sub == QLatin1String("list")) return listSessions(rest);
+  if (sub == QLatin1String("show")) return showSession(rest);
+  if (sub == QLatin1String("export")) return exportSession(rest);
+  throw UsageError("unknown subcommand '" + sub.toStdString() + "' (list, show, export)");
+}
+
+}  // namespace hybridarm::app

@@ -1,0 +1,22 @@
+#pragma once
+/// `hybridarm-cli sessions list|show|export`: the review side of the session store from the
+/// command line, and the default database path shared with `run --db` and the GUI.
+/// Thread: the caller's (main). Throws UsageError (exit code 2) for a bad command line and
+/// core::StoreError (exit code 1) when the database refuses or lacks what was asked for.
+
+#include <QString>
+#include <QStringList>
+
+namespace hybridarm::app {
+
+/// args[0] is the program ("hybridarm-cli sessions"), args[1] the subcommand. Returns the exit
+/// code.
+int runSessionsCommand(const QStringList& args);
+
+/// $XDG_DATA_HOME/HybridArm/hybridarm/hybridarm.sqlite, or ~/.local/share/HybridArm/hybridarm/...
+/// when XDG_DATA_HOME is unset: the file the GUI uses (QStandardPaths::AppDataLocation for
+/// organisation "HybridArm" and application "hybridarm"). With create_directory the directory is
+/// made, mode 0700 (patient data), if it is missing.
+QString defaultDatabasePath(bool create_directory);
+
+}  // namespace hybridarm::app

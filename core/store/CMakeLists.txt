@@ -1,0 +1,34 @@
+# hybridarm_store: sessions in SQLite (issue #5): the schema and its migrations, the recorder that
+# drains the loop's telemetry ring, the review queries, the CSV export, and SessionRecording
+# (one session's record: events, parameter changes, faults with their black box) shared by the GUI
+# and the CLI. The sqlite3 C API and
+# zlib only: no Qt. Layout and figures: docs/storage.md.
+find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(hybridarm_store STATIC
+  sqlite_db.cpp
+  schema.cpp
+  database_open.cpp
+  store_types.cpp
+  channels.cpp
+  column_transforms.cpp
+  sample_codec.cpp
+  sample_chunk.cpp
+  session_store.cpp
+  recorder.cpp
+  session_review.cpp
+  sample_reader.cpp
+  csv_export.cpp
+  session_recording.cpp
+)
+add_library(hybridarm::store ALIAS hybridarm_store)
+target_link_libraries(hybridarm_store
+  PUBLIC hybridarm_core hybridarm_rt hybridarm_safety
+  PRIVATE SQLite::SQLite3 ZLIB::ZLIB Threads::Threads hybridarm_warnings)
+
+# Deterministic synthetic telemetry for the store's tests, benchmarks and the kill-test child.
+# Not linked into any executable that ships.
+add_library(hybridarm_store_testing STATIC testing/synthetic_telemetry.cpp)
+target_link_libraries(hybridarm_store_testing PUBLIC hybridarm_store PRIVATE hybridarm_warnings)

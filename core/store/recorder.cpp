@@ -1,0 +1,325 @@
+#include "core/store/recorder.h"
+
+#include <sqlite3.h>
+#include <time.h>
+
+#include <algorithm>
+#include <memory>
+#include <optional>
+#include <span>
+#include <utility>
+
+namespace hybridarm::core {
+namespace {
+
+using Clock = std::chrono::steady_clock;  // commit cadence only: elapsed time, never a date
+
+std::int64_t threadCpuNs() noexcept {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0;
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+std::int64_t toInt64(std::uint64_t v) { return static_cast<std::int64_t>(v); }
+
+}  // namespace
+
+/// The recorder thread's state and steps. Built by start() on the owner thread, then used by
+/// the recorder thread only.
+///
+/// Chunk life: the open chunk's new samples are committed at every commit as a "piece", a chunk
+/// row of its own at the next free chunk_index (so a crash keeps them). When the chunk is full,
+/// it is encoded whole and, in one transaction, replaces its pieces: each sample is encoded twice,
+/// however often a slow session commits, and the stored chunks are large.
+struct Recorder::Worker {
+  struct Sealed {
+    EncodedChunk chunk;
+    std::int64_t index = 0;   // its chunk_index, where its first piece is
+    std::int64_t pieces = 0;  // committed piece rows: index .. index + pieces - 1
+    std::uint64_t samples = 0;
+    std::uint64_t piece_samples = 0;  // of them, committed as pieces
+  };
+
+  Worker(Recorder& owner, std::vector<SessionChannel> channels)
+      : r(owner),
+        channel_count(channels.size()),
+        buffer(std::move(channels), owner.options_.chunk_samples),
+        batch(owner.options_.batch_samples == 0 ? 1 : owner.options_.batch_samples) {}
+
+  void ingest(std::span<const TelemetrySample> samples);
+  void checkDrops();
+  void seal();
+  void commit();
+  void fail(const StoreError& e);
+  void retry();
+  void updateSession(sqlite::Database& db, std::uint64_t written);
+
+  Recorder& r;
+  std::size_t channel_count;
+  ChunkBuffer buffer;
+  ColumnEncoder encoder;
+  std::vector<Sealed> sealed;  // a pool: the first sealed_count are full and not yet committed
+  std::size_t sealed_count = 0;
+  EncodedChunk piece;
+  std::vector<TelemetrySample> batch;
+  std::int64_t open_index = 0;      // chunk_index of the open chunk (its first piece)
+  std::int64_t pieces = 0;          // the open chunk's committed pieces
+  std::uint64_t piece_samples = 0;  // the samples in them
+  std::uint64_t final_samples = 0;  // samples in rows that stay (and from earlier recorders)
+  std::uint64_t lost = 0;
+  std::uint64_t drop_base = 0;
+  bool failed = false;
+  std::string reason;  // the incomplete reason to persist
+  Clock::time_point next_retry{};
+};
+
+void Recorder::Worker::ingest(std::span<const TelemetrySample> samples) {
+  for (const TelemetrySample& s : samples) {
+    if (failed) {
+      ++lost;
+      continue;
+    }
+    if (!buffer.empty() && s.cycle != buffer.lastCycle() + 1) seal();
+    buffer.append(s);
+    if (buffer.full()) seal();
+  }
+  if (failed) r.lost_.store(lost);
+}
+
+void Recorder::Worker::checkDrops() {
+  const std::uint64_t drops = r.ring_.dropped() - drop_base;
+  if (drops <= r.dropped_.load()) return;
+  r.dropped_.store(drops);
+  const std::string text = "the recorder fell behind: the telemetry ring dropped samples";
+  if (reason.empty()) reason = text;
+  r.setIncomplete(text);
+}
+
+void Recorder::Worker::seal() {
+  if (buffer.empty()) return;
+  if (sealed.size() <= sealed_count) sealed.emplace_back();
+  Sealed& s = sealed[sealed_count++];
+  encodeChunk(buffer, encoder, s.chunk);
+  s.index = open_index;
+  s.pieces = pieces;
+  s.samples = buffer.size();
+  s.piece_samples = piece_samples;
+  buffer.clear();
+  ++open_index;
+  pieces = 0;
+  piece_samples = 0;
+}
+
+void Recorder::Worker::updateSession(sqlite::Database& db, std::uint64_t written) {
+  auto& st = db.cached(
+      "UPDATE session SET samples_written = ?2, samples_dropped = ?3, samples_lost = ?4, "
+      "incomplete_reason = coalesce(incomplete_reason, ?5) WHERE id = ?1");
+  st.bind(1, r.session_id_).bind(2, toInt64(written)).bind(3, toInt64(r.dropped_.load()));
+  st.bind(4, toInt64(lost)).bindTextOrNull(5, reason).run();
+}
+
+void Recorder::Worker::commit() {
+  if (failed) return;
+  const bool new_piece = buffer.size() > piece_samples;
+  if (new_piece) encodeChunkRange(buffer, piece_samples, buffer.size(), encoder, piece);
+  std::uint64_t written = final_samples + buffer.size();
+  for (std::size_t i = 0; i < sealed_count; ++i) written += sealed[i].samples;
+  try {
+    r.store_.withDatabase([&](sqlite::Database& db) {
+      sqlite::Transaction tx(db);
+      // In chunk order: a full chunk's pieces go before the next chunk's first piece takes
+      // one of their indices.
+      for (std::size_t i = 0; i < sealed_count; ++i) {
+        const Sealed& s = sealed[i];
+        if (s.pieces > 1)
+          deleteSessionChunks(db, r.session_id_, s.index + 1, s.index + s.pieces - 1,
+                              channel_count);
+        writeSessionChunk(db, r.session_id_, s.index, s.chunk);
+      }
+      if (new_piece) writeSessionChunk(db, r.session_id_, open_index + pieces, piece);
+      updateSession(db, written);
+      tx.commit();
+    });
+  } catch (const StoreError& e) {
+    fail(e);
+    return;
+  }
+  for (std::size_t i = 0; i < sealed_count; ++i) final_samples += sealed[i].samples;
+  sealed_count = 0;
+  if (new_piece) {
+    ++pieces;
+    piece_samples = buffer.size();
+  }
+  r.written_.store(written);
+  r.commits_.fetch_add(1);
+}
+
+void Recorder::Worker::fail(const StoreError& e) {
+  // What earlier commits wrote stays, as the pieces it was written in; the rest is lost, and new
+  // chunks start above every index those pieces hold.
+  std::int64_t next_free = open_index + pieces;
+  for (std::size_t i = 0; i < sealed_count; ++i) {
+    const Sealed& s = sealed[i];
+    final_samples += s.piece_samples;
+    lost += s.samples - s.piece_samples;
+    next_free = std::max(next_free, s.index + s.pieces);
+  }
+  final_samples += piece_samples;
+  lost += buffer.size() - piece_samples;
+  r.lost_.store(lost);
+  open_index = next_free;
+  pieces = 0;
+  piece_samples = 0;
+  sealed_count = 0;
+  buffer.clear();
+  failed = true;
+  std::string text =
+      "writing the samples failed (" + std::string(storeErrorKindName(e.kind())) + "): " + e.what();
+  if (e.kind() == StoreErrorKind::kIo || e.kind() == StoreErrorKind::kDiskFull) {
+    const std::string why = diagnoseWriteFailure(r.store_.path());
+    if (!why.empty()) text += "; " + why;
+  }
+  if (reason.empty()) reason = text;
+  r.setError(text);
+  r.setIncomplete(text);
+  r.state_.store(RecorderState::kFailed);
+  next_retry = Clock::now() + r.options_.retry_interval;
+}
+
+void Recorder::Worker::retry() {
+  try {
+    r.store_.withDatabase([&](sqlite::Database& db) {
+      // Best effort: a truncated WAL may be all that a file size limit needs to take writes again.
+      sqlite3_wal_checkpoint_v2(db.handle(), nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
+      sqlite::Transaction tx(db);
+      updateSession(db, final_samples);
+      tx.commit();
+    });
+    failed = false;
+    r.written_.store(final_samples);
+    r.state_.store(RecorderState::kRecording);
+  } catch (const StoreError& e) {
+    r.setError(e.what());
+    next_retry = Clock::now() + r.options_.retry_interval;
+  }
+}
+
+Recorder::Recorder(SessionStore& store, std::int64_t session_id, SpscRing<TelemetrySample>& ring,
+                   RecorderOptions options)
+    : store_(store), session_id_(session_id), ring_(ring), options_(options) {}
+
+Recorder::~Recorder() { stop(); }
+
+void Recorder::start() {
+  if (thread_.joinable()) return;
+  std::vector<SessionChannel> channels = store_.sessionChannels(session_id_);
+  for (const SessionChannel& c : channels) {
+    if (!c.known) {
+      throw StoreError(StoreErrorKind::kInvalidArgument,
+                       "session " + std::to_string(session_id_) + " has channel '" + c.name +
+                           "', which this build does not record: it was begun by another version");
+    }
+  }
+  auto worker = std::make_unique<Worker>(*this, std::move(channels));
+  store_.withDatabase([&](sqlite::Database& db) {
+    auto& st = db.cached(
+        "SELECT coalesce((SELECT max(chunk_index) + 1 FROM sample_chunk WHERE session_id = ?1), "
+        "0), "
+        "coalesce((SELECT sum(sample_count) FROM sample_chunk WHERE session_id = ?1), 0)");
+    st.bind(1, session_id_);
+    st.step();
+    worker->open_index = st.columnInt(0);
+    worker->final_samples = static_cast<std::uint64_t>(st.columnInt(1));
+    st.reset();
+  });
+  store_.beginRecording(session_id_);
+  worker->drop_base = ring_.dropped();
+  written_.store(worker->final_samples);
+  worker_ = std::move(worker);
+  stop_requested_.store(false);
+  state_.store(RecorderState::kRecording);
+  try {
+    thread_ = std::thread([this] { threadMain(); });
+  } catch (...) {
+    state_.store(RecorderState::kIdle);
+    store_.endRecording(session_id_);
+    throw;
+  }
+}
+
+void Recorder::stop() noexcept {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard lock(wake_mutex_);
+    stop_requested_.store(true);
+  }
+  wake_.notify_all();
+  thread_.join();
+  worker_.reset();
+  store_.endRecording(session_id_);
+}
+
+RecorderStatus Recorder::status() const {
+  RecorderStatus s;
+  s.state = state_.load();
+  s.samples_received = received_.load();
+  s.samples_written = written_.load();
+  s.samples_dropped = dropped_.load();
+  s.samples_lost = lost_.load();
+  s.commits = commits_.load();
+  s.incomplete = incomplete_.load();
+  s.cpu_time_ns = cpu_time_ns_.load();
+  std::lock_guard lock(text_mutex_);
+  s.incomplete_reason = incomplete_reason_;
+  s.last_error = last_error_;
+  return s;
+}
+
+void Recorder::setIncomplete(const std::string& reason) {
+  std::lock_guard lock(text_mutex_);
+  if (incomplete_reason_.empty()) incomplete_reason_ = reason;
+  incomplete_.store(true);
+}
+
+void Recorder::setError(const std::string& error) {
+  std::lock_guard lock(text_mutex_);
+  last_error_ = error;
+}
+
+void Recorder::threadMain() noexcept {
+  Worker& k = *worker_;
+  const std::span<TelemetrySample> batch(k.batch);
+  auto next_commit = Clock::now() + options_.commit_interval;
+  try {
+    for (;;) {
+      const bool stopping = stop_requested_.load();
+      const std::size_t n = ring_.popBatch(batch);
+      received_.fetch_add(n);
+      k.ingest(batch.first(n));
+      k.checkDrops();
+      const auto now = Clock::now();
+      if (!k.failed && now >= next_commit) {
+        k.commit();
+        next_commit = now + options_.commit_interval;
+        cpu_time_ns_.store(threadCpuNs());
+      }
+      if (k.failed && now >= k.next_retry) k.retry();
+      if (n < batch.size()) {
+        if (stopping) break;
+        std::unique_lock lock(wake_mutex_);
+        wake_.wait_for(lock, options_.idle_wait, [this] { return stop_requested_.load(); });
+      }
+    }
+    k.seal();
+    k.commit();
+    if (k.failed) k.retry();
+  } catch (const std::exception& e) {
+    // Only std::bad_alloc gets here: every database failure is handled by fail()/retry().
+    setError(std::string("the recorder stopped: ") + e.what());
+    setIncomplete(std::string("the recorder stopped: ") + e.what());
+  }
+  cpu_time_ns_.store(threadCpuNs());
+  state_.store(RecorderState::kStopped);
+}
+
+}  // namespace hybridarm::core

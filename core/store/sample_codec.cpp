@@ -1,0 +1,253 @@
+#include "core/store/sample_codec.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <new>
+#include <string>
+
+#include "core/store/column_transforms.h"
+#include "core/store/store_error.h"
+
+namespace hybridarm::core {
+namespace {
+
+using namespace codec;  // the codec's own steps
+
+constexpr std::size_t kHeaderBytes = 8;
+// Above this many bits per byte a plane is noise (the low mantissa bytes of a noisy signal):
+// Huffman coding could save at most 6 % of it, less than its code table costs, so it is stored.
+constexpr double kNoiseBitsPerByte = 7.0;
+constexpr std::size_t kMinPlaneForEstimate = 256;
+constexpr std::size_t kStoredBlockMax = 65535;
+
+template <typename T>
+void appendLe(std::vector<std::uint8_t>& out, T v) {
+  for (std::size_t b = 0; b < sizeof(T); ++b)
+    out.push_back(static_cast<std::uint8_t>(static_cast<std::uint64_t>(v) >> (8 * b)));
+}
+
+template <typename T>
+T readLe(const std::uint8_t* p) {
+  std::uint64_t v = 0;
+  for (std::size_t b = 0; b < sizeof(T); ++b) v |= static_cast<std::uint64_t>(p[b]) << (8 * b);
+  return static_cast<T>(v);
+}
+
+// Non-final stored blocks (RFC 1951 3.2.4), byte-aligned, so zlib's own blocks may follow.
+void appendStoredBlocks(std::vector<std::uint8_t>& out, const std::uint8_t* data,
+                        std::size_t size) {
+  while (size > 0) {
+    const std::size_t len = std::min(size, kStoredBlockMax);
+    out.push_back(0x00);  // BFINAL = 0, BTYPE = 00
+    const auto len16 = static_cast<std::uint16_t>(len);
+    appendLe(out, len16);
+    appendLe(out, static_cast<std::uint16_t>(~len16));
+    out.insert(out.end(), data, data + len);
+    data += len;
+    size -= len;
+  }
+}
+
+[[noreturn]] void corrupt(const std::string& why) {
+  throw StoreError(StoreErrorKind::kCorrupt, "a sample column is damaged: " + why);
+}
+
+uInt toUInt(std::size_t n) {
+  if (n > std::numeric_limits<uInt>::max())
+    throw StoreError(StoreErrorKind::kInvalidArgument, "column too large");
+  return static_cast<uInt>(n);
+}
+
+}  // namespace
+
+struct ColumnEncoder::Zlib {
+  z_stream s{};
+};
+
+struct ColumnDecoder::Zlib {
+  z_stream s{};
+};
+
+ColumnEncoder::ColumnEncoder() : z_(std::make_unique<Zlib>()) {
+  // Level 1 with Z_RLE: the residual planes are runs of zeros and skewed small bytes; RLE finds
+  // the runs at a fraction of the cost of a full LZ77 match search, for about the same size.
+  // memLevel 6: RLE needs no hash table, and deflateReset() clears 16 KiB instead of 64 KiB.
+  if (deflateInit2(&z_->s, 1, Z_DEFLATED, -15, 6, Z_RLE) != Z_OK) throw std::bad_alloc();
+}
+
+ColumnEncoder::~ColumnEncoder() { deflateEnd(&z_->s); }
+
+void ColumnEncoder::encode(std::span<const std::uint64_t> words, std::vector<std::uint8_t>& out,
+                           bool doubles) {
+  if (words.size() > std::numeric_limits<std::uint32_t>::max()) {
+    throw StoreError(StoreErrorKind::kInvalidArgument, "a column holds at most 2^32 - 1 values");
+  }
+  const double step = doubles ? findGrid(words, grid_) : 0.0;
+  if (step > 0.0) {
+    encodeWords(grid_, out, true, step);
+  } else {
+    encodeWords(words, out, false, 0.0);
+  }
+}
+
+void ColumnEncoder::encodeWords(std::span<const std::uint64_t> words,
+                                std::vector<std::uint8_t>& out, bool grid, double step) {
+  const std::size_t n = words.size();
+  const std::size_t k = chooseOrder(words);
+  const std::size_t m = n - k;
+  residuals_.resize(n);
+  coded_.resize(n);
+  residualsOfOrder(words, k, residuals_.data());
+  const auto [shift, planes] = codeResiduals(k);
+  planes_.resize(planes * m);
+  wordsToPlanes(coded_.data() + k, m, planes, planes_.data());
+  std::size_t noise = 0;
+  if (m >= kMinPlaneForEstimate) {
+    while (noise + 1 < planes &&
+           entropyBitsPerByte(planes_.data() + noise * m, m) > kNoiseBitsPerByte)
+      ++noise;
+  }
+
+  const std::uint64_t* r = residuals_.data();
+  out.push_back(grid ? kColumnFormatGrid : kColumnFormat);
+  out.push_back(static_cast<std::uint8_t>(k));
+  out.push_back(static_cast<std::uint8_t>(shift));
+  out.push_back(static_cast<std::uint8_t>(planes));
+  appendLe(out, static_cast<std::uint32_t>(exception_index_.size()));
+  if (grid) appendLe(out, std::bit_cast<std::uint64_t>(step));
+  for (std::size_t i = 0; i < k; ++i) appendLe(out, r[i]);
+  for (const std::uint32_t e : exception_index_) appendLe(out, e);
+  for (const std::uint32_t e : exception_index_) appendLe(out, r[e]);
+  appendStoredBlocks(out, planes_.data(), noise * m);
+  deflatePlanes(out, noise, planes, m);
+}
+
+std::pair<unsigned, std::size_t> ColumnEncoder::codeResiduals(std::size_t k) {
+  const std::size_t n = residuals_.size();
+  const std::size_t m = n - k;
+  const std::uint64_t* r = residuals_.data();
+  std::uint64_t* z = coded_.data();
+  std::array<std::size_t, 65> trailing{};  // nonzero residuals by trailing zero bits
+  std::uint64_t all = 0;
+  for (std::size_t i = k; i < n; ++i) {
+    all |= r[i];
+    if (r[i] != 0) ++trailing[static_cast<std::size_t>(std::countr_zero(r[i]))];
+  }
+  // Most columns share no trailing zeros, and all-zero residuals need no shift: then the
+  // histogram has nothing to choose.
+  const bool no_gain = all == 0 || ((all & 1U) != 0 && trailing[0] * 100 > m);
+  const unsigned shift = no_gain ? 0U : chooseShift(trailing, m);
+  const std::uint64_t shift_mask = shift == 0 ? 0 : (std::uint64_t{1} << shift) - 1;
+  std::array<std::size_t, 9> widths{};
+  bool misfits = false;
+  for (std::size_t i = k; i < n; ++i) {
+    z[i] = zigzag(static_cast<std::uint64_t>(static_cast<std::int64_t>(r[i]) >> shift));
+    const bool fits = (r[i] & shift_mask) == 0;
+    misfits = misfits || !fits;
+    ++widths[fits ? byteWidth(z[i]) : 0];
+  }
+  const std::size_t planes = choosePlanes(widths, m);
+  exception_index_.clear();
+  const std::uint64_t too_wide = planes >= 8 ? 0 : ~std::uint64_t{0} << (8 * planes);
+  if (misfits || too_wide != 0) {
+    for (std::size_t i = k; i < n; ++i) {
+      if ((r[i] & shift_mask) != 0 || (z[i] & too_wide) != 0) {
+        exception_index_.push_back(static_cast<std::uint32_t>(i));
+        z[i] = 0;
+      }
+    }
+  }
+  return {shift, planes};
+}
+
+void ColumnEncoder::deflatePlanes(std::vector<std::uint8_t>& out, std::size_t first,
+                                  std::size_t planes, std::size_t m) {
+  z_stream& s = z_->s;
+  deflateReset(&s);
+  const std::size_t rest = planes - first;
+  const std::size_t start = out.size();
+  // deflate falls back to stored blocks, so a block never outgrows its input by more than its
+  // header: deflateBound plus a margin per block is enough, and is checked below.
+  out.resize(start + deflateBound(&s, toUInt(rest * m)) + 512 * (rest + 1));
+  s.next_out = out.data() + start;
+  s.avail_out = toUInt(out.size() - start);
+  for (std::size_t b = first; b <= planes; ++b) {
+    // One block per plane: each plane has its own statistics and gets its own Huffman code.
+    const bool last = b + 1 >= planes;
+    s.next_in = b < planes ? planes_.data() + b * m : nullptr;
+    s.avail_in = b < planes ? toUInt(m) : 0;
+    const int rc = deflate(&s, last ? Z_FINISH : Z_BLOCK);
+    if (s.avail_in != 0 || rc != (last ? Z_STREAM_END : Z_OK)) {
+      throw StoreError(StoreErrorKind::kDatabase, "deflate failed");
+    }
+    if (last) break;
+  }
+  out.resize(out.size() - s.avail_out);
+}
+
+ColumnDecoder::ColumnDecoder() : z_(std::make_unique<Zlib>()) {
+  if (inflateInit2(&z_->s, -15) != Z_OK) throw std::bad_alloc();
+}
+
+ColumnDecoder::~ColumnDecoder() { inflateEnd(&z_->s); }
+
+void ColumnDecoder::decode(std::span<const std::uint8_t> blob, std::size_t count,
+                           std::vector<std::uint64_t>& out) {
+  if (blob.size() < kHeaderBytes) corrupt("the blob is too short");
+  if (blob[0] != kColumnFormat && blob[0] != kColumnFormatGrid)
+    corrupt("unknown format " + std::to_string(blob[0]));
+  const bool grid = blob[0] == kColumnFormatGrid;
+  const std::size_t header = grid ? kHeaderBytes + 8 : kHeaderBytes;
+  if (blob.size() < header) corrupt("the blob is too short");
+  const std::size_t k = blob[1];
+  const unsigned shift = blob[2];
+  const std::size_t planes = blob[3];
+  const std::size_t e = readLe<std::uint32_t>(blob.data() + 4);
+  if (k > static_cast<std::size_t>(kMaxPredictorOrder) || shift > 63 || planes > 8 || k > count ||
+      e > count) {
+    corrupt("bad header");
+  }
+  const std::size_t positions = header + 8 * k;
+  const std::size_t values = positions + 4 * e;
+  const std::size_t stream = values + 8 * e;
+  if (blob.size() < stream) corrupt("the blob is too short");
+  const std::size_t m = count - k;
+  // Grown, never shrunk: columns of a chunk differ in size, and resize() would zero each time.
+  if (planes_.size() < std::max<std::size_t>(planes * m, 1))
+    planes_.resize(std::max<std::size_t>(planes * m, 1));
+
+  z_stream& s = z_->s;
+  inflateReset(&s);
+  // zlib's API takes a non-const input pointer but never writes through it.
+  s.next_in = const_cast<Bytef*>(blob.data() + stream);
+  s.avail_in = toUInt(blob.size() - stream);
+  s.next_out = planes_.data();
+  s.avail_out = toUInt(std::max<std::size_t>(planes * m, 1));
+  const int rc = inflate(&s, Z_FINISH);
+  if (rc != Z_STREAM_END || s.total_out != planes * m || s.avail_in != 0) {
+    corrupt("the deflate stream does not hold " + std::to_string(count) + " values");
+  }
+
+  out.resize(count);
+  for (std::size_t i = 0; i < k; ++i) out[i] = readLe<std::uint64_t>(blob.data() + header + 8 * i);
+  std::uint64_t* dst = out.data() + k;
+  planesToWords(planes_.data(), m, planes, dst);
+  if (planes != 0 || shift != 0) {
+    for (std::size_t i = 0; i < m; ++i) dst[i] = unzigzag(dst[i]) << shift;
+  }
+  for (std::size_t j = 0; j < e; ++j) {
+    const auto index = readLe<std::uint32_t>(blob.data() + positions + 4 * j);
+    if (index < k || index >= count) corrupt("an exception lies outside the column");
+    out[index] = readLe<std::uint64_t>(blob.data() + values + 8 * j);
+  }
+  undoDifferences(out, k);
+  if (grid) toGridValues(out, readLe<std::uint64_t>(blob.data() + kHeaderBytes));
+}
+
+}  // namespace hybridarm::core

@@ -1,0 +1,157 @@
+#include "core/store/session_recording.h"
+
+#include <chrono>
+
+#include "core/safety/fault_code.h"
+
+namespace hybridarm::core {
+
+std::vector<SessionEvent> sessionEventsFor(const SupervisorEvent& ev,
+                                                 std::int64_t t_ns) {
+  std::vector<SessionEvent> out;
+  SessionEvent e;
+  e.t_ns = t_ns;
+  e.actor = Actor::kSupervisor;
+  switch (ev.kind) {
+    case SupervisorEventKind::kFaultLatched:
+      e.kind = EventKind::kFault;
+      e.code = static_cast<std::int64_t>(ev.fault);
+      e.text = std::string(technicalName(ev.fault)) + ": " +
+               std::string(clinicianMessage(ev.fault));
+      out.push_back(e);
+      break;
+    case SupervisorEventKind::kLimitEngaged:
+      for (std::size_t bit = 0; bit < kSafetyLimitCount; ++bit) {
+        if ((ev.limits & (1U << bit)) == 0) continue;
+        e.kind = EventKind::kLimitHit;
+        e.code = static_cast<std::int64_t>(bit);
+        e.text = std::string(limitName(static_cast<SafetyLimit>(bit)));
+        out.push_back(e);
+      }
+      break;
+    case SupervisorEventKind::kStateChanged:
+      e.kind = EventKind::kNote;
+      e.text = "supervisor: " + std::string(stateName(ev.from)) + " -> " +
+               std::string(stateName(ev.to));
+      out.push_back(e);
+      break;
+    case SupervisorEventKind::kRequestRejected:
+      e.kind = EventKind::kNote;
+      e.text = "supervisor refused " + std::string(requestName(ev.request));
+      out.push_back(e);
+      break;
+    default:
+      break;
+  }
+  return out;
+}
+
+void SessionRecording::supervisorEvent(const SupervisorEvent& event, std::int64_t t_ns) {
+  for (const SessionEvent& e : sessionEventsFor(event, t_ns)) {
+    if (e.kind == EventKind::kFault) {
+      faultLatched(e);
+    } else {
+      logEvent(e);
+    }
+  }
+}
+
+std::int64_t unixNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::unique_ptr<SessionRecording> SessionRecording::begin(
+    SessionStore& store, const SessionInfo& info,
+    SpscRing<TelemetrySample>& ring) {
+  const std::int64_t id = store.beginSession(info);
+  std::unique_ptr<SessionRecording> r(new SessionRecording(store, id, ring));
+  try {
+    r->recorder_->start();
+  } catch (...) {
+    r->finished_ = true;
+    store.endSession(id, EndReason::kStopped, unixNowNs());
+    throw;
+  }
+  return r;
+}
+
+SessionRecording::SessionRecording(SessionStore& store, std::int64_t session_id,
+                                   SpscRing<TelemetrySample>& ring)
+    : store_(store),
+      session_id_(session_id),
+      recorder_(std::make_unique<Recorder>(store, session_id, ring)) {}
+
+SessionRecording::~SessionRecording() {
+  if (!finished_) finish(EndReason::kStopped, unixNowNs(), nullptr);
+}
+
+void SessionRecording::failed(const std::exception& e) {
+  ++failures_;
+  last_error_ = e.what();
+}
+
+void SessionRecording::logEvent(const SessionEvent& event) {
+  try {
+    store_.logEvent(session_id_, event);
+  } catch (const std::exception& e) {
+    failed(e);
+  }
+}
+
+void SessionRecording::logParameterChanges(std::span<const ParameterChange> changes) {
+  for (const ParameterChange& p : changes) {
+    try {
+      store_.logParameterChange(session_id_, p);
+    } catch (const std::exception& e) {
+      failed(e);
+    }
+  }
+}
+
+void SessionRecording::faultLatched(const SessionEvent& event) {
+  // A second fault before the first box froze is logged at once: the box belongs to the first.
+  if (pending_fault_) {
+    logEvent(event);
+    return;
+  }
+  pending_fault_ = event;
+}
+
+void SessionRecording::logPendingFault(const std::vector<TelemetrySample>& samples) {
+  if (!pending_fault_) return;
+  try {
+    store_.logFault(session_id_, *pending_fault_, samples);
+  } catch (const std::exception& e) {
+    failed(e);
+  }
+  pending_fault_.reset();
+}
+
+void SessionRecording::pollBlackBox(BlackBox& box) {
+  if (!pending_fault_ || !box.frozen()) return;
+  std::vector<TelemetrySample> samples;
+  if (box.copyOut(box_copy_)) {
+    samples.reserve(box_copy_.size());
+    for (const auto& r : box_copy_) samples.push_back(r.telemetry);
+  }
+  box.release();
+  logPendingFault(samples);
+}
+
+void SessionRecording::finish(EndReason reason, std::int64_t ended_unix_ns,
+                              BlackBox* box) {
+  if (finished_) return;
+  finished_ = true;
+  recorder_->stop();
+  if (box != nullptr) pollBlackBox(*box);
+  logPendingFault({});
+  try {
+    store_.endSession(session_id_, reason, ended_unix_ns);
+  } catch (const std::exception& e) {
+    failed(e);
+  }
+}
+
+}  // namespace hybridarm::core

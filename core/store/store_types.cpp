@@ -1,0 +1,73 @@
+#include "core/store/store_types.h"
+
+#include <array>
+#include <utility>
+
+namespace hybridarm::core {
+namespace {
+
+template <typename E, std::size_t N>
+std::optional<E> parseName(const std::array<std::pair<E, std::string_view>, N>& names,
+                           std::string_view text) {
+  for (const auto& [value, name] : names) {
+    if (name == text) return value;
+  }
+  return std::nullopt;
+}
+
+template <typename E, std::size_t N>
+std::string_view nameOf(const std::array<std::pair<E, std::string_view>, N>& names, E value) {
+  for (const auto& [v, name] : names) {
+    if (v == value) return name;
+  }
+  return "unknown";
+}
+
+constexpr std::array<std::pair<AffectedSide, std::string_view>, 4> kSides{{
+    {AffectedSide::kLeft, "left"},
+    {AffectedSide::kRight, "right"},
+    {AffectedSide::kBoth, "both"},
+    {AffectedSide::kUnknown, "unknown"},
+}};
+
+constexpr std::array<std::pair<EndReason, std::string_view>, 4> kEndReasons{{
+    {EndReason::kCompleted, "completed"},
+    {EndReason::kStopped, "stopped"},
+    {EndReason::kFault, "fault"},
+    {EndReason::kCrashed, "crashed"},
+}};
+
+constexpr std::array<std::pair<EventKind, std::string_view>, 5> kEventKinds{{
+    {EventKind::kModeSwitch, "mode_switch"},
+    {EventKind::kLimitHit, "limit_hit"},
+    {EventKind::kFault, "fault"},
+    {EventKind::kEmergencyStop, "emergency_stop"},
+    {EventKind::kNote, "note"},
+}};
+
+constexpr std::array<std::pair<Actor, std::string_view>, 4> kActors{{
+    {Actor::kTherapist, "therapist"},
+    {Actor::kSupervisor, "supervisor"},
+    {Actor::kController, "controller"},
+    {Actor::kSystem, "system"},
+}};
+
+}  // namespace
+
+std::string_view toString(AffectedSide side) noexcept { return nameOf(kSides, side); }
+std::string_view toString(EndReason reason) noexcept { return nameOf(kEndReasons, reason); }
+std::string_view toString(EventKind kind) noexcept { return nameOf(kEventKinds, kind); }
+std::string_view toString(Actor actor) noexcept { return nameOf(kActors, actor); }
+
+std::optional<AffectedSide> parseAffectedSide(std::string_view text) noexcept {
+  return parseName(kSides, text);
+}
+std::optional<EndReason> parseEndReason(std::string_view text) noexcept {
+  return parseName(kEndReasons, text);
+}
+std::optional<EventKind> parseEventKind(std::string_view text) noexcept {
+  return parseName(kEventKinds, text);
+}
+std::optional<Actor> parseActor(std::string_view text) noexcept { return parseName(kActors, text); }
+
+}  // namespace hybridarm::core

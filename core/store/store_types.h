@@ -1,0 +1,136 @@
+#pragma once
+/// The records of the session store: patients, sessions, events, parameter changes, and the
+/// filters of the review API. Plain values. Times: `*_unix_ns` are wall-clock instants the app
+/// supplies (ns since 1970, UTC; core reads no wall clock); `t_ns` is the control loop's clock
+/// (TelemetrySample::loop_time_ns, ns since the session's first cycle), so events line up with
+/// samples. Text names (toString/parse*) are the values stored in the database.
+/// Thread: values, no sharing. No throw beyond std::bad_alloc.
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hybridarm::core {
+
+enum class AffectedSide { kLeft, kRight, kBoth, kUnknown };
+
+/// Why a session ended. kCrashed is set by recoverCrashedSessions(), never by the app.
+enum class EndReason { kCompleted, kStopped, kFault, kCrashed };
+
+enum class EventKind { kModeSwitch, kLimitHit, kFault, kEmergencyStop, kNote };
+
+/// Who made an event or a parameter change; a person's name goes into `actor_name`.
+enum class Actor { kTherapist, kSupervisor, kController, kSystem };
+
+[[nodiscard]] std::string_view toString(AffectedSide side) noexcept;
+[[nodiscard]] std::string_view toString(EndReason reason) noexcept;
+[[nodiscard]] std::string_view toString(EventKind kind) noexcept;
+[[nodiscard]] std::string_view toString(Actor actor) noexcept;
+[[nodiscard]] std::optional<AffectedSide> parseAffectedSide(std::string_view text) noexcept;
+[[nodiscard]] std::optional<EndReason> parseEndReason(std::string_view text) noexcept;
+[[nodiscard]] std::optional<EventKind> parseEventKind(std::string_view text) noexcept;
+[[nodiscard]] std::optional<Actor> parseActor(std::string_view text) noexcept;
+
+struct PatientInfo {
+  std::string code;  ///< pseudonymous code, unique, 1..64 characters; what exports carry
+  std::string name;  ///< optional ("" = none); never exported with --pseudonymize
+  std::optional<int> birth_year;
+  AffectedSide affected_side = AffectedSide::kUnknown;
+  std::string notes;  ///< free text, optional; never exported with --pseudonymize
+};
+
+struct Patient {
+  std::int64_t id = 0;
+  PatientInfo info;
+};
+
+/// What the app knows when a session begins.
+struct SessionInfo {
+  std::int64_t patient_id = 0;
+  std::string therapist;
+  std::int64_t started_unix_ns = 0;
+  std::string device_kind;               ///< "sim" or "can"
+  std::string device_name;               ///< Plant::name(), e.g. "sim" or "can0"
+  std::string profile_name;              ///< DeviceProfile::name
+  std::string profile_json = "{}";       ///< the device profile as loaded (JSON text)
+  std::string parameters_json = "{}";    ///< every controller/supervisor/plant parameter (JSON)
+  std::string mode;                      ///< therapy mode at the start, e.g. "patient_in_charge"
+  double rate_hz = 1000.0;               ///< control rate [Hz]
+  std::vector<std::string> joint_names;  ///< recorded joints in the plant's order, e.g. {"J2"}
+};
+
+struct SessionEvent {
+  std::int64_t id = 0;  ///< set when read back
+  std::int64_t t_ns = 0;
+  EventKind kind = EventKind::kNote;
+  std::optional<std::int64_t> code;  ///< fault or limit code
+  std::string text;                  ///< fault text, limit name, new mode, or the note itself
+  Actor actor = Actor::kSystem;
+  std::string actor_name;  ///< optional person's name ("" = none)
+};
+
+struct ParameterChange {
+  std::int64_t id = 0;  ///< set when read back
+  std::int64_t t_ns = 0;
+  std::string name;            ///< e.g. "controller.stiffness_nm_per_rad"
+  std::string old_value_json;  ///< "" when there was none
+  std::string new_value_json;
+  Actor actor = Actor::kTherapist;
+  std::string actor_name;
+};
+
+struct SessionSummary {
+  std::int64_t id = 0;
+  std::int64_t patient_id = 0;
+  std::string patient_code;
+  std::string therapist;
+  std::int64_t started_unix_ns = 0;
+  std::optional<std::int64_t> ended_unix_ns;
+  std::string device_kind;
+  std::string device_name;
+  std::string profile_name;
+  std::string mode;
+  double rate_hz = 0.0;
+  std::string software_version;
+  std::optional<EndReason> end_reason;  ///< nullopt while open
+  std::string incomplete_reason;        ///< "" when every sample was recorded
+  std::int64_t samples_written = 0;     ///< committed samples
+  std::int64_t samples_dropped = 0;     ///< lost in the telemetry ring (recorder behind)
+  std::int64_t samples_lost = 0;        ///< received but not written (write failure)
+
+  [[nodiscard]] bool isOpen() const noexcept { return !end_reason.has_value(); }
+  /// Ended normally (completed, stopped or fault) with every sample recorded.
+  [[nodiscard]] bool recordingComplete() const noexcept {
+    return end_reason.has_value() && *end_reason != EndReason::kCrashed &&
+           incomplete_reason.empty();
+  }
+};
+
+struct SessionDetails {
+  SessionSummary summary;
+  std::string profile_json;
+  std::string parameters_json;
+  std::vector<std::string> joint_names;
+};
+
+/// Criteria of listSessions(); unset ones match everything.
+struct SessionFilter {
+  std::optional<std::string> patient_code;
+  std::optional<std::int64_t> started_from_unix_ns;  ///< inclusive
+  std::optional<std::int64_t> started_to_unix_ns;    ///< inclusive
+  std::optional<std::string> mode;  ///< the start mode or any mode switched to during the session
+  std::optional<EndReason> end_reason;
+  bool open_only = false;
+};
+
+/// A span of the loop clock, both ends inclusive [ns].
+struct TimeRange {
+  std::int64_t from_ns = std::numeric_limits<std::int64_t>::min();
+  std::int64_t to_ns = std::numeric_limits<std::int64_t>::max();
+  [[nodiscard]] bool contains(std::int64_t t) const noexcept { return t >= from_ns && t <= to_ns; }
+};
+
+}  // namespace hybridarm::core

@@ -1,0 +1,43 @@
+# The session store's tests (issue #5). The crash tests run a child process of their own.
+find_package(SQLite3 REQUIRED)
+
+# python3 with numpy runs the reader snippet of docs/storage.md; the first interpreter that has
+# numpy wins (a pyenv shim on PATH may lack it while /usr/bin/python3 has python3-numpy).
+set(HYBRIDARM_PYTHON3 "")
+find_program(HYBRIDARM_PYTHON3_ON_PATH NAMES python3)
+foreach(candidate ${HYBRIDARM_PYTHON3_ON_PATH} /usr/bin/python3)
+  if(NOT HYBRIDARM_PYTHON3 AND EXISTS "${candidate}")
+    execute_process(COMMAND "${candidate}" -c "import numpy" RESULT_VARIABLE numpy_rc OUTPUT_QUIET ERROR_QUIET)
+    if(numpy_rc EQUAL 0)
+      set(HYBRIDARM_PYTHON3 "${candidate}")
+    endif()
+  endif()
+endforeach()
+if(NOT HYBRIDARM_PYTHON3)
+  message(STATUS "store tests: no python3 with numpy; the docs' reader snippet test will be skipped")
+endif()
+
+hybridarm_add_test(NAME core_store_test LABELS "unit;core"
+  SOURCES sample_codec_test.cpp channels_test.cpp store_open_test.cpp session_store_test.cpp
+          recorder_test.cpp session_review_test.cpp csv_export_test.cpp session_events_test.cpp
+          ${PROJECT_SOURCE_DIR}/tests/support/run_process.cpp
+  LIBS hybridarm_store hybridarm_store_testing SQLite::SQLite3)
+target_compile_definitions(core_store_test PRIVATE HYBRIDARM_PYTHON3="${HYBRIDARM_PYTHON3}")
+
+add_executable(store_test_child store_test_child.cpp)
+target_link_libraries(store_test_child PRIVATE hybridarm_store hybridarm_store_testing hybridarm_warnings)
+
+hybridarm_add_test(NAME core_store_crash_test LABELS "integration;core"
+  SOURCES crash_test.cpp
+  LIBS hybridarm_store hybridarm_store_testing SQLite::SQLite3)
+target_compile_definitions(core_store_crash_test PRIVATE
+  HYBRIDARM_STORE_TEST_CHILD="$<TARGET_FILE:store_test_child>")
+add_dependencies(core_store_crash_test store_test_child)
+
+if(TARGET hybridarm-cli)
+  hybridarm_add_test(NAME core_store_cli_test LABELS "integration;core"
+    SOURCES sessions_cli_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/run_process.cpp
+    LIBS hybridarm_store)
+  target_compile_definitions(core_store_cli_test PRIVATE HYBRIDARM_CLI="$<TARGET_FILE:hybridarm-cli>")
+  add_dependencies(core_store_cli_test hybridarm-cli)
+endif()

@@ -1,0 +1,174 @@
+#include "core/store/csv_export.h"
+
+#include <gtest/gtest.h>
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/store/recorder.h"
+#include "core/store/testing/synthetic_telemetry.h"
+#include "tests/core/store/store_test_support.h"
+#include "tests/support/run_process.h"
+
+namespace hybridarm::core {
+namespace {
+
+namespace fs = std::filesystem;
+
+using test::TempDir;
+
+std::vector<std::string> dataLines(const std::string& csv) {
+  std::vector<std::string> out;
+  std::istringstream in(csv);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] != '#') out.push_back(line);
+  }
+  return out;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1) {
+    out.push_back(line.substr(start, comma - start));
+  }
+  out.push_back(line.substr(start));
+  return out;
+}
+
+class CsvExportTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    id_ = test::beginTestSession(*store_, "P-0001", {"J2", "J3"});
+    testing::SyntheticOptions o;
+    o.joints = 2;
+    testing::SyntheticTelemetry synth(o);
+    SpscRing<TelemetrySample> ring(8192);
+    Recorder recorder(*store_, id_, ring);
+    recorder.start();
+    for (std::uint64_t i = 0; i < 3000; ++i) {
+      TelemetrySample s = synth.sample(i);
+      if (i == 10) s.outputs.joints[0].qe_nm = -0.0;
+      if (i == 11) s.outputs.joints[0].qe_nm = std::numeric_limits<double>::infinity();
+      if (i == 12) s.outputs.joints[0].qe_nm = std::numeric_limits<double>::quiet_NaN();
+      if (i == 13) s.outputs.joints[0].qe_nm = std::numeric_limits<double>::denorm_min();
+      ASSERT_TRUE(test::waitFor([&] { return ring.sizeApprox() < ring.capacity(); }));
+      ring.push(s);
+    }
+    recorder.stop();
+    store_->logEvent(id_, {0, 1'000'000'000, EventKind::kNote, std::nullopt,
+                           "patient reports pain, stop soon", Actor::kTherapist, "Dr. Example"});
+    store_->logParameterChange(
+        id_, {0, 2'000'000'000, "controller.gain", "1", "2", Actor::kTherapist, "Dr. Example"});
+    store_->endSession(id_, EndReason::kCompleted, 1'797'000'003'000'000'000);
+    review_ = SessionReview::open(path_);
+  }
+
+  std::string exportSamples(const CsvExportOptions& options) {
+    std::ostringstream out;
+    exportSamplesCsv(*review_, id_, options, out);
+    return out.str();
+  }
+
+  TempDir dir_;
+  fs::path path_ = dir_.file("csv.sqlite");
+  std::unique_ptr<SessionStore> store_ = SessionStore::open(path_);
+  std::unique_ptr<SessionReview> review_;
+  std::int64_t id_ = 0;
+};
+
+TEST_F(CsvExportTest, TheHeaderCarriesEveryUnit) {
+  const auto lines = dataLines(exportSamples({}));
+  ASSERT_EQ(lines.size(), 3001U);
+  const std::string& header = lines[0];
+  EXPECT_EQ(header.rfind("t [s],cycle [-],loop_time [ns],plant_time [ns],wake_latency [ns]", 0), 0U)
+      << header;
+  for (const char* column :
+       {"J2.q [rad]", "J2.pa [kPa]", "J2.motor_torque_actual [N m]", "J2.cmd.a.inlet [1]",
+        "J2.Qh_estimate [N m]", "J2.truth.Qh [N m]", "J3.Qr [N m]", "state_code [-]"}) {
+    EXPECT_NE(header.find(column), std::string::npos) << column;
+  }
+  EXPECT_EQ(split(header).size(), review_->channels(id_).size() + 1);
+}
+
+TEST_F(CsvExportTest, ValuesReadBackToTheSameBits) {
+  CsvExportOptions options;
+  options.channels = {"J2.Qe", "cycle", "J2.q"};
+  const auto lines = dataLines(exportSamples(options));
+  ASSERT_EQ(lines[0], "t [s],J2.Qe [N m],cycle [-],J2.q [rad]");
+  const RawSeries raw = review_->loadRaw(id_, options.channels);
+  ASSERT_EQ(lines.size(), raw.t_ns.size() + 1);
+  for (std::size_t i = 0; i < raw.t_ns.size(); ++i) {
+    const auto cells = split(lines[i + 1]);
+    ASSERT_EQ(cells[0], formatSeconds(raw.t_ns[i]));
+    double qe = 0.0;
+    std::from_chars(cells[1].data(), cells[1].data() + cells[1].size(), qe);
+    if (!std::isnan(qe)) {
+      ASSERT_TRUE(test::sameBits(qe, raw.channels[0].value(i))) << cells[1];
+    }
+    ASSERT_EQ(cells[2], std::to_string(raw.channels[1].words[i]));
+  }
+  EXPECT_EQ(split(lines[11])[1], "-0");
+  EXPECT_EQ(split(lines[12])[1], "inf");
+  EXPECT_EQ(split(lines[13])[1], "nan");
+  options.channels = {"J9.q"};
+  EXPECT_THROW((void)exportSamples(options), StoreError);
+}
+
+TEST_F(CsvExportTest, PseudonymizeLeavesOutNamesAndNotes) {
+  std::ostringstream events;
+  exportEventsCsv(*review_, id_, {}, events);
+  const std::string plain = exportSamples({}) + events.str();
+  for (const char* secret : {"Anna Example", "Dr. Example", "patient reports pain"}) {
+    EXPECT_NE(plain.find(secret), std::string::npos) << secret;
+  }
+  CsvExportOptions pseudo;
+  pseudo.pseudonymize = true;
+  std::ostringstream pseudo_events;
+  exportEventsCsv(*review_, id_, pseudo, pseudo_events);
+  const std::string hidden = exportSamples(pseudo) + pseudo_events.str();
+  for (const char* secret : {"Anna", "Example", "patient reports pain", "hemiparesis"}) {
+    EXPECT_EQ(hidden.find(secret), std::string::npos) << secret;
+  }
+  EXPECT_NE(hidden.find("P-0001"), std::string::npos);
+  EXPECT_NE(hidden.find("controller.gain"), std::string::npos);
+  const auto rows = dataLines(pseudo_events.str());
+  ASSERT_EQ(rows.size(), 3U);
+  EXPECT_EQ(rows[0], "t [s],record,kind,code,text,old_value,new_value,actor,actor_name");
+  EXPECT_EQ(rows[1], "1.000000000,event,note,,,,,therapist,");
+  EXPECT_EQ(rows[2], "2.000000000,parameter,controller.gain,,,1,2,therapist,");
+}
+
+TEST(CsvFormat, SecondsAreExact) {
+  EXPECT_EQ(formatSeconds(0), "0.000000000");
+  EXPECT_EQ(formatSeconds(1'500'000'001), "1.500000001");
+  EXPECT_EQ(formatSeconds(-1'500'000'001), "-1.500000001");
+  EXPECT_EQ(formatSeconds(std::numeric_limits<std::int64_t>::min()), "-9223372036.854775808");
+  EXPECT_EQ(formatUnixNs(1'797'000'003'250'000'000), "2026-12-11T14:40:03.250Z");
+}
+
+// #5: the Python reader that docs/storage.md gives researchers, run as printed there, reads the
+// same values as the CSV export.
+TEST_F(CsvExportTest, ThePythonReaderFromTheDocsMatchesTheExport) {
+  const std::string python = HYBRIDARM_PYTHON3;
+  if (python.empty()) GTEST_SKIP() << "no python3 with numpy was found at configure time";
+  const std::string docs = test::fileBytes(std::string(HYBRIDARM_SOURCE_DIR) + "/docs/storage.md");
+  const std::string marker = "<!-- snippet: read_channel -->\n```python\n";
+  const auto begin = docs.find(marker);
+  ASSERT_NE(begin, std::string::npos) << "docs/storage.md lost its reader snippet";
+  const auto end = docs.find("```", begin + marker.size());
+  const auto snippet = dir_.file("read_channel.py");
+  test::writeBytes(snippet, docs.substr(begin + marker.size(), end - begin - marker.size()));
+  const auto csv = dir_.file("samples.csv");
+  test::writeBytes(csv, exportSamples({}));
+  const auto r = test::runProcess(
+      {python, std::string(HYBRIDARM_SOURCE_DIR) + "/tests/core/store/python_reader_check.py",
+       snippet.string(), path_.string(), std::to_string(id_), csv.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out, "OK " + std::to_string(review_->channels(id_).size()) + " 3000\n") << r.err;
+}
+
+}  // namespace
+}  // namespace hybridarm::core

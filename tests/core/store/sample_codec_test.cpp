@@ -1,0 +1,192 @@
+#include "core/store/sample_codec.h"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include "core/store/store_error.h"
+
+namespace hybridarm::core {
+namespace {
+
+std::vector<std::uint64_t> roundTrip(const std::vector<std::uint64_t>& words,
+                                     std::vector<std::uint8_t>* blob_out = nullptr,
+                                     bool doubles = false) {
+  ColumnEncoder encoder;
+  ColumnDecoder decoder;
+  std::vector<std::uint8_t> blob;
+  encoder.encode(words, blob, doubles);
+  std::vector<std::uint64_t> back;
+  decoder.decode(blob, words.size(), back);
+  if (blob_out != nullptr) *blob_out = blob;
+  return back;
+}
+
+TEST(SampleCodec, HandComputedSecondDifference) {
+  // 5, 7, 9, 11: the second difference with zero history is 5, 7 - 2*5 = -3, then 0, 0; order 3
+  // ties with order 2 on the residuals from index 3 on, and the lower order wins. The two head
+  // residuals are stored whole; the zero residuals need no plane, no shift and no exception.
+  std::vector<std::uint8_t> blob;
+  EXPECT_EQ(roundTrip({5, 7, 9, 11}, &blob), (std::vector<std::uint64_t>{5, 7, 9, 11}));
+  ASSERT_GE(blob.size(), 24U);
+  EXPECT_EQ(blob[0], kColumnFormat);
+  EXPECT_EQ(blob[1], 2);                                // order
+  EXPECT_EQ(blob[2], 0);                                // shift
+  EXPECT_EQ(blob[3], 0);                                // planes
+  EXPECT_EQ(blob[4] | blob[5] | blob[6] | blob[7], 0);  // exceptions
+  EXPECT_EQ(blob[8], 5);
+  EXPECT_EQ(blob[16], 0xfd);  // -3, two's complement, little-endian
+  EXPECT_EQ(blob[23], 0xff);
+}
+
+TEST(SampleCodec, ValuesOnABinaryGridLoseTheirCommonTrailingZeros) {
+  // Pressures in steps of 0.25 kPa around 250 kPa: successive bit patterns differ by multiples of
+  // 2^43 (a step of 0.25 at exponent 2^7 is 2^(52 - 7 - 2) ulps), so the shift takes 43 bits and
+  // one plane holds the steps of up to +-127 (zigzag).
+  std::vector<std::uint64_t> words;
+  for (int i = 0; i < 1000; ++i)
+    words.push_back(std::bit_cast<std::uint64_t>(250.0 + 0.25 * (i % 7)));
+  std::vector<std::uint8_t> blob;
+  EXPECT_EQ(roundTrip(words, &blob), words);
+  EXPECT_EQ(blob[1], 1);
+  EXPECT_EQ(blob[2], 43);
+  EXPECT_EQ(blob[3], 1);
+}
+
+TEST(SampleCodec, SensorCountsTimesAScaleAreStoredAsCounts) {
+  // An encoder of 2^17 counts per turn: q = k * (2 pi / 2^17) in double arithmetic, k slowly
+  // changing. Stored as the counts (format 2) and the step; decoded bit for bit.
+  const double lsb = 2.0 * std::numbers::pi / 131072.0;
+  std::vector<std::uint64_t> words;
+  for (int i = 0; i < 4096; ++i) {
+    const auto k = static_cast<std::int64_t>(std::llround(20'000.0 * std::sin(0.002 * i)));
+    words.push_back(std::bit_cast<std::uint64_t>(static_cast<double>(k) * lsb));
+  }
+  std::vector<std::uint8_t> blob;
+  EXPECT_EQ(roundTrip(words, &blob, true), words);
+  EXPECT_EQ(blob[0], kColumnFormatGrid);
+  EXPECT_LT(blob.size(), 4096U / 2);  // under half a byte per value: the counts move by 0 or 1
+  // A -0.0 (a small negative reading rounded, in a simulation) has its own count.
+  words[100] = std::bit_cast<std::uint64_t>(-0.0);
+  EXPECT_EQ(roundTrip(words, &blob, true), words);
+  EXPECT_EQ(blob[0], kColumnFormatGrid);
+  // One value off the grid by one ulp: stored plainly, still bit for bit.
+  words[200] += 1;
+  EXPECT_EQ(roundTrip(words, &blob, true), words);
+  EXPECT_EQ(blob[0], kColumnFormat);
+  // Noise is no grid either.
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> noise;
+  for (auto& w : words) w = std::bit_cast<std::uint64_t>(noise(rng));
+  EXPECT_EQ(roundTrip(words, &blob, true), words);
+  EXPECT_EQ(blob[0], kColumnFormat);
+}
+
+TEST(SampleCodec, OutliersAreKeptWholeAsExceptions) {
+  // A ramp from -2 to +2.1 in steps of 1e-3: in the integer domain of double bit patterns the
+  // residuals are small except at the sign change and where the exponent steps (about 11
+  // octaves on each side, a residual or two each).
+  std::vector<std::uint64_t> words;
+  for (int i = 0; i < 4096; ++i) words.push_back(std::bit_cast<std::uint64_t>(1e-3 * (i - 2000.5)));
+  std::vector<std::uint8_t> blob;
+  EXPECT_EQ(roundTrip(words, &blob), words);
+  const std::uint32_t exceptions =
+      blob[4] | blob[5] << 8U | blob[6] << 16U | static_cast<std::uint32_t>(blob[7]) << 24U;
+  EXPECT_GE(exceptions, 1U);
+  EXPECT_LE(exceptions, 64U);
+  EXPECT_LT(blob[3], 8);  // far fewer planes than the outlier alone would need
+}
+
+TEST(SampleCodec, RoundTripsShortColumns) {
+  for (std::size_t n = 0; n <= 6; ++n) {
+    std::vector<std::uint64_t> words;
+    for (std::size_t i = 0; i < n; ++i) words.push_back(0xfedcba9876543210ULL * (i + 1));
+    EXPECT_EQ(roundTrip(words), words) << n;
+  }
+}
+
+TEST(SampleCodec, RoundTripsEveryBitPattern) {
+  std::mt19937_64 rng(7);
+  std::vector<std::uint64_t> random(5000);
+  for (auto& w : random) w = rng();
+  EXPECT_EQ(roundTrip(random), random);
+
+  std::vector<std::uint64_t> extremes;
+  for (int i = 0; i < 1000; ++i)
+    extremes.push_back(i % 2 == 0 ? 0 : std::numeric_limits<std::uint64_t>::max());
+  EXPECT_EQ(roundTrip(extremes), extremes);
+
+  std::vector<std::uint64_t> specials;
+  for (const double d :
+       {0.0, -0.0, std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::denorm_min(),
+        std::numeric_limits<double>::quiet_NaN()}) {
+    for (int i = 0; i < 50; ++i) specials.push_back(std::bit_cast<std::uint64_t>(d));
+  }
+  specials.push_back(0x7ff0000000000001ULL);  // a signalling NaN with a payload
+  specials.push_back(0xfff8dead0000beefULL);  // a negative quiet NaN with a payload
+  EXPECT_EQ(roundTrip(specials), specials);
+}
+
+TEST(SampleCodec, RoundTripsPastTheStoredBlockLimit) {
+  // 70 000 random words: each noise plane is longer than one stored deflate block (65 535 bytes).
+  std::mt19937_64 rng(11);
+  std::vector<std::uint64_t> words(70000);
+  for (auto& w : words) w = rng();
+  EXPECT_EQ(roundTrip(words), words);
+}
+
+TEST(SampleCodec, SmoothSignalsCompress) {
+  std::vector<std::uint64_t> ramp(4096);
+  std::vector<std::uint64_t> sine(4096);
+  std::vector<std::uint64_t> constant(4096, std::bit_cast<std::uint64_t>(1.25));
+  for (std::size_t i = 0; i < ramp.size(); ++i) {
+    ramp[i] = 1'000'000 * i;  // loop_time at 1 kHz
+    sine[i] = std::bit_cast<std::uint64_t>(
+        std::sin(2.0 * std::numbers::pi * 0.25 * static_cast<double>(i) * 1e-3) + 2.0);
+  }
+  std::vector<std::uint8_t> blob;
+  EXPECT_EQ(roundTrip(ramp, &blob), ramp);
+  EXPECT_LT(blob.size(), 40U);
+  EXPECT_EQ(roundTrip(constant, &blob), constant);
+  EXPECT_LT(blob.size(), 40U);
+  EXPECT_EQ(roundTrip(sine, &blob), sine);
+  EXPECT_LT(blob.size(), 4096U * 8U / 2U);  // a smooth double costs well under half its 8 bytes
+}
+
+TEST(SampleCodec, DamagedBlobsAreRefused) {
+  std::mt19937_64 rng(3);
+  std::vector<std::uint64_t> words(300);
+  for (auto& w : words) w = rng() >> 40U;
+  ColumnEncoder encoder;
+  std::vector<std::uint8_t> blob;
+  encoder.encode(words, blob);
+  ColumnDecoder decoder;
+  std::vector<std::uint64_t> out;
+  auto expect_corrupt = [&](std::vector<std::uint8_t> bad, std::size_t count) {
+    try {
+      decoder.decode(bad, count, out);
+      ADD_FAILURE() << "accepted a damaged blob";
+    } catch (const StoreError& e) {
+      EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt) << e.what();
+    }
+  };
+  expect_corrupt({}, 300);
+  expect_corrupt(std::vector<std::uint8_t>(
+                    blob.begin(), blob.begin() + static_cast<std::ptrdiff_t>(blob.size() / 2)),
+                300);
+  expect_corrupt(blob, 299);
+  auto wrong_format = blob;
+  wrong_format[0] = 9;
+  expect_corrupt(wrong_format, 300);
+  auto trailing = blob;
+  trailing.push_back(0);
+  expect_corrupt(trailing, 300);
+}
+
+}  // namespace
+}  // namespace hybridarm::core

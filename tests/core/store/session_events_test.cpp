@@ -1,0 +1,47 @@
+#include <gtest/gtest.h>
+
+#include "core/store/session_recording.h"
+
+namespace hybridarm::core {
+namespace {
+
+TEST(SessionEvents, AFaultIsOneEventWithItsCodeAndTheClinicianSentence) {
+  SupervisorEvent ev;
+  ev.kind = SupervisorEventKind::kFaultLatched;
+  ev.fault = FaultCode::kEmergencyStop;
+  const auto out = sessionEventsFor(ev, 1'500'000);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].kind, EventKind::kFault);
+  EXPECT_EQ(out[0].code, static_cast<std::int64_t>(FaultCode::kEmergencyStop));
+  EXPECT_EQ(out[0].t_ns, 1'500'000);
+  EXPECT_EQ(out[0].actor, Actor::kSupervisor);
+  EXPECT_NE(out[0].text.find(std::string(clinicianMessage(FaultCode::kEmergencyStop))),
+            std::string::npos);
+}
+
+TEST(SessionEvents, EachEngagedLimitIsItsOwnEvent) {
+  SupervisorEvent ev;
+  ev.kind = SupervisorEventKind::kLimitEngaged;
+  ev.limits =
+      limitBit(SafetyLimit::kVelocity) | limitBit(SafetyLimit::kMotorPeak);
+  const auto out = sessionEventsFor(ev, 0);
+  ASSERT_EQ(out.size(), 2U);
+  EXPECT_EQ(out[0].kind, EventKind::kLimitHit);
+  EXPECT_EQ(out[0].text, std::string(limitName(SafetyLimit::kVelocity)));
+  EXPECT_EQ(out[1].text, std::string(limitName(SafetyLimit::kMotorPeak)));
+}
+
+TEST(SessionEvents, PhaseChangesAreNotRecordedAndStateChangesAreNotes) {
+  SupervisorEvent ev;
+  ev.kind = SupervisorEventKind::kPhaseChanged;
+  EXPECT_TRUE(sessionEventsFor(ev, 0).empty());
+  ev.kind = SupervisorEventKind::kStateChanged;
+  ev.from = SupervisorState::kReady;
+  ev.to = SupervisorState::kRunning;
+  const auto out = sessionEventsFor(ev, 0);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].kind, EventKind::kNote);
+}
+
+}  // namespace
+}  // namespace hybridarm::core

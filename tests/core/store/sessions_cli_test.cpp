@@ -1,0 +1,126 @@
+// `hybridarm-cli sessions list|show|export` (#5), run as a process against a database the test
+// writes through the store.
+#include <gtest/gtest.h>
+
+#include "core/store/recorder.h"
+#include "core/store/session_store.h"
+#include "tests/core/store/store_test_support.h"
+#include "tests/support/run_process.h"
+
+namespace hybridarm::core {
+namespace {
+
+namespace fs = std::filesystem;
+using test::runProcess;
+
+class SessionsCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto store = SessionStore::open(db_);
+    id_ = test::beginTestSession(*store, "P-0042");
+    recordSamples(*store);
+    store->logEvent(id_, {0, 5'000'000, EventKind::kNote, std::nullopt, "patient reports pain",
+                          Actor::kTherapist, "Dr. Example"});
+    store->logParameterChange(
+        id_, {0, 7'000'000, "controller.gain", "1", "2", Actor::kTherapist, "Dr. Example"});
+    store->endSession(id_, EndReason::kCompleted, 1'797'000'600'000'000'000);
+    other_ = test::beginTestSession(*store, "P-0099");
+  }
+
+  void recordSamples(SessionStore& store) {
+    SpscRing<TelemetrySample> ring(1024);
+    Recorder recorder(store, id_, ring);
+    recorder.start();
+    for (std::uint64_t i = 0; i < 500; ++i) {
+      TelemetrySample s{};
+      s.cycle = i;
+      s.loop_time_ns = static_cast<std::int64_t>(i) * 1'000'000;
+      s.sensors.joints[0].q_rad = 0.001 * static_cast<double>(i);
+      ring.push(s);
+    }
+    recorder.stop();
+  }
+
+  std::vector<std::string> cli(std::vector<std::string> args) {
+    std::vector<std::string> argv{HYBRIDARM_CLI, "sessions"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  }
+
+  test::TempDir dir_;
+  fs::path db_ = dir_.file("clinic.sqlite");
+  std::int64_t id_ = 0;
+  std::int64_t other_ = 0;
+};
+
+TEST_F(SessionsCli, ListsAndFiltersByPatient) {
+  auto r = runProcess(cli({"list", "--db", db_.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("P-0042"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("P-0099"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 sessions"), std::string::npos) << r.out;
+  r = runProcess(cli({"list", "--db", db_.string(), "--patient", "P-0042"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("P-0099"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("completed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 session\n"), std::string::npos) << r.out;
+}
+
+TEST_F(SessionsCli, ShowsSetupChannelsAndEvents) {
+  const auto r = runProcess(cli({"show", std::to_string(id_), "--db", db_.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* text : {"P-0042", "Dr. Example", "J2.truth.Qh", "rad", "patient reports pain",
+                           "controller.gain", "complete, 500 samples written"}) {
+    EXPECT_NE(r.out.find(text), std::string::npos) << text << "\n" << r.out;
+  }
+}
+
+TEST_F(SessionsCli, ExportsCsvWithUnitsAndPseudonymizes) {
+  const auto csv = dir_.file("s.csv");
+  const auto events = dir_.file("e.csv");
+  const auto r =
+      runProcess(cli({"export", std::to_string(id_), "--db", db_.string(), "--csv", csv.string(),
+                      "--channels", "J2.q,cycle", "--events", events.string(), "--pseudonymize"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote 500 samples"), std::string::npos) << r.out;
+  const std::string text = test::fileBytes(csv);
+  EXPECT_NE(text.find("\nt [s],J2.q [rad],cycle [-]\n0.000000000,0,0\n0.001000000,0.001,1\n"),
+            std::string::npos)
+      << text.substr(0, 600);
+  const std::string all = text + test::fileBytes(events);
+  EXPECT_EQ(all.find("Example"), std::string::npos);
+  EXPECT_EQ(all.find("patient reports pain"), std::string::npos);
+  EXPECT_NE(all.find("controller.gain"), std::string::npos);
+}
+
+TEST_F(SessionsCli, ErrorsHaveTheirExitCodes) {
+  auto r = runProcess(cli({"show", "999", "--db", db_.string()}));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no session 999"), std::string::npos) << r.err;
+  r = runProcess(cli({"export", std::to_string(id_), "--db", db_.string()}));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--csv FILE is required"), std::string::npos) << r.err;
+  r = runProcess(cli({"export", std::to_string(id_), "--db", db_.string(), "--csv",
+                      dir_.file("x.csv").string(), "--channels", "J2.nope"}));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no channel 'J2.nope'"), std::string::npos) << r.err;
+  r = runProcess(cli({"list", "--db", db_.string(), "--end-reason", "exploded"}));
+  EXPECT_EQ(r.exit_code, 2);
+  r = runProcess(cli({"frobnicate"}));
+  EXPECT_EQ(r.exit_code, 2);
+  r = runProcess(cli({"show", "abc", "--db", db_.string()}));
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST_F(SessionsCli, TheDefaultDatabaseIsTheGuisAppDataFile) {
+  const auto xdg = dir_.file("xdg");
+  const auto r = runProcess(
+      {"/usr/bin/env", "XDG_DATA_HOME=" + xdg.string(), HYBRIDARM_CLI, "sessions", "list"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(xdg.string() + "/HybridArm/hybridarm/hybridarm.sqlite"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(xdg)) << "listing creates nothing";
+}
+
+}  // namespace
+}  // namespace hybridarm::core

@@ -1,0 +1,317 @@
+// Opening a session database: creation with mode 0600, and every refusal of issue #5, each
+// leaving the file untouched.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstring>
+
+#include "core/store/database_open.h"
+#include "core/store/schema.h"
+#include "core/store/session_review.h"
+#include "core/store/session_store.h"
+#include "tests/core/store/store_test_support.h"
+
+namespace hybridarm::core {
+namespace {
+
+namespace fs = std::filesystem;
+
+using test::fileBytes;
+using test::TempDir;
+
+unsigned modeOf(const fs::path& p) {
+  struct stat st {};
+  EXPECT_EQ(::stat(p.c_str(), &st), 0) << p;
+  return st.st_mode & 0777U;
+}
+
+// Runs `f` and returns the StoreError it throws; fails the test when it throws nothing.
+template <typename F>
+StoreError refusal(F f) {
+  try {
+    f();
+  } catch (const StoreError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "nothing was refused";
+  return StoreError(StoreErrorKind::kDatabase, "");
+}
+
+void rawExec(const fs::path& p, const char* sql) {
+  sqlite::Database db(p.string(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  db.exec(sql);
+}
+
+// A HybridArm database with `patients` rows of 300-byte notes (a few dozen pages), in one
+// transaction, checkpointed and closed; the writer lock file it leaves is removed.
+void makeStoreWithPatients(const fs::path& p, int patients) {
+  {
+    auto store = SessionStore::open(p);
+    store->withDatabase([&](sqlite::Database& db) {
+      sqlite::Transaction tx(db);
+      sqlite::Statement st(
+          db, "INSERT INTO patient (code, affected_side, notes) VALUES (?1, 'unknown', ?2)");
+      for (int i = 0; i < patients; ++i) {
+        st.reset();
+        st.bind(1, std::string_view("P-" + std::to_string(i)))
+            .bind(2, std::string_view(std::string(300, 'n')))
+            .run();
+      }
+      tx.commit();
+    });
+  }
+  fs::remove(writerLockPath(p));
+}
+
+TEST(StoreOpen, CreatesTheFileWithMode0600WhateverTheUmask) {
+  TempDir dir;
+  const auto path = dir.file("new.sqlite");
+  const mode_t old = ::umask(0);
+  auto store = SessionStore::open(path);
+  ::umask(old);
+  EXPECT_TRUE(store->created());
+  EXPECT_EQ(modeOf(path), 0600U);
+  test::beginTestSession(*store);
+  EXPECT_EQ(modeOf(fs::path(path.string() + "-wal")), 0600U);
+  EXPECT_EQ(modeOf(fs::path(path.string() + "-shm")), 0600U);
+  EXPECT_EQ(modeOf(writerLockPath(path)), 0600U);
+  store.reset();
+  auto again = SessionStore::open(path);
+  EXPECT_FALSE(again->created());
+}
+
+TEST(StoreOpen, MissingDirectoryIsNamed) {
+  TempDir dir;
+  const auto e = refusal([&] { (void)SessionStore::open(dir.file("no/such/dir/x.sqlite")); });
+  EXPECT_EQ(e.kind(), StoreErrorKind::kNotFound);
+  EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+}
+
+TEST(StoreOpen, ANonDatabaseFileIsRefusedUntouched) {
+  TempDir dir;
+  const auto path = dir.file("notes.sqlite");
+  test::writeBytes(path, std::string("Therapy notes, not a database.\n") + std::string(5000, 'x'));
+  const std::string before = fileBytes(path);
+  const auto e = refusal([&] { (void)SessionStore::open(path); });
+  EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt);
+  EXPECT_NE(std::string(e.what()).find("not a SQLite database"), std::string::npos) << e.what();
+  EXPECT_EQ(fileBytes(path), before);
+  EXPECT_FALSE(fs::exists(writerLockPath(path)));
+  EXPECT_EQ(refusal([&] { (void)SessionReview::open(path); }).kind(), StoreErrorKind::kCorrupt);
+  EXPECT_EQ(fileBytes(path), before);
+}
+
+TEST(StoreOpen, DamagedPagesFailQuickCheckAndAreRefusedUntouched) {
+  TempDir dir;
+  const auto path = dir.file("damaged.sqlite");
+  makeStoreWithPatients(path, 600);
+  ASSERT_FALSE(fs::exists(path.string() + "-wal")) << "closing should have checkpointed";
+  std::string bytes = fileBytes(path);
+  const std::size_t page = 4096;
+  ASSERT_GT(bytes.size(), 8 * page);
+  for (std::size_t i = 5 * page; i < 6 * page; ++i) bytes[i] = static_cast<char>(0xa5);
+  test::writeBytes(path, bytes);
+  const auto e = refusal([&] { (void)SessionStore::open(path); });
+  EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt);
+  EXPECT_NE(std::string(e.what()).find("damaged"), std::string::npos) << e.what();
+  EXPECT_EQ(fileBytes(path), bytes);
+  EXPECT_FALSE(fs::exists(writerLockPath(path)));
+}
+
+TEST(StoreOpen, AForeignSqliteDatabaseIsRefusedUntouched) {
+  TempDir dir;
+  const auto path = dir.file("other-app.sqlite");
+  rawExec(path,
+          "PRAGMA journal_mode = WAL; CREATE TABLE customers (id INTEGER PRIMARY KEY, name TEXT); "
+          "INSERT INTO customers (name) VALUES ('x');");
+  const std::string before = fileBytes(path);
+  const auto e = refusal([&] { (void)SessionStore::open(path); });
+  EXPECT_EQ(e.kind(), StoreErrorKind::kForeign);
+  EXPECT_NE(std::string(e.what()).find("another application"), std::string::npos) << e.what();
+  EXPECT_EQ(fileBytes(path), before);
+  EXPECT_FALSE(fs::exists(writerLockPath(path)));
+
+  const auto tagged = dir.file("tagged.sqlite");
+  rawExec(tagged, "PRAGMA application_id = 1234; CREATE TABLE t (x);");
+  EXPECT_EQ(refusal([&] { (void)SessionStore::open(tagged); }).kind(), StoreErrorKind::kForeign);
+  EXPECT_EQ(refusal([&] { (void)SessionReview::open(tagged); }).kind(), StoreErrorKind::kForeign);
+}
+
+TEST(StoreOpen, ANewerSchemaIsRefusedUntouched) {
+  TempDir dir;
+  const auto path = dir.file("future.sqlite");
+  makeStoreWithPatients(path, 1);
+  rawExec(path, ("PRAGMA user_version = " + std::to_string(kSchemaVersion + 1)).c_str());
+  const std::string before = fileBytes(path);
+  const auto e = refusal([&] { (void)SessionStore::open(path); });
+  EXPECT_EQ(e.kind(), StoreErrorKind::kNewerSchema);
+  EXPECT_NE(std::string(e.what()).find("newer HybridArm"), std::string::npos) << e.what();
+  EXPECT_EQ(refusal([&] { (void)SessionReview::open(path); }).kind(), StoreErrorKind::kNewerSchema);
+  EXPECT_EQ(fileBytes(path), before);
+}
+
+// Read-only: as root, chmod stops nobody, so the refusal runs in a child that has dropped to the
+// unprivileged user "nobody" (65534), for whom a 0444 file in a 0755 directory really is
+// read-only. Without root the test process itself is that user.
+std::pair<int, std::string> openAsUnprivileged(const fs::path& path, bool review) {
+  std::array<int, 2> fds{};
+  if (::pipe(fds.data()) != 0) return {-1, "pipe failed"};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    std::string result;
+    if (::geteuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) {
+      result = "skip: cannot drop to uid 65534";
+    } else {
+      try {
+        if (review) {
+          (void)SessionReview::open(path)->listSessions();
+          result = "opened";
+        } else {
+          (void)SessionStore::open(path);
+          result = "opened";
+        }
+      } catch (const StoreError& e) {
+        result = std::string(storeErrorKindName(e.kind())) + ": " + e.what();
+      }
+    }
+    const ssize_t written = ::write(fds[1], result.data(), result.size());
+    ::_exit(written < 0 ? 3 : 0);
+  }
+  ::close(fds[1]);
+  std::string out;
+  std::array<char, 1024> buf{};
+  for (ssize_t n; (n = ::read(fds[0], buf.data(), buf.size())) > 0;)
+    out.append(buf.data(), static_cast<std::size_t>(n));
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return {status, out};
+}
+
+TEST(StoreOpen, AReadOnlyFileIsRefusedForWritingAndReadableForReview) {
+  TempDir dir;
+  fs::permissions(dir.path(), fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                                  fs::perms::others_read | fs::perms::others_exec);
+  const auto path = dir.file("archive.sqlite");
+  {
+    auto store = SessionStore::open(path);
+    test::beginTestSession(*store);
+  }
+  fs::permissions(path, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  const std::string before = fileBytes(path);
+  const auto [status, text] = openAsUnprivileged(path, false);
+  if (text.rfind("skip", 0) == 0) GTEST_SKIP() << text;
+  EXPECT_EQ(status, 0);
+  EXPECT_EQ(text.rfind("read-only", 0), 0U) << text;
+  EXPECT_NE(text.find("recording needs write access"), std::string::npos) << text;
+  EXPECT_EQ(fileBytes(path), before);
+  // The directory is not writable for that user either, so no -shm can be made: review still works
+  // with SQLite's read-only access to a checkpointed WAL database.
+  const auto [review_status, review_text] = openAsUnprivileged(path, true);
+  EXPECT_EQ(review_status, 0);
+  EXPECT_EQ(review_text, "opened");
+}
+
+TEST(StoreOpen, ASecondWriterIsRefusedAndAReaderIsWelcome) {
+  TempDir dir;
+  const auto path = dir.file("shared.sqlite");
+  auto first = SessionStore::open(path);
+  const std::int64_t id = test::beginTestSession(*first);
+  const auto e = refusal([&] { (void)SessionStore::open(path); });
+  EXPECT_EQ(e.kind(), StoreErrorKind::kLocked);
+  EXPECT_NE(std::string(e.what()).find("another HybridArm process is writing"), std::string::npos)
+      << e.what();
+  auto review = SessionReview::open(path);
+  ASSERT_EQ(review->listSessions().size(), 1U);
+  EXPECT_EQ(review->listSessions()[0].id, id);
+  first.reset();
+  EXPECT_NO_THROW((void)SessionStore::open(path));
+}
+
+TEST(StoreOpen, AnotherProgramsWriteTransactionIsRefused) {
+  TempDir dir;
+  const auto path = dir.file("busy.sqlite");
+  makeStoreWithPatients(path, 1);
+  sqlite::Database other(path.string(), SQLITE_OPEN_READWRITE);
+  other.exec("BEGIN IMMEDIATE");
+  OpenOptions quick;
+  quick.busy_timeout_ms = 50;
+  const auto e = refusal([&] { (void)SessionStore::open(path, quick); });
+  EXPECT_EQ(e.kind(), StoreErrorKind::kLocked);
+  EXPECT_NE(std::string(e.what()).find("another program"), std::string::npos) << e.what();
+  other.exec("ROLLBACK");
+  EXPECT_NO_THROW((void)SessionStore::open(path, quick));  // and the writer lock was released
+}
+
+TEST(StoreOpen, ReviewRefusesMissingAndEmptyFiles) {
+  TempDir dir;
+  EXPECT_EQ(refusal([&] { (void)SessionReview::open(dir.file("none.sqlite")); }).kind(),
+            StoreErrorKind::kNotFound);
+  test::writeBytes(dir.file("empty.sqlite"), "");
+  EXPECT_EQ(refusal([&] { (void)SessionReview::open(dir.file("empty.sqlite")); }).kind(),
+            StoreErrorKind::kNotFound);
+  EXPECT_FALSE(fs::exists(dir.file("none.sqlite")));
+}
+
+TEST(Schema, ForwardMigrationsRunInOrderAndKeepData) {
+  TempDir dir;
+  const auto path = dir.file("migrate.sqlite");
+  makeStoreWithPatients(path, 3);
+  sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE);
+  const std::array steps{
+      Migration{1, schemaMigrations()[0].sql},
+      Migration{2, "ALTER TABLE patient ADD COLUMN ward TEXT; CREATE TABLE extra (x);"},
+      Migration{3, "CREATE INDEX patient_by_ward ON patient(ward);"}};
+  {
+    sqlite::Transaction tx(db);
+    applyMigrations(db, steps);
+    tx.commit();
+  }
+  EXPECT_EQ(db.queryInt("PRAGMA user_version"), 3);
+  EXPECT_EQ(db.queryInt("SELECT count(*) FROM patient"), 3);
+  EXPECT_EQ(db.queryInt("SELECT count(*) FROM sqlite_schema WHERE name = 'patient_by_ward'"), 1);
+}
+
+TEST(Schema, AFailingMigrationLeavesTheDatabaseAsItWas) {
+  TempDir dir;
+  const auto path = dir.file("rollback.sqlite");
+  makeStoreWithPatients(path, 1);
+  sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE);
+  const std::array steps{Migration{1, schemaMigrations()[0].sql},
+                         Migration{2, "CREATE TABLE ok (x);"},
+                         Migration{3, "CREATE TABLE broken (;"}};
+  try {
+    sqlite::Transaction tx(db);
+    applyMigrations(db, steps);
+    tx.commit();
+    ADD_FAILURE() << "a broken migration was accepted";
+  } catch (const StoreError&) {
+  }
+  EXPECT_EQ(db.queryInt("PRAGMA user_version"), 1);
+  EXPECT_EQ(db.queryInt("SELECT count(*) FROM sqlite_schema WHERE name = 'ok'"), 0);
+  const std::array gap{Migration{1, schemaMigrations()[0].sql},
+                       Migration{3, "CREATE TABLE t3 (x);"}};
+  sqlite::Transaction tx(db);
+  EXPECT_THROW(applyMigrations(db, gap), StoreError);
+}
+
+TEST(Schema, OurFilesCarryTheApplicationIdAndVersion) {
+  TempDir dir;
+  const auto path = dir.file("ids.sqlite");
+  makeStoreWithPatients(path, 1);
+  sqlite::Database db(path.string(), SQLITE_OPEN_READONLY);
+  EXPECT_EQ(db.queryInt("PRAGMA application_id"), kApplicationId);
+  EXPECT_EQ(db.queryInt("PRAGMA user_version"), kSchemaVersion);
+  EXPECT_EQ(db.queryInt("PRAGMA page_size"), 4096);
+  sqlite::Statement mode(db, "PRAGMA journal_mode");
+  ASSERT_TRUE(mode.step());
+  EXPECT_EQ(mode.columnText(0), "wal");
+}
+
+}  // namespace
+}  // namespace hybridarm::core
