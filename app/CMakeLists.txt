@@ -8,8 +8,18 @@ add_library(hybridarm_app_common STATIC common/profile_option.cpp)
 target_include_directories(hybridarm_app_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hybridarm_app_common PUBLIC hybridarm_core Qt6::Core PRIVATE hybridarm_warnings)
 
-add_executable(hybridarm gui/main.cpp)
-target_link_libraries(hybridarm PRIVATE hybridarm_ui hybridarm_app_common hybridarm_warnings)
+# The GUI's composition (simulated-exoskeleton connector and the objects main() wires) is a
+# library so that the UI tests and benchmarks build exactly what the application runs.
+add_library(hybridarm_gui STATIC gui/sim_connector.cpp gui/gui_app.cpp)
+target_include_directories(hybridarm_gui PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hybridarm_gui PUBLIC hybridarm_ui hybridarm_device_sim PRIVATE hybridarm_warnings)
+
+add_executable(hybridarm gui/main.cpp gui/hybridarm.qrc)
+set_target_properties(hybridarm PROPERTIES AUTORCC ON)
+target_link_libraries(hybridarm PRIVATE hybridarm_gui hybridarm_app_common hybridarm_warnings)
+install(FILES ${PROJECT_SOURCE_DIR}/resources/hybridarm.desktop DESTINATION share/applications)
+install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/hybridarm.svg DESTINATION share/icons/hicolor/scalable/apps)
+install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/hybridarm.png DESTINATION share/icons/hicolor/256x256/apps)
 
 add_executable(hybridarm-cli
   cli/main.cpp

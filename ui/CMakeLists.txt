@@ -1,13 +1,39 @@
-# hybridarm_ui: Qt 6 Widgets and QCustomPlot. Talks to core only through its public headers.
+# hybridarm_ui: Qt 6 Widgets and QCustomPlot. Talks to core through its public headers only: the
+# control facade (core/control), the session store (core/store) and the models. Never device/.
 set(CMAKE_AUTOMOC ON)
 
 add_library(hybridarm_ui STATIC
   figure_plot.cpp
   paper_figures_panel.cpp
+  plot_style.cpp
+  config_json.cpp
+  live_trace_buffer.cpp
+  facade_adapter.cpp
+  session_database.cpp
+  session_controller.cpp
+  emergency_stop_filter.cpp
+  field_row.cpp
+  mode_panel.cpp
+  parameters_panel.cpp
+  live_plot_panel.cpp
+  therapy_controls.cpp
+  therapy_page.cpp
+  patient_dialog.cpp
+  session_bar.cpp
+  session_status_bar.cpp
+  session_list_model.cpp
+  review_summary.cpp
+  review_plot.cpp
+  review_panel.cpp
   main_window.cpp
+  device_connector.h
 )
 add_library(hybridarm::ui ALIAS hybridarm_ui)
 target_include_directories(hybridarm_ui PUBLIC ${PROJECT_SOURCE_DIR})
+# Qt's `emit` keyword is an empty macro; core is Qt-free and may use the word as a name
+# (SafetySupervisor::emit). Code that includes both uses Q_EMIT.
+target_compile_definitions(hybridarm_ui PUBLIC QT_NO_EMIT)
 target_link_libraries(hybridarm_ui
-  PUBLIC hybridarm_core Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6
+  PUBLIC hybridarm_core hybridarm_control hybridarm_store Qt6::Widgets Qt6::PrintSupport
+         QCustomPlotQt6::QCustomPlotQt6
   PRIVATE hybridarm_warnings)

@@ -1,24 +1,246 @@
 #include "ui/main_window.h"
 
-#include <QStatusBar>
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QFile>
+#include <QFileDialog>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSettings>
 #include <QTabWidget>
+#include <QVBoxLayout>
 
+#include "core/version.h"
+#include "ui/facade_adapter.h"
+#include "ui/live_plot_panel.h"
+#include "ui/mode_panel.h"
 #include "ui/paper_figures_panel.h"
+#include "ui/parameters_panel.h"
+#include "ui/review_panel.h"
+#include "ui/session_bar.h"
+#include "ui/session_controller.h"
+#include "ui/session_database.h"
+#include "ui/session_status_bar.h"
+#include "ui/therapy_controls.h"
+#include "ui/therapy_page.h"
 
 namespace hybridarm::ui {
 
-MainWindow::MainWindow(const core::DeviceProfile& profile, const QString& profile_source,
-                       QWidget* parent)
-    : QMainWindow(parent) {
+MainWindow::MainWindow(SessionController& controller, FacadeAdapter& adapter,
+                       SessionDatabase& database, QWidget* parent)
+    : QMainWindow(parent), controller_(controller), adapter_(adapter), database_(database) {
   setWindowTitle(tr("HybridArm"));
-  auto* tabs = new QTabWidget(this);
-  const auto* joint = profile.findJoint("J2");
-  paper_figures_ = new PaperFiguresPanel(joint != nullptr ? *joint : profile.joints.front(),
-                                         profile.gravity_m_s2, tabs);
-  tabs->addTab(paper_figures_, tr("Paper figures"));
-  setCentralWidget(tabs);
-  statusBar()->showMessage(tr("Device profile: %1 (%2)")
-                               .arg(QString::fromStdString(profile.name), profile_source));
+  const core::DeviceProfile& profile = controller_.profile().profile;
+  auto* central = new QWidget(this);
+  session_bar_ = new SessionBar(database_, central);
+  controls_ = new TherapyControls(central);
+  tabs_ = new QTabWidget(central);
+  therapy_ = new TherapyPage(controller_.joint(), profile.gravity_m_s2, tabs_);
+  review_ = new ReviewPanel(database_, tabs_);
+  paper_figures_ = new PaperFiguresPanel(controller_.joint(), profile.gravity_m_s2, tabs_);
+  tabs_->addTab(therapy_, tr("&Therapy"));
+  tabs_->addTab(review_, tr("&Review"));
+  tabs_->addTab(paper_figures_, tr("Paper &figures"));
+  auto* layout = new QVBoxLayout(central);
+  layout->addWidget(session_bar_);
+  layout->addWidget(controls_);
+  layout->addWidget(tabs_, 1);
+  setCentralWidget(central);
+  status_ = new SessionStatusBar(this);
+  setStatusBar(status_);
+  session_bar_->setProfile(QString::fromStdString(profile.name), controller_.profile().source);
+  buildMenus();
+  connectPanels();
+  status_->showStatus(controller_.status());
+  if (!database_.recovered().empty()) {
+    controls_->showNotice(tr("%n session(s) interrupted by an earlier crash were closed and kept.",
+                             nullptr, static_cast<int>(database_.recovered().size())),
+                          false);
+  }
+  if (!database_.available())
+    controls_->showNotice(tr("The session database is unavailable: %1").arg(database_.error()),
+                          true);
+}
+
+void MainWindow::connectPanels() {
+  ParametersPanel* params = therapy_->parametersPanel();
+  ModePanel* modes = therapy_->modePanel();
+  LivePlotPanel* live = therapy_->livePlot();
+  params->setChecker([this](const core::ControllerConfig& c) { return controller_.check(c); });
+  connect(modes, &ModePanel::modeSelected, params, &ParametersPanel::setMode);
+  connect(params, &ParametersPanel::applyRequested, this,
+          [this](const core::ControllerConfig& c) { controller_.apply(c); });
+  connect(session_bar_, &SessionBar::simulatedPatientChanged, params,
+          [params](SimulatedPatient p) { params->setArmLoad(p == SimulatedPatient::kRelaxedArm); });
+  connect(session_bar_, &SessionBar::profileChooseRequested, this, &MainWindow::chooseProfile);
+  connect(controls_, &TherapyControls::startClicked, this, &MainWindow::startFromPanels);
+  connect(controls_, &TherapyControls::resumeClicked, this, [this] { controller_.resume(); });
+  connect(controls_, &TherapyControls::stopClicked, &controller_, &SessionController::stop);
+  connect(controls_, &TherapyControls::emergencyStopPressed, &controller_,
+          &SessionController::emergencyStop);
+  connect(controls_, &TherapyControls::resetClicked, &controller_, &SessionController::resetFault);
+  connect(&adapter_, &FacadeAdapter::telemetry, live, &LivePlotPanel::append);
+  connect(&controller_, &SessionController::configApplied, this,
+          [params, modes](const core::ControllerConfig& c) {
+            params->setApplied(c);
+            modes->setInForce(c.mode);
+          });
+  connect(&controller_, &SessionController::profileChanged, this,
+          [this, params, live](const core::JointProfile& j) {
+            const auto& p = controller_.profile();
+            params->setJoint(j, p.profile.gravity_m_s2);
+            live->setLimits(livePlotLimits(j));
+            session_bar_->setProfile(QString::fromStdString(p.profile.name), p.source);
+          });
+  connect(&controller_, &SessionController::phaseChanged, this, [this](SessionPhase phase) {
+    controls_->setPhase(phase);
+    session_bar_->setLocked(phase != SessionPhase::kIdle);
+    if (phase == SessionPhase::kIdle && close_after_stop_) close();
+  });
+  connect(&controller_, &SessionController::faultShown, controls_, &TherapyControls::showFault);
+  connect(&controller_, &SessionController::faultCleared, controls_, &TherapyControls::clearFault);
+  connect(&controller_, &SessionController::notice, this, [this](const QString& text, bool error) {
+    controls_->showNotice(text, error);
+    status_->showMessage(text, 8000);
+  });
+  connect(&controller_, &SessionController::sessionStarted, live, [live] { live->clear(); });
+  connect(&controller_, &SessionController::statusChanged, status_, &SessionStatusBar::showStatus);
+}
+
+void MainWindow::buildMenus() {
+  QMenu* session = menuBar()->addMenu(tr("&Session"));
+  QAction* start = session->addAction(tr("&Start"), this, [this] {
+    if (controller_.phase() == SessionPhase::kPaused) {
+      controller_.resume();
+    } else {
+      startFromPanels();
+    }
+  });
+  start->setShortcut(QKeySequence(Qt::Key_F5));
+  QAction* stop = session->addAction(tr("S&top"), &controller_, &SessionController::stop);
+  stop->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_F5));
+  QAction* estop = session->addAction(tr("&Emergency stop\tSpace, Esc"), &controller_,
+                                      &SessionController::emergencyStop);
+  estop->setToolTip(tr("Space and Esc stop the exoskeleton from anywhere in the application"));
+  session->addAction(tr("&Reset fault"), &controller_, &SessionController::resetFault);
+  session->addSeparator();
+  QAction* patient =
+      session->addAction(tr("&New patient…"), session_bar_, &SessionBar::createPatient);
+  patient->setShortcut(QKeySequence::New);
+  session->addSeparator();
+  QAction* quit = session->addAction(tr("&Quit"), this, &QWidget::close);
+  quit->setShortcut(QKeySequence::Quit);
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  QMenu* theme = view->addMenu(tr("&Theme"));
+  auto* themes = new QActionGroup(this);
+  const Theme current = parseTheme(QSettings().value(QStringLiteral("view/theme")).toString());
+  for (const auto& [t, name] :
+       {std::pair{Theme::kSystem, tr("&System")}, std::pair{Theme::kLight, tr("&Light")},
+        std::pair{Theme::kDark, tr("&Dark")}}) {
+    QAction* a = theme->addAction(name, this, [this, t = t] { setTheme(t); });
+    a->setCheckable(true);
+    a->setChecked(t == current);
+    themes->addAction(a);
+  }
+  QAction* full = view->addAction(tr("&Full screen"), this,
+                                  [this] { setWindowState(windowState() ^ Qt::WindowFullScreen); });
+  full->setShortcut(QKeySequence::FullScreen);
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&About HybridArm"), this, [this] {
+    QMessageBox::about(
+        this, tr("About HybridArm"),
+        tr("<b>HybridArm</b> %1<br>Therapy sessions on the hybrid pneumatic / electric arm "
+           "exoskeleton."
+           "<br><br>Space or Esc: emergency stop, anywhere in the application.<br>Database: %2")
+            .arg(QString::fromUtf8(core::kSoftwareVersion.data(),
+                                   static_cast<qsizetype>(core::kSoftwareVersion.size())),
+                 database_.displayPath().toHtmlEscaped()));
+  });
+}
+
+void MainWindow::setTheme(Theme theme) {
+  QSettings().setValue(QStringLiteral("view/theme"), themeName(theme));
+  if (theme == Theme::kSystem) {
+    controls_->showNotice(tr("The system theme is used from the next start."), false);
+    return;
+  }
+  applyTheme(*qApp, theme);
+}
+
+void MainWindow::startFromPanels() {
+  SessionSetup setup;
+  setup.patient_id = session_bar_->patientId();
+  setup.patient_code = session_bar_->patientCode();
+  setup.therapist = session_bar_->therapist();
+  setup.simulated_patient = session_bar_->simulatedPatient();
+  core::ControllerConfig config = therapy_->parametersPanel()->config();
+  controller_.start(setup, config);
+}
+
+void MainWindow::chooseProfile() {
+  const QString path = QFileDialog::getOpenFileName(this, tr("Device profile"), QString(),
+                                                    tr("Device profiles (*.json)"));
+  if (path.isEmpty()) return;
+  ProfileChoice choice;
+  try {
+    choice.profile = core::loadProfileFile(path.toStdString());
+  } catch (const std::exception& e) {
+    controls_->showNotice(
+        tr("The profile cannot be used: %1").arg(QString::fromStdString(e.what())), true);
+    return;
+  }
+  QFile file(path);
+  if (file.open(QIODevice::ReadOnly)) choice.json = file.readAll().toStdString();
+  choice.source = path;
+  if (!controller_.setProfile(std::move(choice)))
+    QSettings().setValue(QStringLiteral("device/profile"), path);
+}
+
+void MainWindow::restoreSettings() {
+  QSettings s;
+  restoreGeometry(s.value(QStringLiteral("window/geometry")).toByteArray());
+  restoreState(s.value(QStringLiteral("window/state")).toByteArray());
+  tabs_->setCurrentIndex(s.value(QStringLiteral("window/tab"), 0).toInt());
+  session_bar_->setTherapist(s.value(QStringLiteral("session/therapist")).toString());
+  session_bar_->selectPatient(s.value(QStringLiteral("session/patient")).toString());
+  session_bar_->setSimulatedPatient(static_cast<SimulatedPatient>(
+      s.value(QStringLiteral("session/simulated_patient"), 0).toInt()));
+  therapy_->livePlot()->setWindowSeconds(s.value(QStringLiteral("plot/window_s"), 10.0).toDouble());
+  therapy_->livePlot()->setAutoscale(s.value(QStringLiteral("plot/autoscale"), true).toBool());
+}
+
+void MainWindow::saveSettings() const {
+  QSettings s;
+  s.setValue(QStringLiteral("window/geometry"), saveGeometry());
+  s.setValue(QStringLiteral("window/state"), saveState());
+  s.setValue(QStringLiteral("window/tab"), tabs_->currentIndex());
+  s.setValue(QStringLiteral("session/therapist"), session_bar_->therapist());
+  s.setValue(QStringLiteral("session/patient"), session_bar_->patientCode());
+  s.setValue(QStringLiteral("session/simulated_patient"),
+             static_cast<int>(session_bar_->simulatedPatient()));
+  s.setValue(QStringLiteral("plot/window_s"), therapy_->livePlot()->windowSeconds());
+  s.setValue(QStringLiteral("plot/autoscale"), therapy_->livePlot()->autoscale());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (controller_.sessionOpen()) {
+    const auto answer = QMessageBox::question(
+        this, tr("Session running"),
+        tr("A session is running. Stop it (the motor ramps down and the recording "
+           "is saved) and quit?"));
+    event->ignore();
+    if (answer == QMessageBox::Yes) {
+      close_after_stop_ = true;
+      controller_.stop();
+    }
+    return;
+  }
+  saveSettings();
+  event->accept();
 }
 
 }  // namespace hybridarm::ui

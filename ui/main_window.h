@@ -1,25 +1,68 @@
 #pragma once
-/// The application's main window. It composes panels and nothing else. GUI thread only.
+/// The application's main window. It composes the panels and nothing else: the session bar and
+/// the always-visible therapy controls (Start, Stop, Emergency stop, the fault banner) above
+/// three tabs (Therapy: mode, settings and live plots; Review; Paper figures), the status bar, and
+/// the menus. The panels talk to the session controller through the connections made here.
+/// Geometry, the open tab and the session bar's choices persist in QSettings. GUI thread only.
 
 #include <QMainWindow>
 
-#include "core/profile/device_profile.h"
+#include "ui/plot_style.h"
+
+class QTabWidget;
 
 namespace hybridarm::ui {
 
+class FacadeAdapter;
 class PaperFiguresPanel;
+class ReviewPanel;
+class SessionBar;
+class SessionController;
+class SessionDatabase;
+class SessionStatusBar;
+class TherapyControls;
+class TherapyPage;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
-  MainWindow(const core::DeviceProfile& profile, const QString& profile_source,
+  MainWindow(SessionController& controller, FacadeAdapter& adapter, SessionDatabase& database,
              QWidget* parent = nullptr);
 
-  [[nodiscard]] PaperFiguresPanel* paperFigures() const { return paper_figures_; }
+  [[nodiscard]] SessionBar* sessionBar() const noexcept { return session_bar_; }
+  [[nodiscard]] TherapyControls* therapyControls() const noexcept { return controls_; }
+  [[nodiscard]] TherapyPage* therapyPage() const noexcept { return therapy_; }
+  [[nodiscard]] ReviewPanel* reviewPanel() const noexcept { return review_; }
+  [[nodiscard]] PaperFiguresPanel* paperFigures() const noexcept { return paper_figures_; }
+  [[nodiscard]] SessionStatusBar* sessionStatusBar() const noexcept { return status_; }
+  [[nodiscard]] QTabWidget* tabs() const noexcept { return tabs_; }
+
+  /// Starts a session with what the session bar and the settings hold (as Start does).
+  void startFromPanels();
+  void restoreSettings();
+  void saveSettings() const;
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
 
  private:
+  void connectPanels();
+  void buildMenus();
+  void chooseProfile();
+  void setTheme(Theme theme);
+
+  SessionController& controller_;
+  FacadeAdapter& adapter_;
+  SessionDatabase& database_;
+  SessionBar* session_bar_;
+  TherapyControls* controls_;
+  QTabWidget* tabs_;
+  TherapyPage* therapy_;
+  ReviewPanel* review_;
   PaperFiguresPanel* paper_figures_;
+  SessionStatusBar* status_;
+  bool close_after_stop_ = false;
 };
 
 }  // namespace hybridarm::ui

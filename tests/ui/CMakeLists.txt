@@ -1,0 +1,27 @@
+# UI tests. Widgets are tested with QtTest on the offscreen platform (QT_QPA_PLATFORM=offscreen);
+# the data structures without widgets with GoogleTest. Screenshots go to
+# ${PROJECT_BINARY_DIR}/test-artifacts for review.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+set(HYBRIDARM_TEST_ARTIFACTS ${PROJECT_BINARY_DIR}/test-artifacts)
+
+# hybridarm_add_qt_test(NAME <name> SOURCES <files...> LIBS <targets...>)
+function(hybridarm_add_qt_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  set_target_properties(${T_NAME} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} Qt6::Test hybridarm_warnings)
+  target_include_directories(${T_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${T_NAME} PRIVATE HYBRIDARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             HYBRIDARM_TEST_ARTIFACTS="${HYBRIDARM_TEST_ARTIFACTS}")
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "ui" ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+endfunction()
+
+hybridarm_add_test(NAME ui_model_test LABELS "unit;ui"
+  SOURCES live_trace_buffer_test.cpp config_json_test.cpp
+  LIBS hybridarm_ui)
+
+hybridarm_add_qt_test(NAME ui_parameters_panel_test SOURCES parameters_panel_test.cpp LIBS hybridarm_ui)
+
+hybridarm_add_qt_test(NAME ui_therapist_session_test SOURCES therapist_session_test.cpp stored_session.cpp
+  LIBS hybridarm_gui)

@@ -1,0 +1,78 @@
+#pragma once
+/// A stored session as plots: any of its channels over the whole session, one stacked plot per
+/// unit on a shared time axis, with zoom and pan (wheel and drag along time). Every view loads
+/// min/max per pixel column from the store for the visible range only (decimated loading), so an
+/// hour-long session draws as fast as a minute. Events (faults, e-stops, mode switches, limit hits)
+/// and parameter changes are drawn as marked vertical lines. Angles are shown in degrees.
+/// GUI thread only; the SessionReview must outlive setSession()'s use of it.
+
+#include <QStringList>
+#include <QTimer>
+#include <QWidget>
+
+#include <cstdint>
+#include <vector>
+
+#include "core/store/channels.h"
+#include "core/store/store_types.h"
+
+class QCustomPlot;
+class QLineEdit;
+class QListWidget;
+
+namespace hybridarm::core {
+class SessionReview;
+}  // namespace hybridarm::core
+
+namespace hybridarm::ui {
+
+class ReviewPlot : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit ReviewPlot(QWidget* parent = nullptr);
+
+  /// Shows session `id` of `review` (nullptr clears the view).
+  void setSession(core::SessionReview* review, std::int64_t id);
+  [[nodiscard]] std::int64_t sessionId() const noexcept { return session_id_; }
+  void setSelectedChannels(const QStringList& names);
+  [[nodiscard]] QStringList selectedChannels() const;
+  /// Shows [from_s, to_s] of the session's time.
+  void setTimeRange(double from_s, double to_s);
+  /// Writes the plot as PNG or PDF (by the file's suffix); false and *error when it cannot.
+  bool savePlot(const QString& path, QString* error);
+
+  [[nodiscard]] QCustomPlot* plot() const noexcept { return plot_; }
+  /// Decimated loads done (each zoom or pan that needs new data is one).
+  [[nodiscard]] int loads() const noexcept { return loads_; }
+  [[nodiscard]] int markerCount() const noexcept { return markers_; }
+  [[nodiscard]] const QString& lastError() const noexcept { return error_; }
+
+ protected:
+  void changeEvent(QEvent* event) override;
+
+ private:
+  void rebuild();
+  void reload();
+  void addMarkers();
+  void fillChannelList();
+
+  core::SessionReview* review_ = nullptr;
+  std::int64_t session_id_ = 0;
+  std::vector<core::SessionChannel> channels_;
+  std::vector<core::SessionEvent> events_;
+  std::vector<core::ParameterChange> changes_;
+  double span_from_s_ = 0.0;
+  double span_to_s_ = 1.0;
+  std::int64_t origin_ns_ = 0;
+  QCustomPlot* plot_;
+  QListWidget* channel_list_;
+  QLineEdit* channel_filter_;
+  QTimer reload_timer_;
+  QStringList selected_;
+  int loads_ = 0;
+  int markers_ = 0;
+  QString error_;
+};
+
+}  // namespace hybridarm::ui

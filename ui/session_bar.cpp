@@ -1,0 +1,140 @@
+#include "ui/session_bar.h"
+
+#include <QComboBox>
+#include <QGridLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QStandardItemModel>
+
+#include "ui/patient_dialog.h"
+#include "ui/session_database.h"
+
+namespace hybridarm::ui {
+
+SessionBar::SessionBar(SessionDatabase& database, QWidget* parent)
+    : QWidget(parent),
+      database_(database),
+      patient_(new QComboBox(this)),
+      new_patient_(new QPushButton(tr("New patient…"), this)),
+      therapist_(new QLineEdit(this)),
+      device_(new QComboBox(this)),
+      simulated_(new QComboBox(this)),
+      profile_(new QLabel(this)),
+      choose_profile_(new QPushButton(tr("Choose…"), this)) {
+  patient_->setMinimumWidth(190);
+  patient_->setToolTip(
+      tr("The patient this session is for (pseudonymous code, and name if one was given)"));
+  therapist_->setPlaceholderText(tr("your name"));
+  therapist_->setToolTip(tr("Recorded with the session and with every change of settings"));
+  therapist_->setMinimumWidth(150);
+
+  device_->addItem(tr("Simulated exoskeleton"), QStringLiteral("sim"));
+  device_->addItem(tr("CAN bus — not available yet (issue #7)"), QStringLiteral("can"));
+  if (auto* model = qobject_cast<QStandardItemModel*>(device_->model())) {
+    QStandardItem* can = model->item(1);
+    can->setFlags(can->flags() & ~(Qt::ItemIsEnabled | Qt::ItemIsSelectable));
+    can->setToolTip(tr("The CAN link to the real exoskeleton is issue #7 and is not built yet"));
+  }
+  simulated_->addItem(tr("Active patient"), static_cast<int>(SimulatedPatient::kActive));
+  simulated_->addItem(tr("Relaxed arm"), static_cast<int>(SimulatedPatient::kRelaxedArm));
+  simulated_->addItem(tr("Exoskeleton alone"), static_cast<int>(SimulatedPatient::kNobody));
+  simulated_->setToolTip(
+      tr("Who is in the simulated exoskeleton: an active patient follows the trajectory"));
+  profile_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  choose_profile_->setToolTip(tr("Load another device profile (JSON)"));
+
+  auto* grid = new QGridLayout(this);
+  grid->setContentsMargins(0, 0, 0, 0);
+  grid->setHorizontalSpacing(8);
+  int col = 0;
+  const auto add = [&](const QString& label, QWidget* w, int stretch) {
+    auto* l = new QLabel(label, this);
+    l->setBuddy(w);
+    grid->addWidget(l, 0, col++);
+    grid->addWidget(w, 0, col);
+    grid->setColumnStretch(col++, stretch);
+  };
+  add(tr("&Patient"), patient_, 2);
+  grid->addWidget(new_patient_, 0, col++);
+  add(tr("&Therapist"), therapist_, 2);
+  add(tr("&Device"), device_, 1);
+  add(tr("&In the simulation"), simulated_, 1);
+  add(tr("Profile"), profile_, 1);
+  grid->addWidget(choose_profile_, 0, col++);
+
+  connect(new_patient_, &QPushButton::clicked, this, &SessionBar::createPatient);
+  connect(choose_profile_, &QPushButton::clicked, this, &SessionBar::profileChooseRequested);
+  connect(simulated_, &QComboBox::currentIndexChanged, this,
+          [this] { Q_EMIT simulatedPatientChanged(simulatedPatient()); });
+  connect(&database_, &SessionDatabase::changed, this, &SessionBar::reloadPatients);
+  reloadPatients();
+}
+
+void SessionBar::reloadPatients() {
+  const QString current = patientCode();
+  const QSignalBlocker block(patient_);
+  patient_->clear();
+  if (!database_.available()) {
+    patient_->addItem(tr("(no database)"), QVariant::fromValue<qint64>(0));
+    return;
+  }
+  patient_->addItem(tr("Choose a patient…"), QVariant::fromValue<qint64>(0));
+  for (const core::Patient& p : database_.patients()) {
+    const QString code = QString::fromStdString(p.info.code);
+    const QString label =
+        p.info.name.empty() ? code : tr("%1 — %2").arg(code, QString::fromStdString(p.info.name));
+    patient_->addItem(label, QVariant::fromValue<qint64>(p.id));
+    patient_->setItemData(patient_->count() - 1, code, Qt::UserRole + 1);
+  }
+  selectPatient(current);
+}
+
+void SessionBar::selectPatient(const QString& code) {
+  for (int i = 1; i < patient_->count(); ++i) {
+    if (patient_->itemData(i, Qt::UserRole + 1).toString() == code) {
+      patient_->setCurrentIndex(i);
+      return;
+    }
+  }
+}
+
+std::int64_t SessionBar::patientId() const { return patient_->currentData().value<qint64>(); }
+
+QString SessionBar::patientCode() const {
+  return patient_->currentData(Qt::UserRole + 1).toString();
+}
+
+QString SessionBar::therapist() const { return therapist_->text().trimmed(); }
+
+SimulatedPatient SessionBar::simulatedPatient() const {
+  return static_cast<SimulatedPatient>(simulated_->currentData().toInt());
+}
+
+void SessionBar::setTherapist(const QString& name) { therapist_->setText(name); }
+
+void SessionBar::setSimulatedPatient(SimulatedPatient patient) {
+  simulated_->setCurrentIndex(simulated_->findData(static_cast<int>(patient)));
+}
+
+void SessionBar::setProfile(const QString& name, const QString& source) {
+  profile_->setText(name);
+  profile_->setToolTip(source);
+}
+
+void SessionBar::setLocked(bool locked) {
+  for (QWidget* w : std::initializer_list<QWidget*>{patient_, new_patient_, therapist_, device_,
+                                                    simulated_, choose_profile_}) {
+    w->setEnabled(!locked);
+  }
+}
+
+bool SessionBar::createPatient() {
+  PatientDialog dialog(database_, this);
+  if (dialog.exec() != QDialog::Accepted || !dialog.createdId()) return false;
+  reloadPatients();
+  selectPatient(dialog.codeEdit()->text().trimmed());
+  return true;
+}
+
+}  // namespace hybridarm::ui

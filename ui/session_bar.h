@@ -1,0 +1,63 @@
+#pragma once
+/// Who and what the session is for: the patient (chosen from the database, or created), the
+/// therapist, the device (the simulated exoskeleton; CAN is shown but not available until issue
+/// #7), who sits in the simulation, and the device profile. Locked while a session runs.
+/// GUI thread only.
+
+#include <QWidget>
+
+#include <cstdint>
+
+#include "ui/device_connector.h"
+
+class QComboBox;
+class QLabel;
+class QLineEdit;
+class QPushButton;
+
+namespace hybridarm::ui {
+
+class SessionDatabase;
+
+class SessionBar : public QWidget {
+  Q_OBJECT
+
+ public:
+  SessionBar(SessionDatabase& database, QWidget* parent = nullptr);
+
+  [[nodiscard]] std::int64_t patientId() const;
+  [[nodiscard]] QString patientCode() const;
+  [[nodiscard]] QString therapist() const;
+  [[nodiscard]] SimulatedPatient simulatedPatient() const;
+
+  void reloadPatients();
+  /// Selects the patient with `code` if it exists.
+  void selectPatient(const QString& code);
+  void setTherapist(const QString& name);
+  void setSimulatedPatient(SimulatedPatient patient);
+  void setProfile(const QString& name, const QString& source);
+  /// Locks the choices during a session.
+  void setLocked(bool locked);
+  /// Opens the new-patient dialog; returns whether one was created.
+  bool createPatient();
+
+  [[nodiscard]] QComboBox* patientBox() const noexcept { return patient_; }
+  [[nodiscard]] QLineEdit* therapistEdit() const noexcept { return therapist_; }
+  [[nodiscard]] QComboBox* deviceBox() const noexcept { return device_; }
+
+ signals:
+  void simulatedPatientChanged(hybridarm::ui::SimulatedPatient patient);
+  void profileChooseRequested();
+
+ private:
+  SessionDatabase& database_;
+  QComboBox* patient_;
+  QPushButton* new_patient_;
+  QLineEdit* therapist_;
+  QComboBox* device_;
+  QComboBox* simulated_;
+  QLabel* profile_;
+  QPushButton* choose_profile_;
+};
+
+}  // namespace hybridarm::ui

@@ -1,0 +1,148 @@
+#pragma once
+/// The therapy session's controller (no widgets): Start opens the device link, begins the record
+/// and starts the loop; Stop ramps the motor down, stops the loop and ends the record. Settings are
+/// checked, applied bumplessly and recorded with who changed them; supervisor events are logged;
+/// a fault is announced in plain language and cleared by an explicit reset. The views call it and
+/// listen to its signals; every refusal comes back as a sentence and as notice().
+/// Thread: GUI thread; emergencyStop() is one atomic store (FacadeAdapter::emergencyStop()).
+
+#include <QObject>
+#include <QString>
+#include <QTimer>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/control/controller_config.h"
+#include "core/profile/device_profile.h"
+#include "core/safety/supervisor_status.h"
+#include "core/store/recorder.h"
+#include "ui/device_connector.h"
+
+namespace hybridarm::core {
+class SessionRecording;
+}
+
+namespace hybridarm::ui {
+
+class FacadeAdapter;
+class SessionDatabase;
+
+/// Where the session stands, as the therapist sees it.
+enum class SessionPhase : std::uint8_t {
+  kIdle,      ///< no session: the settings wait for Start
+  kStarting,  ///< the loop runs, the supervisor arms and starts
+  kRunning,   ///< the controller drives the joint
+  kPaused,    ///< in session, not driving (after a reset): Resume or Stop
+  kFault,     ///< the supervisor's safe state: read the message, then Reset
+  kStopping,  ///< the motor ramps down; the session then ends
+};
+
+/// The device profile in use and where it came from.
+struct ProfileChoice {
+  core::DeviceProfile profile;
+  QString source;           ///< a path, or "built-in paper-j2"
+  std::string json = "{}";  ///< the profile's text, kept with each session
+};
+
+/// Who and what a session is for.
+struct SessionSetup {
+  std::int64_t patient_id = 0;
+  QString patient_code;
+  QString therapist;
+  SimulatedPatient simulated_patient = SimulatedPatient::kActive;
+};
+
+/// What the status bar shows.
+struct SessionStatus {
+  SessionPhase phase = SessionPhase::kIdle;
+  QString device;  ///< "sim", "can0", "" when no link is open
+  core::FacadeStatus facade;
+  double rate_hz = 0.0;
+  std::optional<core::RecorderStatus> recorder;  ///< while recording
+  QString database;                              ///< path, or why it is unavailable
+  bool database_ok = false;
+  QString record_error;  ///< the last failed write, "" when none
+};
+
+class SessionController : public QObject {
+  Q_OBJECT
+
+ public:
+  SessionController(DeviceConnector& connector, SessionDatabase& database, FacadeAdapter& adapter,
+                    ProfileChoice profile, QObject* parent = nullptr);
+  ~SessionController() override;
+
+  /// Opens a session; the reason when it cannot start (also sent as notice()).
+  std::optional<QString> start(const SessionSetup& setup, const core::ControllerConfig& config);
+  /// Drives again after a reset, in the same session.
+  std::optional<QString> resume();
+  /// Ends the session: motor torque ramps to zero first (at most stop_timeout_ms), then the loop
+  /// stops and the record closes. Asynchronous: phaseChanged(kIdle) follows.
+  void stop();
+  /// Checks and applies settings (bumpless while running, recorded); idle: kept for Start.
+  std::optional<QString> apply(const core::ControllerConfig& config);
+  /// Acknowledges a fault (releases a latched e-stop); accepted once its cause has cleared.
+  void resetFault();
+  /// The e-stop: the loop's stop flag first, the record after.
+  void emergencyStop() noexcept;
+  /// Why the settings could not be applied, or nullopt.
+  [[nodiscard]] std::optional<QString> check(const core::ControllerConfig& config) const;
+  /// Idle only: the reason otherwise.
+  std::optional<QString> setProfile(ProfileChoice profile);
+
+  [[nodiscard]] SessionPhase phase() const noexcept { return phase_; }
+  [[nodiscard]] bool sessionOpen() const noexcept { return link_ != nullptr; }
+  [[nodiscard]] std::int64_t sessionId() const noexcept;
+  [[nodiscard]] const core::ControllerConfig& appliedConfig() const noexcept { return applied_; }
+  [[nodiscard]] const ProfileChoice& profile() const noexcept { return profile_; }
+  [[nodiscard]] const core::JointProfile& joint() const noexcept { return joint_; }
+  [[nodiscard]] core::FaultCode fault() const noexcept { return fault_; }
+  [[nodiscard]] SessionStatus status() const;
+  void setStopTimeoutMs(int ms) { stop_timeout_.setInterval(ms); }
+
+ signals:
+  void phaseChanged(hybridarm::ui::SessionPhase phase);
+  /// A fault latched: the plain-language message and what to do.
+  void faultShown(hybridarm::core::FaultCode fault, const QString& message);
+  void faultCleared();
+  /// A sentence for the therapist; `error` for refusals and failures.
+  void notice(const QString& text, bool error);
+  void configApplied(const hybridarm::core::ControllerConfig& config);
+  void profileChanged(const hybridarm::core::JointProfile& joint);
+  void sessionStarted(std::int64_t session_id);
+  void sessionEnded(std::int64_t session_id);
+  void statusChanged(const hybridarm::ui::SessionStatus& status);
+
+ private:
+  std::optional<QString> refuse(const QString& why);
+  void onStateChanged(core::SupervisorState state, core::FaultCode fault);
+  void onEvent(const core::SupervisorEvent& event);
+  void onStatusTick();
+  void scheduleFinish();
+  void finishStop();
+  void setPhase(SessionPhase phase);
+  void note(const QString& text, core::Actor actor);
+  [[nodiscard]] std::int64_t eventTimeNs(std::uint64_t cycle) const;
+
+  DeviceConnector& connector_;
+  SessionDatabase& database_;
+  FacadeAdapter& adapter_;
+  ProfileChoice profile_;
+  core::JointProfile joint_;
+  core::ControllerConfig applied_;
+  std::unique_ptr<DeviceLink> link_;
+  std::unique_ptr<core::SessionRecording> recording_;
+  SessionSetup setup_;
+  bool arm_load_ = false;
+  bool want_drive_ = false;
+  bool stopping_ = false;
+  bool faulted_ = false;  // the session saw a fault that was not reset
+  core::FaultCode fault_ = core::FaultCode::kNone;
+  SessionPhase phase_ = SessionPhase::kIdle;
+  QTimer stop_timeout_;
+};
+
+}  // namespace hybridarm::ui

@@ -1,0 +1,61 @@
+#include "ui/session_database.h"
+
+#include <QDir>
+
+#include <system_error>
+
+#include "core/store/session_review.h"
+#include "core/store/session_store.h"
+#include "core/store/store_error.h"
+
+namespace hybridarm::ui {
+
+SessionDatabase::SessionDatabase(std::filesystem::path path, QObject* parent)
+    : QObject(parent), path_(std::move(path)) {
+  try {
+    std::error_code ec;
+    if (path_.has_parent_path()) std::filesystem::create_directories(path_.parent_path(), ec);
+    store_ = core::SessionStore::open(path_);
+    recovered_ = store_->recoverCrashedSessions();
+    core::OpenOptions read;
+    read.quick_check = false;  // the writer has just checked the file
+    review_ = core::SessionReview::open(path_, read);
+  } catch (const std::exception& e) {
+    review_.reset();
+    store_.reset();
+    error_ = QString::fromStdString(e.what());
+  }
+}
+
+SessionDatabase::~SessionDatabase() = default;
+
+QString SessionDatabase::displayPath() const {
+  return QDir::toNativeSeparators(QString::fromStdString(path_.string()));
+}
+
+std::vector<core::Patient> SessionDatabase::patients() {
+  if (!review_) return {};
+  try {
+    return review_->patients();
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+std::optional<std::int64_t> SessionDatabase::createPatient(const core::PatientInfo& info,
+                                                           QString* error) {
+  if (!store_) {
+    if (error != nullptr) *error = error_;
+    return std::nullopt;
+  }
+  try {
+    const std::int64_t id = store_->createPatient(info);
+    Q_EMIT changed();
+    return id;
+  } catch (const std::exception& e) {
+    if (error != nullptr) *error = QString::fromStdString(e.what());
+    return std::nullopt;
+  }
+}
+
+}  // namespace hybridarm::ui
