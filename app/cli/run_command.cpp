@@ -192,6 +192,7 @@ int runRunCommand(const QStringList& args) {
   SessionEvents events;
   std::function<void(const core::SupervisorEvent&)> record_event;
   if (db) {
+    options.wait_for_recorder = true;
     options.before_start = [&](core::ControlLoop& loop) {
       core::SessionInfo info;
       info.patient_id = db->patient_id;
@@ -220,14 +221,17 @@ int runRunCommand(const QStringList& args) {
     figures.add(s);
     if ((s.cycle & 255U) == 0) poll();
   };
+  if (db) {
+    // The recorder reads the loop's ring, which ends with the loop: finish while it exists.
+    options.after_stop = [&](core::ControlLoop&) {
+      poll();
+      if (!db->recording) return;
+      const auto reason = events.faults > 0 ? core::EndReason::kFault : core::EndReason::kCompleted;
+      db->recording->finish(reason, core::unixNowNs(), session.therapy ? &session.therapy->blackBox() : nullptr);
+    };
+  }
   const core::HeadlessRunSummary summary = core::runHeadless(*session.plant, session.handler(), options);
   poll();
-  if (db && db->recording) {
-    const auto reason = events.faults > 0    ? core::EndReason::kFault
-                        : summary.cancelled ? core::EndReason::kStopped
-                                            : core::EndReason::kCompleted;
-    db->recording->finish(reason, core::unixNowNs(), session.therapy ? &session.therapy->blackBox() : nullptr);
-  }
   const core::ControlFigures f = figures.figures();
 
   const auto& lat = summary.loop.wake_latency;

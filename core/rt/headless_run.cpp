@@ -86,8 +86,13 @@ HeadlessRunSummary runHeadless(Plant& plant, CycleHandler& handler,
     }
   } else {
     const std::uint64_t chunk = ring.capacity() / 2;
+    SpscRing<TelemetrySample>& recorder = loop.telemetry(TelemetryChannel::kRecorder);
     for (std::uint64_t done = 0; done < total && !cancelled(options);) {
       const std::uint64_t n = std::min(chunk, total - done);
+      while (options.wait_for_recorder && recorder.sizeApprox() + n > recorder.capacity() &&
+             !cancelled(options)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
       loop.runCycles(n);
       done += n;
       drain(ring, buffer, summary.telemetry, options);

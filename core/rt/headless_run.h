@@ -33,6 +33,11 @@ struct HeadlessRunOptions {
   /// stop a recorder on the loop's recorder ring).
   std::function<void(ControlLoop&)> before_start;
   std::function<void(ControlLoop&)> after_stop;
+  /// Simulated clock only: before each chunk of cycles, wait until the recorder ring has room
+  /// for the whole chunk. Set it when a recorder drains that ring: a headless run outpaces any
+  /// recorder (200 000 cycles/s), and nothing is gained by running ahead of it and dropping.
+  /// The real-time loop never waits: there a slow recorder drops and says so.
+  bool wait_for_recorder = false;
 };
 
 /// Extremes reached by one joint over the run, from the telemetry samples.

@@ -1,4 +1,10 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +33,45 @@ TEST(RunCommand, RobotInChargeFiguresAsJson) {
   EXPECT_LE(j["peak_motor_torque_nm"].get<double>(), 0.7866);
   EXPECT_EQ(j["faults"], 0);
   EXPECT_EQ(j["final_state"], "running");
+}
+
+TEST(RunCommand, RecordsTheSessionSoThatSessionsShowsAndExportsIt) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hybridarm-run-db-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string db = (dir / "s.sqlite").string();
+  const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "2", "--qm", "10", "--omega-max", "2",
+                             "--json", "--db", db, "--patient-code", "P-7", "--therapist", "T. Test"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["recorded_session_id"], 1);
+  EXPECT_EQ(j["samples_written"], 2000);
+  EXPECT_EQ(j["samples_dropped"], 0);
+  EXPECT_EQ(j["recording_incomplete"], false);
+
+  const auto show = runProcess({HYBRIDARM_CLI, "sessions", "show", "1", "--db", db});
+  ASSERT_EQ(show.exit_code, 0) << show.err;
+  EXPECT_NE(show.out.find("P-7"), std::string::npos) << show.out;
+  EXPECT_NE(show.out.find("T. Test"), std::string::npos) << show.out;
+  EXPECT_NE(show.out.find("completed"), std::string::npos) << show.out;
+
+  const std::string csv = (dir / "s.csv").string();
+  const auto exported = runProcess({HYBRIDARM_CLI, "sessions", "export", "1", "--db", db, "--csv", csv});
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  std::ifstream in(csv);
+  std::size_t rows = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && (std::isdigit(static_cast<unsigned char>(line[0])) != 0 || line[0] == '-')) ++rows;
+  }
+  EXPECT_EQ(rows, 2000U) << "one CSV row per control cycle";
+
+  // A database that cannot be opened is refused before the session runs.
+  const auto bad = runProcess({HYBRIDARM_CLI, "run", "--duration", "1", "--db", (dir / "no" / "such" / "x.sqlite").string()});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("x.sqlite"), std::string::npos) << bad.err;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(RunCommand, ASweepFasterThanTheVelocityLimitIsRefused) {

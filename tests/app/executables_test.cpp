@@ -1,4 +1,8 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
 
 #include "core/version.h"
 #include "tests/support/run_process.h"
@@ -39,8 +43,15 @@ TEST(Executables, GuiVersionAndHelp) {
 
 TEST(Executables, GuiStartsOnTheSimulatedPlantAndQuits) {
   // QT_QPA_PLATFORM=offscreen is set for every test by CTest.
-  const auto r = runProcess({HYBRIDARM_GUI, "--plant", "sim", "--quit-after", "300"});
+  // A database of its own: the test must not write into the user's data location.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hybridarm-gui-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string db = (dir / "sessions.sqlite").string();
+  const auto r = runProcess({HYBRIDARM_GUI, "--plant", "sim", "--db", db, "--quit-after", "300"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(db)) << "the GUI opens (creates) its database at start";
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Executables, GuiRefusesAnUnknownPlantAndABadProfile) {

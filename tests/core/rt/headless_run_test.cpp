@@ -5,6 +5,9 @@
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "core/rt/passive_handler.h"
 #include "tests/core/rt/loop_test_plant.h"
@@ -50,6 +53,45 @@ TEST(HeadlessRunTest, SimulatedRunSumsUpEverySample) {
   // The test plant's Qh is -2 q: its peak magnitude is at the min angle.
   EXPECT_TRUE(j.truth_seen);
   EXPECT_NEAR(j.peak_abs_qh_truth_nm, 2.0 * 14.99, 1e-8);
+}
+
+TEST(HeadlessRunTest, ASlowRecorderDropsUnlessTheSimulatedRunWaitsForIt) {
+  // A consumer that takes 64 samples every 2 ms (32 000/s) on the recorder ring, far slower
+  // than the simulated loop: without waiting the ring overflows, with waiting nothing is lost.
+  const auto run = [](bool wait) {
+    LoopTestPlant plant(1, 1e-3, true);
+    RampHandler handler;
+    HeadlessRunOptions options;
+    options.duration_s = 20.0;
+    options.wait_for_recorder = wait;
+    std::atomic<bool> stop{false};
+    std::atomic<std::uint64_t> taken{0};
+    std::thread consumer;
+    options.before_start = [&](ControlLoop& loop) {
+      consumer = std::thread([&stop, &taken, &ring = loop.telemetry(TelemetryChannel::kRecorder)] {
+        std::vector<TelemetrySample> batch(64);
+        for (;;) {
+          const std::size_t n = ring.popBatch(batch);
+          taken += n;
+          if (n == 0 && stop.load()) return;
+          std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+      });
+    };
+    options.after_stop = [&](ControlLoop&) {
+      stop = true;
+      consumer.join();
+    };
+    const HeadlessRunSummary summary = runHeadless(plant, handler, options);
+    EXPECT_EQ(summary.loop.cycles, 20000U);
+    return std::pair{summary.loop.telemetry_dropped[1], taken.load()};
+  };
+  const auto [dropped_waiting, taken_waiting] = run(true);
+  EXPECT_EQ(dropped_waiting, 0U);
+  EXPECT_EQ(taken_waiting, 20000U);
+  const auto [dropped_racing, taken_racing] = run(false);
+  EXPECT_GT(dropped_racing, 0U);
+  EXPECT_EQ(taken_racing + dropped_racing, 20000U);
 }
 
 TEST(HeadlessRunTest, RealtimeRunConsumesTheRingWhileTheLoopRuns) {
