@@ -12,8 +12,12 @@ option(HYBRIDARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(HYBRIDARM_BUILD_UI "Build the Qt layers (ui/, app/)" ON)
 option(HYBRIDARM_BUILD_TESTS "Build the tests" ON)
 option(HYBRIDARM_BUILD_BENCH "Build the benchmarks" ON)
+option(HYBRIDARM_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
 
 include(cmake/HybridArmWarnings.cmake)
+if(HYBRIDARM_FUZZ)
+  include(cmake/HybridArmFuzz.cmake)
+endif()
 
 # Third-party headers come in as SYSTEM so their warnings never fail our build.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -38,4 +42,8 @@ endif()
 if(HYBRIDARM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(HYBRIDARM_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -9,6 +9,9 @@ hybridarm_add_bench(model_bench model_bench.cpp)
 target_link_libraries(model_bench PRIVATE hybridarm_core)
 
 foreach(part sim rt control safety store can ui)
+  if(part STREQUAL "ui" AND NOT HYBRIDARM_BUILD_UI)
+    continue()  # the UI's benchmarks need Qt
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

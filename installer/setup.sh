@@ -10,7 +10,16 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy
   xvfb xauth
+  # The real Linux CAN stack under qemu (device_can_vcan_test, scripts/qemu-vcan/): the guest
+  # kernel itself is fetched by the test with apt-get download, never installed.
+  qemu-system-x86 busybox-static cpio kmod can-utils
+  # libFuzzer targets (scripts/fuzz.sh): clang and its runtime libraries (libFuzzer, sanitizers).
+  clang libclang-rt-14-dev
 )
+
+# device_can_vcan_test downloads the kernel package linux-image-amd64 depends on: the package
+# lists must know it, which a fresh image's empty lists do not.
+kernel_lists_ok() { apt-cache depends linux-image-amd64 2>/dev/null | grep -q 'Depends: linux-image-'; }
 
 missing=()
 for p in "${packages[@]}"; do
@@ -19,7 +28,7 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if ((${#missing[@]} == 0)); then
+if ((${#missing[@]} == 0)) && kernel_lists_ok; then
   echo "setup: all ${#packages[@]} Debian packages are installed"
   exit 0
 fi
@@ -37,7 +46,13 @@ if [[ -r /etc/os-release ]] && ! grep -q '^VERSION_ID="12"' /etc/os-release; the
   echo "setup: warning: this is not Debian 12; package names may differ" >&2
 fi
 
-echo "setup: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 "${sudo[@]}" apt-get update -qq
-"${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if ((${#missing[@]} > 0)); then
+  echo "setup: installing ${missing[*]}"
+  "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+if ! kernel_lists_ok; then
+  echo "setup: apt knows no linux-image-amd64: device_can_vcan_test cannot fetch its kernel" >&2
+  exit 1
+fi

@@ -1,6 +1,7 @@
 #include "core/profile/device_profile.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -224,6 +225,141 @@ JointProfile readJoint(const json& node, const std::string& path, std::string_vi
   return j;
 }
 
+/// "6040:00:16": index (hex), sub-index (hex), length in bits (decimal), CiA 301 7.4.7.
+PdoEntry parsePdoEntry(ObjectReader& r, const json& v, const std::string& path) {
+  const std::string expected =
+      "a string \"IIII:SS:BITS\" (index and sub-index hex, bits 8, 16 or 32)";
+  if (!v.is_string()) r.fail(path, "must be " + expected + ", got " + v.dump());
+  const auto text = v.get<std::string>();
+  unsigned index = 0;
+  unsigned sub = 0;
+  unsigned bits = 0;
+  char tail = 0;
+  if (text.size() > 16 ||
+      std::sscanf(text.c_str(), "%4x:%2x:%2u%c", &index, &sub, &bits, &tail) != 3) {
+    r.fail(path, "value \"" + text + "\" is not " + expected);
+  }
+  if (bits != 8 && bits != 16 && bits != 32) {
+    r.fail(path,
+           "value \"" + text + "\" has " + std::to_string(bits) + " bits, allowed 8, 16 or 32");
+  }
+  if (index == 0) r.fail(path, "value \"" + text + "\" maps index 0, which is no object");
+  return {static_cast<std::uint16_t>(index), static_cast<std::uint8_t>(sub),
+          static_cast<std::uint8_t>(bits)};
+}
+
+std::vector<PdoProfile> readPdos(ObjectReader& parent, std::string_view key,
+                                 std::string_view source) {
+  const json& arr = parent.require(key, "an array of 1 to 4 PDOs");
+  const std::string path = parent.child(key);
+  if (!arr.is_array() || arr.empty() || arr.size() > 4) {
+    parent.fail(path, "must be an array of 1 to 4 PDOs, got " + ObjectReader::typeName(arr) +
+                          (arr.is_array() ? " of " + std::to_string(arr.size()) : ""));
+  }
+  std::vector<PdoProfile> out;
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const std::string ipath = path + "[" + std::to_string(i) + "]";
+    ObjectReader r(arr[i], ipath, source);
+    PdoProfile pdo;
+    // 11-bit identifiers 0x181..0x57F: the PDO range of CiA 301's predefined connection set.
+    pdo.cob_id = static_cast<std::uint32_t>(r.integer("cob_id", 0x181, 0x57F));
+    const json& objs = r.require("objects", "an array of 1 to 8 mapped objects");
+    if (!objs.is_array() || objs.empty() || objs.size() > 8) {
+      r.fail(r.child("objects"), "must be an array of 1 to 8 mapped objects, got " + objs.dump());
+    }
+    unsigned total = 0;
+    for (std::size_t k = 0; k < objs.size(); ++k) {
+      const PdoEntry e =
+          parsePdoEntry(r, objs[k], r.child("objects") + "[" + std::to_string(k) + "]");
+      total += e.bits;
+      pdo.entries.push_back(e);
+    }
+    if (total > 64) {
+      r.fail(r.child("objects"),
+             "maps " + std::to_string(total) + " bits, more than the 64 of a CAN frame");
+    }
+    r.rejectUnknown();
+    out.push_back(std::move(pdo));
+  }
+  return out;
+}
+
+CanNodeProfile readCanNode(ObjectReader& parent, std::string_view key, std::string_view source) {
+  ObjectReader r(parent.require(key, "an object"), parent.child(key), source);
+  CanNodeProfile n;
+  n.node_id = r.integer("node_id", 1, 127);
+  n.heartbeat_period_ms = r.integer("heartbeat_period_ms", 1, 10000);
+  n.heartbeat_timeout_ms = r.integer("heartbeat_timeout_ms", 1, 60000);
+  if (n.heartbeat_timeout_ms <= n.heartbeat_period_ms) {
+    r.fail(r.child("heartbeat_timeout_ms"), "value " + std::to_string(n.heartbeat_timeout_ms) +
+                                                " ms must exceed heartbeat_period_ms (" +
+                                                std::to_string(n.heartbeat_period_ms) + " ms)");
+  }
+  n.boot_timeout_ms = r.integer("boot_timeout_ms", 1, 60000);
+  n.sdo_timeout_ms = r.integer("sdo_timeout_ms", 1, 10000);
+  n.rpdos = readPdos(r, "rpdos", source);
+  n.tpdos = readPdos(r, "tpdos", source);
+  r.rejectUnknown();
+  return n;
+}
+
+CanProfile readCan(ObjectReader& parent, std::string_view source) {
+  ObjectReader r(parent.require("can", "an object"), "can", source);
+  CanProfile c;
+  c.interface_name = r.string("interface", false);
+  if (c.interface_name.size() > 15) {  // IFNAMSIZ - 1
+    r.fail("can.interface", "\"" + c.interface_name +
+                                "\" is longer than the 15 characters of a Linux interface name");
+  }
+  c.bitrate_bit_s = r.integer("bitrate_bit_s", 10000, 1000000);
+  const std::set<int> rates{10000, 20000, 50000, 125000, 250000, 500000, 800000, 1000000};
+  if (!rates.contains(c.bitrate_bit_s)) {
+    r.fail("can.bitrate_bit_s",
+           "value " + std::to_string(c.bitrate_bit_s) +
+               " is not a CiA 301 bit rate (10k, 20k, 50k, 125k, 250k, 500k, 800k, 1M)");
+  }
+  c.sync_cob_id = static_cast<std::uint32_t>(r.integer("sync_cob_id", 1, 0x7FF));
+  c.response_wait_us = r.integer("response_wait_us", 50, 100000);
+  c.drive_rpdo_timeout_ms = r.integer("drive_rpdo_timeout_ms", 1, 1000);
+  c.drive = readCanNode(r, "drive", source);
+  c.pneumatic = readCanNode(r, "pneumatic_node", source);
+  if (c.drive.node_id == c.pneumatic.node_id) {
+    r.fail("can.pneumatic_node.node_id",
+           "value " + std::to_string(c.pneumatic.node_id) + " is the drive's node ID too");
+  }
+  // Every identifier on the bus once: SYNC, NMT, each node's EMCY, SDO pair, heartbeat, PDOs.
+  std::vector<std::pair<std::uint32_t, std::string>> ids{{0x000, "NMT"},
+                                                         {c.sync_cob_id, "can.sync_cob_id"}};
+  for (const auto* node : {"drive", "pneumatic_node"}) {
+    const CanNodeProfile& n = std::string_view(node) == "drive" ? c.drive : c.pneumatic;
+    const auto id = static_cast<std::uint32_t>(n.node_id);
+    const std::string base = std::string("can.") + node;
+    ids.emplace_back(0x080 + id, base + " EMCY");
+    ids.emplace_back(0x580 + id, base + " SDO response");
+    ids.emplace_back(0x600 + id, base + " SDO request");
+    ids.emplace_back(0x700 + id, base + " heartbeat");
+    for (std::size_t i = 0; i < n.rpdos.size(); ++i)
+      ids.emplace_back(n.rpdos[i].cob_id, base + ".rpdos[" + std::to_string(i) + "].cob_id");
+    for (std::size_t i = 0; i < n.tpdos.size(); ++i)
+      ids.emplace_back(n.tpdos[i].cob_id, base + ".tpdos[" + std::to_string(i) + "].cob_id");
+  }
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    for (std::size_t k = 0; k < i; ++k) {
+      if (ids[i].first == ids[k].first) {
+        char hex[16];
+        std::snprintf(hex, sizeof hex, "0x%03X", static_cast<unsigned>(ids[i].first));
+        const std::string field =
+            ids[i].second.find(' ') == std::string::npos ? ids[i].second : ids[k].second;
+        throw ProfileError(field, std::string(source) + ": " + field + " COB-ID " + hex +
+                                      " is used twice (" + ids[k].second + " and " + ids[i].second +
+                                      ")");
+      }
+    }
+  }
+  r.rejectUnknown();
+  return c;
+}
+
 }  // namespace
 
 const JointProfile* DeviceProfile::findJoint(std::string_view joint_name) const {
@@ -268,6 +404,7 @@ DeviceProfile parseProfile(std::string_view json_text, std::string_view source) 
     }
     p.joints.push_back(std::move(j));
   }
+  if (r.has("can")) p.can = readCan(r, source);
   r.rejectUnknown();
   return p;
 }

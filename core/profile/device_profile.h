@@ -4,6 +4,7 @@
 /// and radians here. Not real-time: parse at start-up, then pass by const reference.
 
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -11,6 +12,7 @@
 
 #include "core/model/joint_model.h"
 #include "core/model/load.h"
+#include "core/profile/can_profile.h"
 
 namespace hybridarm::core {
 
@@ -42,6 +44,7 @@ struct DeviceProfile {
   std::string description;
   double gravity_m_s2 = 9.81;
   std::vector<JointProfile> joints;  ///< 1..4 joints; the paper parameterises J2 only
+  std::optional<CanProfile> can;     ///< the "can" section (optional; needed by --plant can)
 
   /// The joint called `name`, or nullptr.
   [[nodiscard]] const JointProfile* findJoint(std::string_view name) const;

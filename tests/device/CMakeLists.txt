@@ -1,4 +1,6 @@
-# Device tests: the simulated plant (sim/); the CAN plant's tests join here.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
-  add_subdirectory(sim)
-endif()
+# Device tests: the simulated plant (sim/) and the CAN plant (can/transport, can/canopen, can/vcan).
+foreach(part sim can/transport can/canopen can/vcan)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -215,5 +215,88 @@ TEST(DeviceProfileError, UnreadableFile) {
   }
 }
 
+// The "can" section (#7): optional, read into DeviceProfile::can, every rule names its field.
+TEST(CanProfile, TheDefaultProfileCarriesTheBus) {
+  const DeviceProfile p = defaultProfile();
+  ASSERT_TRUE(p.can.has_value());
+  EXPECT_EQ(p.can->interface_name, "can0");
+  EXPECT_EQ(p.can->bitrate_bit_s, 1000000);
+  EXPECT_EQ(p.can->drive.node_id, 1);
+  EXPECT_EQ(p.can->pneumatic.node_id, 2);
+  ASSERT_EQ(p.can->drive.tpdos.size(), 2u);
+  EXPECT_EQ(p.can->drive.tpdos[0].cob_id, 0x181u);
+  ASSERT_EQ(p.can->drive.tpdos[0].entries.size(), 3u);
+  EXPECT_EQ(p.can->drive.tpdos[0].entries[2].index, 0x606C);
+  EXPECT_EQ(p.can->drive.tpdos[0].entries[2].bits, 32);
+  EXPECT_EQ(p.can->drive.heartbeat_timeout_ms, 50);
+}
+
+TEST(CanProfile, TheSectionIsOptional) {
+  json j = defaultJson();
+  j.erase("can");
+  EXPECT_FALSE(parseProfile(j.dump(), "test.json").can.has_value());
+}
+
+TEST(CanProfile, ABitRateThatIsNotACia301RateIsRefused) {
+  json j = defaultJson();
+  j["can"]["bitrate_bit_s"] = 300000;
+  const auto e = errorOf(j);
+  EXPECT_EQ(e.field(), "can.bitrate_bit_s");
+  EXPECT_STREQ(e.what(), "test.json: can.bitrate_bit_s value 300000 is not a CiA 301 bit rate (10k, 20k, 50k, 125k, "
+                         "250k, 500k, 800k, 1M)");
+}
+
+TEST(CanProfile, NodeIdsMustDifferAndFitSevenBits) {
+  json j = defaultJson();
+  j["can"]["pneumatic_node"]["node_id"] = 1;
+  EXPECT_EQ(errorOf(j).field(), "can.pneumatic_node.node_id");
+  j = defaultJson();
+  j["can"]["drive"]["node_id"] = 128;
+  const auto e = errorOf(j);
+  EXPECT_EQ(e.field(), "can.drive.node_id");
+  EXPECT_STREQ(e.what(), "test.json: can.drive.node_id value 128 is out of range, allowed [1, 127]");
+}
+
+TEST(CanProfile, ACobIdUsedTwiceIsRefusedNamingBoth) {
+  json j = defaultJson();
+  j["can"]["pneumatic_node"]["tpdos"][0]["cob_id"] = 0x181;  // the drive's TPDO1
+  const auto e = errorOf(j);
+  EXPECT_EQ(e.field(), "can.pneumatic_node.tpdos[0].cob_id");
+  EXPECT_STREQ(e.what(), "test.json: can.pneumatic_node.tpdos[0].cob_id COB-ID 0x181 is used twice "
+                         "(can.drive.tpdos[0].cob_id and can.pneumatic_node.tpdos[0].cob_id)");
+  j = defaultJson();
+  j["can"]["drive"]["rpdos"][0]["cob_id"] = 0x582;  // the pneumatic node's SDO response
+  EXPECT_EQ(errorOf(j).field(), "can.drive.rpdos[0].cob_id");
+}
+
+TEST(CanProfile, MappedObjectsAreParsedAndCheckedForForm) {
+  json j = defaultJson();
+  j["can"]["drive"]["rpdos"][0]["objects"][1] = "6071:00:24";
+  auto e = errorOf(j);
+  EXPECT_EQ(e.field(), "can.drive.rpdos[0].objects[1]");
+  EXPECT_STREQ(e.what(), "test.json: can.drive.rpdos[0].objects[1] value \"6071:00:24\" has 24 bits, allowed 8, 16 or 32");
+  j["can"]["drive"]["rpdos"][0]["objects"][1] = "target torque";
+  EXPECT_EQ(errorOf(j).field(), "can.drive.rpdos[0].objects[1]");
+  j = defaultJson();
+  j["can"]["drive"]["tpdos"][0]["objects"].push_back("6064:00:32");  // 16 + 16 + 32 + 32 bits
+  e = errorOf(j);
+  EXPECT_EQ(e.field(), "can.drive.tpdos[0].objects");
+  EXPECT_STREQ(e.what(), "test.json: can.drive.tpdos[0].objects maps 96 bits, more than the 64 of a CAN frame");
+}
+
+TEST(CanProfile, TimeoutsAreChecked) {
+  json j = defaultJson();
+  j["can"]["drive"]["heartbeat_timeout_ms"] = 10;  // equal to the period: every jitter would trip it
+  const auto e = errorOf(j);
+  EXPECT_EQ(e.field(), "can.drive.heartbeat_timeout_ms");
+  EXPECT_STREQ(e.what(), "test.json: can.drive.heartbeat_timeout_ms value 10 ms must exceed heartbeat_period_ms (10 ms)");
+  j = defaultJson();
+  j["can"]["drive"].erase("sdo_timeout_ms");
+  EXPECT_EQ(errorOf(j).field(), "can.drive.sdo_timeout_ms");
+  j = defaultJson();
+  j["can"]["interfce"] = "can1";  // misspelt
+  EXPECT_EQ(errorOf(j).field(), "can.interfce");
+}
+
 }  // namespace
 }  // namespace hybridarm::core

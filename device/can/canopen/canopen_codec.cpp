@@ -1,0 +1,486 @@
+#include "device/can/canopen/canopen_codec.h"
+
+namespace hybridarm::device::can {
+namespace {
+
+[[nodiscard]] bool plainFrame(const CanFrame& f) noexcept {
+  return (f.flags & (CanFrame::kError | CanFrame::kRemote | CanFrame::kExtended)) == 0;
+}
+
+CanFrame frameOf(std::uint32_t id, std::uint8_t dlc) noexcept {
+  CanFrame f;
+  f.id = id;
+  f.dlc = dlc;
+  return f;
+}
+
+void putU16(std::uint8_t* p, std::uint16_t v) noexcept {
+  p[0] = static_cast<std::uint8_t>(v & 0xFF);
+  p[1] = static_cast<std::uint8_t>(v >> 8);
+}
+void putU32(std::uint8_t* p, std::uint32_t v) noexcept {
+  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>((v >> (8 * i)) & 0xFF);
+}
+[[nodiscard]] std::uint16_t getU16(const std::uint8_t* p) noexcept {
+  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
+}
+[[nodiscard]] std::uint32_t getU32(const std::uint8_t* p) noexcept {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+
+// Command specifiers (CiA 301 7.2.4.3): client ccs / server scs in bits 7..5 of byte 0.
+constexpr std::uint8_t kCcsDownloadSegment = 0;
+constexpr std::uint8_t kCcsInitiateDownload = 1;
+constexpr std::uint8_t kCcsInitiateUpload = 2;
+constexpr std::uint8_t kCcsUploadSegment = 3;
+constexpr std::uint8_t kScsUploadSegment = 0;
+constexpr std::uint8_t kScsDownloadSegment = 1;
+constexpr std::uint8_t kScsInitiateUpload = 2;
+constexpr std::uint8_t kScsInitiateDownload = 3;
+constexpr std::uint8_t kCsAbort = 4;
+
+void encodeIndex(CanFrame& f, const SdoMessage& m) noexcept {
+  putU16(&f.data[1], m.index);
+  f.data[3] = m.subindex;
+}
+
+/// Initiate frame with data or size: layout shared by download request and upload response.
+void encodeInitiateWithData(CanFrame& f, std::uint8_t cs, const SdoMessage& m) noexcept {
+  std::uint8_t b0 = static_cast<std::uint8_t>(cs << 5);
+  encodeIndex(f, m);
+  if (m.expedited) {
+    const std::uint8_t len = m.length > 4 ? 4 : m.length;
+    b0 |= 0x02;
+    if (m.size_indicated) b0 |= static_cast<std::uint8_t>(0x01 | ((4 - len) << 2));
+    for (std::uint8_t i = 0; i < len; ++i) f.data[4 + i] = m.data[i];
+  } else if (m.size_indicated) {
+    b0 |= 0x01;
+    putU32(&f.data[4], m.size);
+  }
+  f.data[0] = b0;
+}
+
+void decodeInitiateWithData(const CanFrame& f, SdoMessage& m) noexcept {
+  const std::uint8_t b0 = f.data[0];
+  m.index = getU16(&f.data[1]);
+  m.subindex = f.data[3];
+  m.expedited = (b0 & 0x02) != 0;
+  m.size_indicated = (b0 & 0x01) != 0;
+  if (m.expedited) {
+    m.length = m.size_indicated ? static_cast<std::uint8_t>(4 - ((b0 >> 2) & 0x03)) : 4;
+    for (std::uint8_t i = 0; i < 4; ++i) m.data[i] = f.data[4 + i];
+  } else if (m.size_indicated) {
+    m.size = getU32(&f.data[4]);
+  }
+}
+
+void encodeSegment(CanFrame& f, std::uint8_t cs, const SdoMessage& m) noexcept {
+  const std::uint8_t len = m.length > 7 ? 7 : m.length;
+  f.data[0] = static_cast<std::uint8_t>((cs << 5) | (m.toggle ? 0x10 : 0) | ((7 - len) << 1) |
+                                        (m.last ? 0x01 : 0));
+  for (std::uint8_t i = 0; i < len; ++i) f.data[1 + i] = m.data[i];
+}
+
+void decodeSegment(const CanFrame& f, SdoMessage& m) noexcept {
+  const std::uint8_t b0 = f.data[0];
+  m.toggle = (b0 & 0x10) != 0;
+  m.length = static_cast<std::uint8_t>(7 - ((b0 >> 1) & 0x07));
+  m.last = (b0 & 0x01) != 0;
+  for (std::uint8_t i = 0; i < 7; ++i) m.data[i] = f.data[1 + i];
+}
+
+void encodeAbort(CanFrame& f, const SdoMessage& m) noexcept {
+  f.data[0] = kCsAbort << 5;
+  encodeIndex(f, m);
+  putU32(&f.data[4], m.abort_code);
+}
+
+[[nodiscard]] bool sdoFrame(const CanFrame& f, std::uint32_t base) noexcept {
+  return plainFrame(f) && f.dlc == 8 && f.id > base && f.id <= base + 0x7F;
+}
+
+}  // namespace
+
+CanFrame encodeNmt(NmtCommand command, std::uint8_t node_id) noexcept {
+  CanFrame f = frameOf(kNmtCobId, 2);
+  f.data[0] = static_cast<std::uint8_t>(command);
+  f.data[1] = node_id;
+  return f;
+}
+
+std::optional<NmtRequest> decodeNmt(const CanFrame& f) noexcept {
+  if (!plainFrame(f) || f.id != kNmtCobId || f.dlc != 2 || f.data[1] > 127) return std::nullopt;
+  switch (f.data[0]) {
+    case 0x01:
+    case 0x02:
+    case 0x80:
+    case 0x81:
+    case 0x82:
+      return NmtRequest{static_cast<NmtCommand>(f.data[0]), f.data[1]};
+    default:
+      return std::nullopt;
+  }
+}
+
+std::string_view nmtCommandName(NmtCommand command) noexcept {
+  switch (command) {
+    case NmtCommand::kStart:
+      return "start remote node";
+    case NmtCommand::kStop:
+      return "stop remote node";
+    case NmtCommand::kPreOperational:
+      return "enter pre-operational";
+    case NmtCommand::kResetNode:
+      return "reset node";
+    case NmtCommand::kResetCommunication:
+      return "reset communication";
+  }
+  return "unknown NMT command";
+}
+
+CanFrame encodeSync(std::uint32_t cob_id, std::uint8_t counter) noexcept {
+  CanFrame f = frameOf(cob_id, counter == 0 ? 0 : 1);
+  f.data[0] = counter;
+  return f;
+}
+
+bool isSync(const CanFrame& f, std::uint32_t cob_id) noexcept {
+  return plainFrame(f) && f.id == cob_id && f.dlc <= 1;
+}
+
+CanFrame encodeHeartbeat(std::uint8_t node_id, NmtState state) noexcept {
+  CanFrame f = frameOf(kHeartbeatBase + node_id, 1);
+  f.data[0] = static_cast<std::uint8_t>(state);
+  return f;
+}
+
+std::optional<Heartbeat> decodeHeartbeat(const CanFrame& f) noexcept {
+  if (!plainFrame(f) || f.id <= kHeartbeatBase || f.id > kHeartbeatBase + 0x7F || f.dlc != 1) {
+    return std::nullopt;
+  }
+  // Bit 7 is the toggle of node guarding (CiA 301 7.2.8.3.2.1); a heartbeat carries it as 0.
+  const std::uint8_t s = f.data[0];
+  if (s != 0x00 && s != 0x04 && s != 0x05 && s != 0x7F) return std::nullopt;
+  return Heartbeat{static_cast<std::uint8_t>(f.id - kHeartbeatBase), static_cast<NmtState>(s)};
+}
+
+std::string_view nmtStateName(NmtState state) noexcept {
+  switch (state) {
+    case NmtState::kBootUp:
+      return "boot-up";
+    case NmtState::kStopped:
+      return "stopped";
+    case NmtState::kOperational:
+      return "operational";
+    case NmtState::kPreOperational:
+      return "pre-operational";
+  }
+  return "unknown";
+}
+
+CanFrame encodeEmcy(const Emcy& e) noexcept {
+  CanFrame f = frameOf(kEmcyBase + e.node_id, 8);
+  putU16(&f.data[0], e.error_code);
+  f.data[2] = e.error_register;
+  for (std::size_t i = 0; i < 5; ++i) f.data[3 + i] = e.vendor[i];
+  return f;
+}
+
+std::optional<Emcy> decodeEmcy(const CanFrame& f) noexcept {
+  // 0x080 itself is SYNC; EMCY is 0x081..0x0FF with 8 bytes (CiA 301 7.2.7.3.1).
+  if (!plainFrame(f) || f.id <= kEmcyBase || f.id > kEmcyBase + 0x7F || f.dlc != 8)
+    return std::nullopt;
+  Emcy e;
+  e.node_id = static_cast<std::uint8_t>(f.id - kEmcyBase);
+  e.error_code = getU16(&f.data[0]);
+  e.error_register = f.data[2];
+  for (std::size_t i = 0; i < 5; ++i) e.vendor[i] = f.data[3 + i];
+  return e;
+}
+
+std::string_view emcyText(std::uint16_t code) noexcept {
+  // EPOS4 Firmware Specification, "Error code definition" (the common ones), then CiA 301 Table 21.
+  switch (code) {
+    case 0x0000:
+      return "no error (error reset)";
+    case 0x2310:
+      return "overcurrent: the motor current exceeded the drive's limit";
+    case 0x2320:
+      return "power stage protection: short circuit in the motor wiring or power stage";
+    case 0x3210:
+      return "overvoltage: the supply voltage of the power stage is too high";
+    case 0x3220:
+      return "undervoltage: the supply voltage of the power stage is too low";
+    case 0x4210:
+      return "overtemperature: the drive's power stage is too hot";
+    case 0x4380:
+      return "motor thermal overload: the motor's I2t limit was reached";
+    case 0x5113:
+      return "logic supply voltage too low";
+    case 0x7320:
+      return "position sensor (encoder) error";
+    case 0x7380:
+      return "position sensor breach: encoder signals missing or wired wrongly";
+    case 0x7390:
+      return "hall sensor error";
+    case 0x8110:
+      return "CAN overrun: received frames were lost";
+    case 0x8120:
+      return "CAN error passive: the drive sees many bus errors";
+    case 0x8130:
+      return "CAN heartbeat or life guarding error: the drive lost the master";
+    case 0x81FD:
+      return "CAN bus-off at the drive";
+    case 0x8210:
+      return "PDO not processed because of a length error";
+    case 0x8250:
+      return "RPDO timeout: the drive received no command in time (its own watchdog)";
+    case 0x8611:
+      return "following error: the motor does not follow the command";
+    case 0x6320:
+      return "software parameter error: the drive's configuration is inconsistent";
+    default:
+      break;
+  }
+  switch (code >> 8) {
+    case 0x10:
+      return "generic error";
+    case 0x20:
+    case 0x21:
+    case 0x22:
+    case 0x23:
+      return "current error";
+    case 0x30:
+    case 0x31:
+    case 0x32:
+    case 0x33:
+      return "voltage error";
+    case 0x40:
+    case 0x41:
+    case 0x42:
+    case 0x43:
+      return "temperature error";
+    case 0x50:
+    case 0x51:
+      return "device hardware error";
+    case 0x60:
+    case 0x61:
+    case 0x62:
+    case 0x63:
+      return "device software error";
+    case 0x70:
+    case 0x71:
+    case 0x72:
+    case 0x73:
+      return "additional modules (sensor) error";
+    case 0x80:
+    case 0x81:
+    case 0x82:
+      return "communication error";
+    case 0x86:
+      return "protocol error of the drive (motion)";
+    case 0x90:
+      return "external error";
+    case 0xF0:
+      return "additional functions error";
+    case 0xFF:
+      return "device-specific error";
+    default:
+      return "unknown error code";
+  }
+}
+
+std::string_view errorRegisterText(std::uint8_t r) noexcept {
+  // CiA 301 7.5.2.2, object 0x1001: bit 0 generic .. bit 7 manufacturer-specific.
+  if (r & 0x80) return "manufacturer-specific error";
+  if (r & 0x20) return "device profile specific error";
+  if (r & 0x10) return "communication error";
+  if (r & 0x08) return "temperature error";
+  if (r & 0x04) return "voltage error";
+  if (r & 0x02) return "current error";
+  if (r & 0x01) return "generic error";
+  return "";
+}
+
+CanFrame encodeSdoRequest(std::uint8_t node_id, const SdoMessage& m) noexcept {
+  CanFrame f = frameOf(kSdoRxBase + node_id, 8);
+  switch (m.command) {
+    case SdoCommand::kInitiateDownload:
+      encodeInitiateWithData(f, kCcsInitiateDownload, m);
+      break;
+    case SdoCommand::kDownloadSegment:
+      encodeSegment(f, kCcsDownloadSegment, m);
+      break;
+    case SdoCommand::kInitiateUpload:
+      f.data[0] = kCcsInitiateUpload << 5;
+      encodeIndex(f, m);
+      break;
+    case SdoCommand::kUploadSegment:
+      f.data[0] = static_cast<std::uint8_t>((kCcsUploadSegment << 5) | (m.toggle ? 0x10 : 0));
+      break;
+    case SdoCommand::kAbort:
+      encodeAbort(f, m);
+      break;
+  }
+  return f;
+}
+
+CanFrame encodeSdoResponse(std::uint8_t node_id, const SdoMessage& m) noexcept {
+  CanFrame f = frameOf(kSdoTxBase + node_id, 8);
+  switch (m.command) {
+    case SdoCommand::kInitiateDownload:
+      f.data[0] = kScsInitiateDownload << 5;
+      encodeIndex(f, m);
+      break;
+    case SdoCommand::kDownloadSegment:
+      f.data[0] = static_cast<std::uint8_t>((kScsDownloadSegment << 5) | (m.toggle ? 0x10 : 0));
+      break;
+    case SdoCommand::kInitiateUpload:
+      encodeInitiateWithData(f, kScsInitiateUpload, m);
+      break;
+    case SdoCommand::kUploadSegment:
+      encodeSegment(f, kScsUploadSegment, m);
+      break;
+    case SdoCommand::kAbort:
+      encodeAbort(f, m);
+      break;
+  }
+  return f;
+}
+
+std::optional<SdoMessage> decodeSdoRequest(const CanFrame& f) noexcept {
+  if (!sdoFrame(f, kSdoRxBase)) return std::nullopt;
+  SdoMessage m;
+  switch (f.data[0] >> 5) {
+    case kCcsInitiateDownload:
+      m.command = SdoCommand::kInitiateDownload;
+      decodeInitiateWithData(f, m);
+      return m;
+    case kCcsDownloadSegment:
+      m.command = SdoCommand::kDownloadSegment;
+      decodeSegment(f, m);
+      return m;
+    case kCcsInitiateUpload:
+      m.command = SdoCommand::kInitiateUpload;
+      m.index = getU16(&f.data[1]);
+      m.subindex = f.data[3];
+      return m;
+    case kCcsUploadSegment:
+      m.command = SdoCommand::kUploadSegment;
+      m.toggle = (f.data[0] & 0x10) != 0;
+      return m;
+    case kCsAbort:
+      m.command = SdoCommand::kAbort;
+      m.index = getU16(&f.data[1]);
+      m.subindex = f.data[3];
+      m.abort_code = getU32(&f.data[4]);
+      return m;
+    default:
+      return std::nullopt;
+  }
+}
+
+std::optional<SdoMessage> decodeSdoResponse(const CanFrame& f) noexcept {
+  if (!sdoFrame(f, kSdoTxBase)) return std::nullopt;
+  SdoMessage m;
+  switch (f.data[0] >> 5) {
+    case kScsInitiateDownload:
+      m.command = SdoCommand::kInitiateDownload;
+      m.index = getU16(&f.data[1]);
+      m.subindex = f.data[3];
+      return m;
+    case kScsDownloadSegment:
+      m.command = SdoCommand::kDownloadSegment;
+      m.toggle = (f.data[0] & 0x10) != 0;
+      return m;
+    case kScsInitiateUpload:
+      m.command = SdoCommand::kInitiateUpload;
+      decodeInitiateWithData(f, m);
+      return m;
+    case kScsUploadSegment:
+      m.command = SdoCommand::kUploadSegment;
+      decodeSegment(f, m);
+      return m;
+    case kCsAbort:
+      m.command = SdoCommand::kAbort;
+      m.index = getU16(&f.data[1]);
+      m.subindex = f.data[3];
+      m.abort_code = getU32(&f.data[4]);
+      return m;
+    default:
+      return std::nullopt;
+  }
+}
+
+std::string_view sdoAbortText(std::uint32_t code) noexcept {
+  // CiA 301 Table 22 (SDO abort codes), in our words.
+  switch (code) {
+    case 0x05030000:
+      return "toggle bit not alternated";
+    case 0x05040000:
+      return "SDO protocol timed out";
+    case 0x05040001:
+      return "client/server command specifier not valid or unknown";
+    case 0x05040002:
+      return "invalid block size";
+    case 0x05040003:
+      return "invalid sequence number";
+    case 0x05040004:
+      return "CRC error";
+    case 0x05040005:
+      return "out of memory";
+    case 0x06010000:
+      return "unsupported access to an object";
+    case 0x06010001:
+      return "attempt to read a write-only object";
+    case 0x06010002:
+      return "attempt to write a read-only object";
+    case 0x06020000:
+      return "object does not exist in the object dictionary";
+    case 0x06040041:
+      return "object cannot be mapped to the PDO";
+    case 0x06040042:
+      return "the number and length of the objects to be mapped would exceed the PDO length";
+    case 0x06040043:
+      return "general parameter incompatibility";
+    case 0x06040047:
+      return "general internal incompatibility in the device";
+    case 0x06060000:
+      return "access failed because of a hardware error";
+    case 0x06070010:
+      return "data type does not match, length of service parameter does not match";
+    case 0x06070012:
+      return "data type does not match, length of service parameter too high";
+    case 0x06070013:
+      return "data type does not match, length of service parameter too low";
+    case 0x06090011:
+      return "sub-index does not exist";
+    case 0x06090030:
+      return "invalid value for parameter (download only)";
+    case 0x06090031:
+      return "value of parameter written too high";
+    case 0x06090032:
+      return "value of parameter written too low";
+    case 0x06090036:
+      return "maximum value is less than minimum value";
+    case 0x060A0023:
+      return "resource not available: SDO connection";
+    case 0x08000000:
+      return "general error";
+    case 0x08000020:
+      return "data cannot be transferred or stored to the application";
+    case 0x08000021:
+      return "data cannot be transferred or stored because of local control";
+    case 0x08000022:
+      return "data cannot be transferred or stored because of the present device state";
+    case 0x08000023:
+      return "object dictionary dynamic generation failed or no object dictionary is present";
+    case 0x08000024:
+      return "no data available";
+    default:
+      return "unknown abort code";
+  }
+}
+
+}  // namespace hybridarm::device::can

@@ -1,0 +1,28 @@
+# libFuzzer targets (HYBRIDARM_FUZZ=ON, clang; cmake/HybridArmFuzz.cmake). One target per decoder of
+# untrusted bytes; scripts/fuzz.sh builds them in build/fuzz and runs each for a while.
+# Seeds: fuzz/corpus/<target>/ (small, hand-written, in git); the growing corpus lives in the build
+# tree, never in git.
+
+# --- CAN transport (device/can/transport) ---
+hybridarm_add_fuzzer(NAME fuzz_can_error_frame SOURCES can_error_frame_fuzz.cpp
+  LIBS hybridarm_can_transport)
+hybridarm_add_fuzzer(NAME fuzz_candump_line SOURCES candump_line_fuzz.cpp
+  LIBS hybridarm_can_transport)
+hybridarm_add_fuzzer(NAME fuzz_dbc_parse SOURCES dbc_parse_fuzz.cpp
+  LIBS hybridarm_can_transport DICT ${CMAKE_CURRENT_SOURCE_DIR}/dbc.dict)
+hybridarm_add_fuzzer(NAME fuzz_dbc_decode SOURCES dbc_decode_fuzz.cpp
+  LIBS hybridarm_can_transport)
+
+# --- CANopen decoders (device/can/canopen): SDO, EMCY, PDO, heartbeat, NMT ---
+hybridarm_add_fuzzer(NAME fuzz_canopen_sdo SOURCES canopen_sdo_fuzz.cpp LIBS hybridarm_can_emulation)
+hybridarm_add_fuzzer(NAME fuzz_canopen_nmt_heartbeat_emcy SOURCES canopen_nmt_heartbeat_emcy_fuzz.cpp
+  LIBS hybridarm_can)
+hybridarm_add_fuzzer(NAME fuzz_canopen_pdo SOURCES canopen_pdo_fuzz.cpp LIBS hybridarm_can)
+hybridarm_add_fuzzer(NAME fuzz_canopen_master SOURCES canopen_master_fuzz.cpp LIBS hybridarm_can_emulation)
+
+# The list scripts/fuzz.sh reads: name|binary|seed folder|dictionary, one fuzzer a line.
+get_property(fuzzers GLOBAL PROPERTY HYBRIDARM_FUZZERS)
+get_property(fuzzer_targets GLOBAL PROPERTY HYBRIDARM_FUZZER_TARGETS)
+list(JOIN fuzzers "\n" fuzzers_text)
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/fuzzers.txt CONTENT "${fuzzers_text}\n")
+add_custom_target(hybridarm_fuzzers DEPENDS ${fuzzer_targets})
