@@ -10,9 +10,9 @@ target_link_libraries(hybridarm_app_common PUBLIC hybridarm_core Qt6::Core PRIVA
 
 # The GUI's composition (simulated-exoskeleton connector and the objects main() wires) is a
 # library so that the UI tests and benchmarks build exactly what the application runs.
-add_library(hybridarm_gui STATIC gui/sim_connector.cpp gui/gui_app.cpp)
+add_library(hybridarm_gui STATIC gui/plant_connector.cpp gui/gui_app.cpp)
 target_include_directories(hybridarm_gui PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hybridarm_gui PUBLIC hybridarm_ui hybridarm_device_sim PRIVATE hybridarm_warnings)
+target_link_libraries(hybridarm_gui PUBLIC hybridarm_ui hybridarm_device_sim hybridarm_can_emulation PRIVATE hybridarm_warnings)
 
 add_executable(hybridarm gui/main.cpp gui/hybridarm.qrc)
 set_target_properties(hybridarm PROPERTIES AUTORCC ON)
@@ -28,7 +28,10 @@ add_executable(hybridarm-cli
   cli/balance_command.cpp
   cli/run_command.cpp
   cli/sessions_command.cpp
+  cli/can_command.cpp
 )
+# The CAN tools' headers have members called `signals` (DBC signals): no Qt keyword macros there.
+set_source_files_properties(cli/can_command.cpp PROPERTIES COMPILE_DEFINITIONS QT_NO_KEYWORDS)
 target_link_libraries(hybridarm-cli PRIVATE hybridarm_ui hybridarm_app_common hybridarm_session hybridarm_store
                       hybridarm_warnings)
 

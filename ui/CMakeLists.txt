@@ -11,6 +11,7 @@ add_library(hybridarm_ui STATIC
   facade_adapter.cpp
   session_database.cpp
   session_controller.cpp
+  device_connector.cpp
   emergency_stop_filter.cpp
   field_row.cpp
   mode_panel.cpp

@@ -1,6 +1,7 @@
 #pragma once
 /// How the UI gets an exoskeleton to drive without knowing what it is: a DeviceConnector (built
-/// in main: the simulated exoskeleton today, CAN with issue #7) opens a DeviceLink for a session,
+/// in main: the simulated exoskeleton, the emulated CAN bus, the real CAN bus) opens a DeviceLink
+/// for a session,
 /// and the link's ControlFacade is the one door to its control loop. The UI never includes device
 /// headers. Thread: GUI thread. connect() throws std::exception whose what() is a sentence the
 /// therapist can act on.
@@ -8,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/control/control_facade.h"
@@ -22,7 +24,20 @@ enum class SimulatedPatient : std::uint8_t {
   kNobody,      ///< the exoskeleton alone
 };
 
+/// Which exoskeleton a session drives.
+enum class DeviceKind : std::uint8_t {
+  kSimulated,    ///< the built-in simulated plant (`--plant sim`)
+  kEmulatedCan,  ///< the CANopen path to emulated nodes backed by the simulation (`can-emulated`)
+  kCan,          ///< the real exoskeleton on the profile's SocketCAN interface (`can`)
+};
+
+/// "sim", "can-emulated", "can": the command-line and settings spelling.
+[[nodiscard]] const char* deviceKindName(DeviceKind kind) noexcept;
+/// The kind for a spelling, or false.
+[[nodiscard]] bool parseDeviceKind(std::string_view text, DeviceKind& out) noexcept;
+
 struct DeviceRequest {
+  DeviceKind device = DeviceKind::kSimulated;
   core::ControllerConfig config;  ///< the settings the session starts with
   SimulatedPatient patient = SimulatedPatient::kActive;
   std::uint64_t seed = 1;  ///< sensor noise of a simulation
@@ -38,7 +53,7 @@ class DeviceLink {
   virtual ~DeviceLink() = default;
 
   [[nodiscard]] virtual core::ControlFacade& facade() = 0;
-  /// "sim" or "can" (SessionInfo::device_kind).
+  /// "sim", "can-emulated" or "can" (SessionInfo::device_kind).
   [[nodiscard]] virtual std::string kind() const = 0;
   /// Plant::name(), e.g. "sim" or "can0".
   [[nodiscard]] virtual std::string name() const = 0;
@@ -55,9 +70,7 @@ class DeviceConnector {
   DeviceConnector& operator=(const DeviceConnector&) = delete;
   virtual ~DeviceConnector() = default;
 
-  /// "sim" or "can".
-  [[nodiscard]] virtual std::string kind() const = 0;
-  /// Opens the device for a session with `profile`.
+  /// Opens the device request.device for a session with `profile`.
   [[nodiscard]] virtual std::unique_ptr<DeviceLink> connect(const core::DeviceProfile& profile,
                                                             const DeviceRequest& request) = 0;
 };

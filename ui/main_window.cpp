@@ -75,7 +75,7 @@ void MainWindow::connectPanels() {
   connect(session_bar_, &SessionBar::simulatedPatientChanged, params,
           [params](SimulatedPatient p) { params->setArmLoad(p == SimulatedPatient::kRelaxedArm); });
   connect(session_bar_, &SessionBar::profileChooseRequested, this, &MainWindow::chooseProfile);
-  connect(controls_, &TherapyControls::startClicked, this, &MainWindow::startFromPanels);
+  connect(controls_, &TherapyControls::startClicked, this, [this] { startFromPanels(); });
   connect(controls_, &TherapyControls::resumeClicked, this, [this] { controller_.resume(); });
   connect(controls_, &TherapyControls::stopClicked, &controller_, &SessionController::stop);
   connect(controls_, &TherapyControls::emergencyStopPressed, &controller_,
@@ -171,14 +171,15 @@ void MainWindow::setTheme(Theme theme) {
   applyTheme(*qApp, theme);
 }
 
-void MainWindow::startFromPanels() {
+std::optional<QString> MainWindow::startFromPanels() {
   SessionSetup setup;
   setup.patient_id = session_bar_->patientId();
   setup.patient_code = session_bar_->patientCode();
   setup.therapist = session_bar_->therapist();
   setup.simulated_patient = session_bar_->simulatedPatient();
+  setup.device = session_bar_->device();
   core::ControllerConfig config = therapy_->parametersPanel()->config();
-  controller_.start(setup, config);
+  return controller_.start(setup, config);
 }
 
 void MainWindow::chooseProfile() {

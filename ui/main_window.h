@@ -7,6 +7,8 @@
 
 #include <QMainWindow>
 
+#include <optional>
+
 #include "ui/plot_style.h"
 
 class QTabWidget;
@@ -38,8 +40,9 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] SessionStatusBar* sessionStatusBar() const noexcept { return status_; }
   [[nodiscard]] QTabWidget* tabs() const noexcept { return tabs_; }
 
-  /// Starts a session with what the session bar and the settings hold (as Start does).
-  void startFromPanels();
+  /// Starts a session with what the session bar and the settings hold (as Start does); the
+  /// reason when it is refused (also shown to the therapist).
+  std::optional<QString> startFromPanels();
   void restoreSettings();
   void saveSettings() const;
 

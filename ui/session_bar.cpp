@@ -29,13 +29,17 @@ SessionBar::SessionBar(SessionDatabase& database, QWidget* parent)
   therapist_->setToolTip(tr("Recorded with the session and with every change of settings"));
   therapist_->setMinimumWidth(150);
 
-  device_->addItem(tr("Simulated exoskeleton"), QStringLiteral("sim"));
-  device_->addItem(tr("CAN bus — not available yet (issue #7)"), QStringLiteral("can"));
-  if (auto* model = qobject_cast<QStandardItemModel*>(device_->model())) {
-    QStandardItem* can = model->item(1);
-    can->setFlags(can->flags() & ~(Qt::ItemIsEnabled | Qt::ItemIsSelectable));
-    can->setToolTip(tr("The CAN link to the real exoskeleton is issue #7 and is not built yet"));
-  }
+  device_->addItem(tr("Simulated exoskeleton"), static_cast<int>(DeviceKind::kSimulated));
+  device_->setItemData(0, tr("The built-in simulation of the joint and the patient"),
+                       Qt::ToolTipRole);
+  device_->addItem(tr("Emulated CAN bus"), static_cast<int>(DeviceKind::kEmulatedCan));
+  device_->setItemData(1,
+                       tr("The complete CANopen path to emulated drive and valve nodes that run the "
+                          "simulation: for training and for checking the bus without hardware"),
+                       Qt::ToolTipRole);
+  device_->addItem(tr("Exoskeleton (CAN bus)"), static_cast<int>(DeviceKind::kCan));
+  device_->setItemData(2, tr("The real exoskeleton on the device profile's CAN interface"),
+                       Qt::ToolTipRole);
   simulated_->addItem(tr("Active patient"), static_cast<int>(SimulatedPatient::kActive));
   simulated_->addItem(tr("Relaxed arm"), static_cast<int>(SimulatedPatient::kRelaxedArm));
   simulated_->addItem(tr("Exoskeleton alone"), static_cast<int>(SimulatedPatient::kNobody));
@@ -65,6 +69,10 @@ SessionBar::SessionBar(SessionDatabase& database, QWidget* parent)
 
   connect(new_patient_, &QPushButton::clicked, this, &SessionBar::createPatient);
   connect(choose_profile_, &QPushButton::clicked, this, &SessionBar::profileChooseRequested);
+  connect(device_, &QComboBox::currentIndexChanged, this, [this] {
+    // Nobody sits in a simulation when the real exoskeleton is chosen.
+    simulated_->setEnabled(device_->isEnabled() && device() != DeviceKind::kCan);
+  });
   connect(simulated_, &QComboBox::currentIndexChanged, this,
           [this] { Q_EMIT simulatedPatientChanged(simulatedPatient()); });
   connect(&database_, &SessionDatabase::changed, this, &SessionBar::reloadPatients);
@@ -111,6 +119,14 @@ SimulatedPatient SessionBar::simulatedPatient() const {
   return static_cast<SimulatedPatient>(simulated_->currentData().toInt());
 }
 
+DeviceKind SessionBar::device() const {
+  return static_cast<DeviceKind>(device_->currentData().toInt());
+}
+
+void SessionBar::setDevice(DeviceKind kind) {
+  device_->setCurrentIndex(device_->findData(static_cast<int>(kind)));
+}
+
 void SessionBar::setTherapist(const QString& name) { therapist_->setText(name); }
 
 void SessionBar::setSimulatedPatient(SimulatedPatient patient) {
@@ -127,6 +143,7 @@ void SessionBar::setLocked(bool locked) {
                                                     simulated_, choose_profile_}) {
     w->setEnabled(!locked);
   }
+  if (!locked && device() == DeviceKind::kCan) simulated_->setEnabled(false);
 }
 
 bool SessionBar::createPatient() {

@@ -1,7 +1,8 @@
 #pragma once
 /// Who and what the session is for: the patient (chosen from the database, or created), the
-/// therapist, the device (the simulated exoskeleton; CAN is shown but not available until issue
-/// #7), who sits in the simulation, and the device profile. Locked while a session runs.
+/// therapist, the device (the simulated exoskeleton, the emulated CAN bus, or the real exoskeleton
+/// on the profile's CAN interface), who sits in the simulation, and the device profile. Locked
+/// while a session runs.
 /// GUI thread only.
 
 #include <QWidget>
@@ -29,12 +30,14 @@ class SessionBar : public QWidget {
   [[nodiscard]] QString patientCode() const;
   [[nodiscard]] QString therapist() const;
   [[nodiscard]] SimulatedPatient simulatedPatient() const;
+  [[nodiscard]] DeviceKind device() const;
 
   void reloadPatients();
   /// Selects the patient with `code` if it exists.
   void selectPatient(const QString& code);
   void setTherapist(const QString& name);
   void setSimulatedPatient(SimulatedPatient patient);
+  void setDevice(DeviceKind kind);
   void setProfile(const QString& name, const QString& source);
   /// Locks the choices during a session.
   void setLocked(bool locked);

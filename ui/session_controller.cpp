@@ -106,7 +106,7 @@ std::optional<QString> SessionController::start(const SessionSetup& setup,
 
   std::unique_ptr<DeviceLink> link;
   try {
-    link = connector_.connect(profile_.profile, {config, setup.simulated_patient, 1});
+    link = connector_.connect(profile_.profile, {setup.device, config, setup.simulated_patient, 1});
   } catch (const std::exception& e) {
     return refuse(
         tr("The exoskeleton could not be opened: %1").arg(QString::fromStdString(e.what())));

@@ -53,6 +53,7 @@ struct SessionSetup {
   QString patient_code;
   QString therapist;
   SimulatedPatient simulated_patient = SimulatedPatient::kActive;
+  DeviceKind device = DeviceKind::kSimulated;
 };
 
 /// What the status bar shows.

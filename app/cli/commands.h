@@ -10,5 +10,6 @@ int runReproduceCommand(const QStringList& args);
 int runSweepCommand(const QStringList& args);
 int runBalanceCommand(const QStringList& args);
 int runRunCommand(const QStringList& args);
+int runCanCommand(const QStringList& args);
 
 }  // namespace hybridarm::app

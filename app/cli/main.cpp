@@ -18,13 +18,16 @@ constexpr const char* kUsage =
     "  reproduce --out DIR [--json]      the paper's Figures 5a-10b as CSV and PNG, and its claims\n"
     "  sweep --param NAME --from A --to B --steps K [--mode patient|robot] [--out FILE]\n"
     "                                    vary one parameter, report peak torques against the limits\n"
-    "  run --duration S [--mode passive|patient|robot|assist] [--realtime] [--seed N] [--plant sim]\n"
+    "  run --duration S [--mode passive|patient|robot|assist] [--realtime] [--seed N]\n"
+    "               [--plant sim|can-emulated|can]\n"
     "               [--db FILE [--patient-code CODE] [--therapist NAME]]\n"
-    "                                    a session on the simulated exoskeleton, and its figures;\n"
+    "                                    a session on the simulated (or emulated CAN, or real)\n"
+    "                                    exoskeleton, and its figures;\n"
     "                                    with --db it is recorded in the session database\n"
     "  balance --q0 DEG [--load patient|robot] [--cocontraction KPA]\n"
     "                                    bundle pressures that balance gravity at q0\n"
     "  sessions list|show|export ...     the recorded sessions: list, one in detail, CSV export\n"
+    "  can load|decode ...               the CAN bus: its load for the profile, a capture decoded\n"
     "\n"
     "Every command takes --help and --profile FILE (default: the built-in paper-j2 profile).\n"
     "Options:\n"
@@ -62,6 +65,7 @@ int main(int argc, char* argv[]) {
     if (command == QLatin1String("balance")) return hybridarm::app::runBalanceCommand(args);
     if (command == QLatin1String("run")) return hybridarm::app::runRunCommand(args);
     if (command == QLatin1String("sessions")) return hybridarm::app::runSessionsCommand(args);
+    if (command == QLatin1String("can")) return hybridarm::app::runCanCommand(args);
     std::fprintf(stderr, "hybridarm-cli: unknown command '%s'\n\n%s", qPrintable(command), kUsage);
     return hybridarm::app::kExitUsage;
   } catch (const hybridarm::app::UsageError& e) {

@@ -2,6 +2,7 @@
 #include <QJsonObject>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -24,8 +25,10 @@ namespace {
 QString modeChoices() { return QStringLiteral("passive, patient, robot, assist"); }
 
 void addRunOptions(QCommandLineParser& p) {
-  p.addOption({QStringLiteral("plant"), QStringLiteral("Exoskeleton: sim (default)."), QStringLiteral("KIND"),
-               QStringLiteral("sim")});
+  p.addOption({QStringLiteral("plant"),
+               QStringLiteral("Exoskeleton: sim (default), can-emulated (the CANopen path to emulated nodes "
+                              "backed by the simulation) or can (the profile's CAN interface)."),
+               QStringLiteral("KIND"), QStringLiteral("sim")});
   p.addOption({QStringLiteral("mode"), QStringLiteral("passive (drives off), patient, robot or assist."),
                QStringLiteral("MODE"), QStringLiteral("passive")});
   p.addOption({QStringLiteral("duration"), QStringLiteral("Session length [s] of plant time."), QStringLiteral("S")});
@@ -53,6 +56,8 @@ void addRunOptions(QCommandLineParser& p) {
                QStringLiteral("Supervisor's joint-velocity limit [rad/s] (default pi; the paper's sweep needs 6.5)."),
                QStringLiteral("W")});
   p.addOption({QStringLiteral("json"), QStringLiteral("Print the summary as JSON.")});
+  p.addOption({QStringLiteral("can-log"),
+               QStringLiteral("With a CAN plant: record the bus traffic in this candump log."), QStringLiteral("FILE")});
   p.addOption({QStringLiteral("db"), QStringLiteral("Record the session in this database (created if missing)."),
                QStringLiteral("FILE")});
   p.addOption({QStringLiteral("patient-code"),
@@ -68,8 +73,16 @@ RunRequest requestFrom(const QCommandLineParser& p) {
   const auto parsed = parseRunMode(mode.toStdString());
   if (!parsed) throw UsageError("--mode: '" + mode.toStdString() + "' is not one of " + modeChoices().toStdString());
   r.mode = *parsed;
-  if (p.value(QStringLiteral("plant")) != QLatin1String("sim")) {
-    throw UsageError("--plant: '" + p.value(QStringLiteral("plant")).toStdString() + "' is not available; the choices are: sim");
+  const auto plant = parsePlantKind(p.value(QStringLiteral("plant")).toStdString());
+  if (!plant) {
+    throw UsageError("--plant: '" + p.value(QStringLiteral("plant")).toStdString() +
+                     "' is not available; the choices are: sim, can-emulated, can");
+  }
+  r.plant = *plant;
+  if (p.isSet(QStringLiteral("can-log"))) {
+    if (r.plant == PlantKind::kSim) throw UsageError("--can-log needs --plant can-emulated or can");
+    r.can_log_path = p.value(QStringLiteral("can-log")).toStdString();
+    if (r.can_log_path.empty()) throw UsageError("--can-log needs a file name");
   }
   r.duration_s = requireNumber(p, QStringLiteral("duration"));
   if (!(r.duration_s > 0.0) || r.duration_s > 24.0 * 3600.0) throw UsageError("--duration must lie in (0, 86400] s");
@@ -162,7 +175,8 @@ CliRecording openRecording(const QString& db, const QString& patient_code) {
 int runRunCommand(const QStringList& args) {
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral(
-      "Runs a session on the simulated exoskeleton and prints its figures: cycles, latency (with "
+      "Runs a session on the simulated exoskeleton (or through the emulated CAN bus, or on the real one) and "
+      "prints its figures: cycles, latency (with "
       "--realtime), peak and RMS interaction torque Qh, tracking error, peak motor torque, the pneumatic "
       "share, the supervisor's faults."));
   parser.addHelpOption();
@@ -182,13 +196,13 @@ int runRunCommand(const QStringList& args) {
   if (parser.isSet(QStringLiteral("db"))) {
     db = openRecording(parser.value(QStringLiteral("db")), parser.value(QStringLiteral("patient-code")));
   }
-  const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(session.plant->periodSeconds() * 1e9));
+  const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(session.loopPlant().periodSeconds() * 1e9));
 
   core::ControlFiguresAccumulator figures(0, kDrivenStateCode);
   core::HeadlessRunOptions options;
   options.duration_s = request.duration_s;
   options.realtime = request.realtime;
-  options.loop.rate_hz = 1.0 / session.plant->periodSeconds();
+  options.loop.rate_hz = 1.0 / session.loopPlant().periodSeconds();
   SessionEvents events;
   std::function<void(const core::SupervisorEvent&)> record_event;
   if (db) {
@@ -198,16 +212,25 @@ int runRunCommand(const QStringList& args) {
       info.patient_id = db->patient_id;
       info.therapist = parser.value(QStringLiteral("therapist")).toStdString();
       info.started_unix_ns = core::unixNowNs();
-      info.device_kind = "sim";
-      info.device_name = std::string(session.plant->name());
+      info.device_kind = std::string(plantKindName(request.plant));
+      info.device_name = std::string(session.loopPlant().name());
       info.profile_name = loaded.profile.name;
       info.profile_json = loaded.json;
       info.parameters_json = parametersJson(request);
       info.mode = std::string(runModeName(request.mode));
-      info.rate_hz = 1.0 / session.plant->periodSeconds();
+      info.rate_hz = 1.0 / session.loopPlant().periodSeconds();
       info.joint_names = {session.joint.params.name};
       db->recording = core::SessionRecording::begin(*db->store, info,
                                                     loop.telemetry(core::TelemetryChannel::kRecorder));
+      if (!request.can_log_path.empty()) {
+        // The capture lives next to the session: the session says where.
+        core::SessionEvent note;
+        note.kind = core::EventKind::kNote;
+        note.actor = core::Actor::kSystem;
+        note.text = "raw CAN traffic (candump log): " +
+                    std::filesystem::absolute(request.can_log_path).string();
+        db->recording->logEvent(note);
+      }
     };
     record_event = [&](const core::SupervisorEvent& e) {
       db->recording->supervisorEvent(e, static_cast<std::int64_t>(e.cycle) * period_ns);
@@ -230,13 +253,21 @@ int runRunCommand(const QStringList& args) {
       db->recording->finish(reason, core::unixNowNs(), session.therapy ? &session.therapy->blackBox() : nullptr);
     };
   }
-  const core::HeadlessRunSummary summary = core::runHeadless(*session.plant, session.handler(), options);
+  const core::HeadlessRunSummary summary = core::runHeadless(session.loopPlant(), session.handler(), options);
   poll();
+  if (session.can_log) {
+    session.can_log->stop();
+    if (!session.can_log->writeError().empty()) {
+      std::fprintf(stderr, "hybridarm-cli run: the CAN log could not be written: %s\n",
+                   session.can_log->writeError().c_str());
+    }
+  }
   const core::ControlFigures f = figures.figures();
 
   const auto& lat = summary.loop.wake_latency;
   if (parser.isSet(QStringLiteral("json"))) {
     QJsonObject o{{"mode", QString::fromStdString(std::string(runModeName(request.mode)))},
+                  {"plant", QString::fromStdString(std::string(session.loopPlant().name()))},
                   {"cycles", static_cast<qint64>(summary.loop.cycles)},
                   {"plant_time_s", summary.loop_time_s},
                   {"realtime", request.realtime},
@@ -268,8 +299,9 @@ int runRunCommand(const QStringList& args) {
     std::fputs(QJsonDocument(o).toJson(QJsonDocument::Indented).constData(), stdout);
     return kExitOk;
   }
-  std::printf("session: mode %s, %s clock, %.3f s of plant time, %llu cycles\n",
-              std::string(runModeName(request.mode)).c_str(), request.realtime ? "wall" : "simulation",
+  std::printf("session: mode %s on %s, %s clock, %.3f s of plant time, %llu cycles\n",
+              std::string(runModeName(request.mode)).c_str(), std::string(session.loopPlant().name()).c_str(),
+              request.realtime ? "wall" : "simulation",
               summary.loop_time_s, static_cast<unsigned long long>(summary.loop.cycles));
   if (request.realtime) {
     std::printf("loop: wake-up latency p50 %.1f us, p99 %.1f us, max %.1f us; overruns %llu; real-time priority %s; memory %s\n",
@@ -305,6 +337,11 @@ int runRunCommand(const QStringList& args) {
     if (!db->recording->lastError().empty()) {
       std::printf("recording error: %s\n", db->recording->lastError().c_str());
     }
+  }
+  if (session.can_log) {
+    std::printf("CAN log: %llu frames written to %s, %llu dropped\n",
+                static_cast<unsigned long long>(session.can_log->written()), request.can_log_path.c_str(),
+                static_cast<unsigned long long>(session.can_log->dropped()));
   }
   if (summary.loop.telemetry_dropped[0] > 0) {
     std::printf("warning: %llu telemetry samples were dropped; the figures above miss them\n",

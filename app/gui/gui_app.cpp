@@ -39,7 +39,7 @@ std::optional<QString> GuiApp::startDemoSession(const QString& code, const QStri
     bar->selectPatient(code);
   }
   bar->setTherapist(therapist);
-  window_->startFromPanels();
+  if (auto why = window_->startFromPanels()) return why;
   if (!controller_.sessionOpen()) return QStringLiteral("the session did not start");
   return std::nullopt;
 }

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "app/gui/sim_connector.h"
+#include "app/gui/plant_connector.h"
 #include "ui/emergency_stop_filter.h"
 #include "ui/facade_adapter.h"
 #include "ui/main_window.h"
@@ -39,7 +39,7 @@ class GuiApp {
   std::optional<QString> startDemoSession(const QString& code, const QString& therapist);
 
  private:
-  SimConnector connector_;
+  PlantConnector connector_;
   ui::SessionDatabase database_;
   ui::FacadeAdapter adapter_;
   ui::SessionController controller_;

@@ -12,6 +12,7 @@
 
 #include "app/common/profile_option.h"
 #include "app/gui/gui_app.h"
+#include "ui/session_bar.h"
 #include "core/version.h"
 #include "ui/plot_style.h"
 
@@ -56,7 +57,8 @@ int main(int argc, char* argv[]) {
        QStringLiteral("FILE")});
   parser.addOption(
       {QStringLiteral("plant"),
-       QStringLiteral("Exoskeleton to drive: sim (default) or can (not available yet, issue #7)."),
+       QStringLiteral("Exoskeleton the device box starts on: sim (default), can-emulated (the CANopen "
+                      "path to emulated nodes) or can (the profile's CAN interface)."),
        QStringLiteral("KIND"), QStringLiteral("sim")});
   parser.addOption(
       {QStringLiteral("db"),
@@ -82,14 +84,9 @@ int main(int argc, char* argv[]) {
   parser.process(app);
 
   const QString plant = parser.value(QStringLiteral("plant"));
-  if (plant == QLatin1String("can")) {
-    std::fprintf(stderr,
-                 "hybridarm: --plant can: the CAN link to the exoskeleton is not built yet (issue "
-                 "#7); use --plant sim\n");
-    return kExitUsage;
-  }
-  if (plant != QLatin1String("sim"))
-    return usage("--plant", plant, "is not available; the choices are: sim, can (issue #7)");
+  hybridarm::ui::DeviceKind device = hybridarm::ui::DeviceKind::kSimulated;
+  if (!hybridarm::ui::parseDeviceKind(plant.toStdString(), device))
+    return usage("--plant", plant, "is not available; the choices are: sim, can-emulated, can");
   int quit_after_ms = -1;
   if (parser.isSet(QStringLiteral("quit-after"))) {
     bool ok = false;
@@ -130,6 +127,7 @@ int main(int argc, char* argv[]) {
                                                      ? hybridarm::app::defaultDatabasePath()
                                                      : std::filesystem::path(db.toStdString()));
   hybridarm::ui::MainWindow& window = gui.window();
+  window.sessionBar()->setDevice(device);
   window.resize(1440, 900);
   window.restoreSettings();
   window.show();

@@ -1,4 +1,4 @@
-#include "app/gui/sim_connector.h"
+#include "app/gui/plant_connector.h"
 
 #include <algorithm>
 #include <numbers>
@@ -8,6 +8,8 @@
 #include "core/control/therapy_handler.h"
 #include "core/model/units.h"
 #include "core/safety/safety_limits.h"
+#include "device/can/canopen/socketcan_plant.h"
+#include "device/can/emulation/emulated_can_plant.h"
 #include "device/sim/simulated_plant.h"
 
 namespace hybridarm::app {
@@ -55,7 +57,7 @@ core::SafetyLimits simulationLimits(const core::JointProfile& joint) {
 class SimLink final : public ui::DeviceLink {
  public:
   SimLink(const core::DeviceProfile& profile, const ui::DeviceRequest& request, bool realtime)
-      : patient_(request.patient) {
+      : patient_(request.patient), seed_(request.seed), device_(request.device) {
     const core::JointProfile* joint = profile.findJoint("J2");
     if (joint == nullptr)
       throw std::invalid_argument("the profile has no joint named J2, which the simulation drives");
@@ -93,10 +95,58 @@ class SimLink final : public ui::DeviceLink {
         profile.gravity_m_s2, q0, 0.0);
     plant_->setJointState(j, {q0, 0.0, initial.pa_kpa, initial.pb_kpa});
 
+    core::Plant* loop_plant = plant_.get();
+    if (device_ == ui::DeviceKind::kEmulatedCan) {
+      // The same simulation behind the emulated nodes: the master configures and starts them
+      // over the bus here (CanStartupError on failure), and every cycle crosses the socketpair.
+      emulated_ = device::can::makeEmulatedCanPlant(profile, std::move(plant_));
+      loop_plant = emulated_.get();
+    }
     core::TherapyHandlerOptions options;
     options.joint_index = j;
     handler_ = std::make_unique<core::TherapyHandler>(
-        profile, request.config, simulationLimits(*joint), plant_->periodSeconds(), options);
+        profile, request.config, simulationLimits(*joint), loop_plant->periodSeconds(), options);
+    core::ControlLoopOptions loop;
+    loop.rate_hz = 1.0 / loop_plant->periodSeconds();
+    loop.clock = realtime ? core::ClockMode::kRealtime : core::ClockMode::kSimulated;
+    facade_ = std::make_unique<core::ControlFacade>(*loop_plant, *handler_, loop);
+    name_ = std::string(loop_plant->name());
+  }
+
+  core::ControlFacade& facade() override { return *facade_; }
+  [[nodiscard]] std::string kind() const override { return ui::deviceKindName(device_); }
+  [[nodiscard]] std::string name() const override { return name_; }
+  [[nodiscard]] std::vector<std::string> jointNames() const override { return {"J2"}; }
+  [[nodiscard]] std::string parametersJson() const override {
+    return std::string("{\"kind\":\"") + ui::deviceKindName(device_) + "\",\"simulated_patient\":\"" +
+           std::string(patientName(patient_)) + "\",\"sensor_seed\":" + std::to_string(seed_) + "}";
+  }
+
+ private:
+  ui::SimulatedPatient patient_;
+  std::uint64_t seed_;
+  ui::DeviceKind device_;
+  std::string name_;
+  // Declared in construction order; destroyed in reverse: the facade stops the loop first.
+  std::unique_ptr<device::SimulatedPlant> plant_;            // kSimulated
+  std::unique_ptr<device::can::EmulatedCanPlant> emulated_;  // kEmulatedCan: owns the simulation
+  std::unique_ptr<core::TherapyHandler> handler_;
+  std::unique_ptr<core::ControlFacade> facade_;
+};
+
+/// The real exoskeleton on the profile's CAN interface, with every default safety limit.
+class CanLink final : public ui::DeviceLink {
+ public:
+  CanLink(const core::DeviceProfile& profile, const ui::DeviceRequest& request, bool realtime) {
+    const core::JointProfile* joint = profile.findJoint("J2");
+    if (joint == nullptr)
+      throw std::invalid_argument("the profile has no joint named J2, which the CAN plant drives");
+    // Opens the interface, configures the nodes by SDO and starts them; throws with the cause.
+    plant_ = device::can::SocketCanPlant::open(profile, device::SimConfig{}.integrator.period_s);
+    core::TherapyHandlerOptions options;
+    options.joint_index = 0;
+    handler_ = std::make_unique<core::TherapyHandler>(
+        profile, request.config, core::defaultSafetyLimits(*joint), plant_->periodSeconds(), options);
     core::ControlLoopOptions loop;
     loop.rate_hz = 1.0 / plant_->periodSeconds();
     loop.clock = realtime ? core::ClockMode::kRealtime : core::ClockMode::kSimulated;
@@ -104,26 +154,24 @@ class SimLink final : public ui::DeviceLink {
   }
 
   core::ControlFacade& facade() override { return *facade_; }
-  [[nodiscard]] std::string kind() const override { return "sim"; }
+  [[nodiscard]] std::string kind() const override { return "can"; }
   [[nodiscard]] std::string name() const override { return std::string(plant_->name()); }
   [[nodiscard]] std::vector<std::string> jointNames() const override { return {"J2"}; }
   [[nodiscard]] std::string parametersJson() const override {
-    return "{\"kind\":\"sim\",\"simulated_patient\":\"" + std::string(patientName(patient_)) +
-           "\",\"sensor_seed\":" + std::to_string(plant_->config().sensors.seed) + "}";
+    return "{\"kind\":\"can\",\"interface\":\"" + std::string(plant_->name()) + "\"}";
   }
 
  private:
-  ui::SimulatedPatient patient_;
-  // Declared in construction order; destroyed in reverse: the facade stops the loop first.
-  std::unique_ptr<device::SimulatedPlant> plant_;
+  std::unique_ptr<device::can::SocketCanPlant> plant_;
   std::unique_ptr<core::TherapyHandler> handler_;
   std::unique_ptr<core::ControlFacade> facade_;
 };
 
 }  // namespace
 
-std::unique_ptr<ui::DeviceLink> SimConnector::connect(const core::DeviceProfile& profile,
-                                                      const ui::DeviceRequest& request) {
+std::unique_ptr<ui::DeviceLink> PlantConnector::connect(const core::DeviceProfile& profile,
+                                                        const ui::DeviceRequest& request) {
+  if (request.device == ui::DeviceKind::kCan) return std::make_unique<CanLink>(profile, request, realtime_);
   return std::make_unique<SimLink>(profile, request, realtime_);
 }
 

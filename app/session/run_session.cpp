@@ -1,10 +1,13 @@
 #include "app/session/run_session.h"
 
 #include <array>
+#include <chrono>
 #include <stdexcept>
 
 #include "core/model/units.h"
 #include "core/safety/safety_limits.h"
+#include "device/can/canopen/socketcan_plant.h"
+#include "device/can/emulation/emulated_can_plant.h"
 
 namespace hybridarm::app {
 namespace {
@@ -23,6 +26,8 @@ constexpr std::array<Named<PneumaticsKind>, 4> kPneumatics{{{PneumaticsKind::kLo
                                                             {PneumaticsKind::kBalance, "balance"},
                                                             {PneumaticsKind::kFixed, "fixed"},
                                                             {PneumaticsKind::kOff, "off"}}};
+constexpr std::array<Named<PlantKind>, 3> kPlants{
+    {{PlantKind::kSim, "sim"}, {PlantKind::kCanEmulated, "can-emulated"}, {PlantKind::kCan, "can"}}};
 
 template <typename E, std::size_t N>
 std::optional<E> lookup(const std::array<Named<E>, N>& table, std::string_view name) {
@@ -54,6 +59,13 @@ core::TrajectorySpec sweepOf(const RunRequest& r) {
 std::optional<RunMode> parseRunMode(std::string_view name) { return lookup(kModes, name); }
 std::optional<PatientKind> parsePatientKind(std::string_view name) { return lookup(kPatients, name); }
 std::optional<PneumaticsKind> parsePneumaticsKind(std::string_view name) { return lookup(kPneumatics, name); }
+std::optional<PlantKind> parsePlantKind(std::string_view name) { return lookup(kPlants, name); }
+std::string_view plantKindName(PlantKind kind) {
+  for (const auto& entry : kPlants) {
+    if (entry.value == kind) return entry.name;
+  }
+  return "?";
+}
 std::string_view runModeName(RunMode mode) {
   for (const auto& entry : kModes) {
     if (entry.value == mode) return entry.name;
@@ -111,14 +123,10 @@ core::ControllerConfig controllerConfigFor(const RunRequest& r) {
   return c;
 }
 
-RunSession makeRunSession(const core::DeviceProfile& profile, const RunRequest& r) {
-  const core::JointProfile* joint = profile.findJoint("J2");
-  if (joint == nullptr) throw std::invalid_argument("the profile has no joint named J2, which the simulation drives");
-  device::SimConfig sim;
-  sim.sensors.seed = r.seed;
-  RunSession s;
-  s.joint = *joint;
-  s.plant = std::make_unique<device::SimulatedPlant>(profile, sim);
+/// The simulated plant's patient, load, target motion and initial state for the request.
+void setUpSimulation(RunSession& s, const core::DeviceProfile& profile, const core::JointProfile& jp,
+                     const RunRequest& r) {
+  const core::JointProfile* joint = &jp;
   const std::size_t j = s.plant->jointIndex("J2");
   const core::TrajectorySpec sweep = sweepOf(r);
   const PatientKind patient = patientOf(r);
@@ -146,34 +154,79 @@ RunSession makeRunSession(const core::DeviceProfile& profile, const RunRequest& 
                                    load, profile.gravity_m_s2, sweep.q0_rad, 0.0);
   }
   s.plant->setJointState(j, {sweep.q0_rad, 0.0, initial.pa_kpa, initial.pb_kpa});
+}
 
+RunSession makeRunSession(const core::DeviceProfile& profile, const RunRequest& r) {
+  const core::JointProfile* joint = profile.findJoint("J2");
+  if (joint == nullptr) throw std::invalid_argument("the profile has no joint named J2, which the simulation drives");
+  RunSession s;
+  s.joint = *joint;
   const auto& dt = joint->params.drive_train;
   s.motor_limit_nm = std::min(dt.motor_peak_torque_nm, dt.gearheadLimitedMotorTorqueNm());
+
+  // The request is checked before any plant is made: a bad one never starts a bus.
+  std::optional<core::ControllerConfig> config;
+  core::SafetyLimits limits = core::defaultSafetyLimits(*joint);
+  if (r.mode != RunMode::kPassive) {
+    config = controllerConfigFor(r);
+    if (auto why = core::checkControllerConfig(*config, *joint)) throw std::invalid_argument(*why);
+    if (r.velocity_limit_rad_s) {
+      limits.velocity.limit_rad_s = *r.velocity_limit_rad_s;
+      limits.velocity.fault_rad_s = 1.5 * *r.velocity_limit_rad_s;
+      limits.velocity.brake_damping_nms_per_rad =
+          limits.torque.joint_torque_nm / (limits.velocity.fault_rad_s - limits.velocity.limit_rad_s);
+      core::validate(limits);
+    }
+    const core::TrajectorySpec sweep = sweepOf(r);
+    const double peak_velocity = sweep.qm_rad * sweep.omega_end_rad_s;
+    if (r.mode != RunMode::kPatient && peak_velocity > limits.velocity.limit_rad_s) {
+      throw std::invalid_argument("the sweep's peak velocity qm * omega_max = " + std::to_string(peak_velocity) +
+                                  " rad/s exceeds the supervisor's joint-velocity limit " +
+                                  std::to_string(limits.velocity.limit_rad_s) +
+                                  " rad/s; lower --qm or --omega-max, or raise --velocity-limit");
+    }
+  }
+
+  device::SimConfig sim;
+  sim.sensors.seed = r.seed;
+  if (r.plant == PlantKind::kCan) {
+    // The real exoskeleton: no simulation, no simulated patient; its one joint is index 0.
+    auto plant = device::can::SocketCanPlant::open(profile, sim.integrator.period_s);
+    if (!r.can_log_path.empty()) {
+      s.can_log = std::make_unique<device::can::CandumpRecorder>(r.can_log_path, std::string(plant->name()));
+      plant->master().setRecorder(s.can_log.get());
+    }
+    s.bus_plant = std::move(plant);
+  } else {
+    s.plant = std::make_unique<device::SimulatedPlant>(profile, sim);
+    setUpSimulation(s, profile, *joint, r);
+  }
+  const std::size_t j = s.plant ? s.plant->jointIndex("J2") : 0;
+  if (r.plant == PlantKind::kCanEmulated) {
+    // Configures and starts the emulated nodes over the bus (CanStartupError on failure). The
+    // emulated exoskeleton carries the simulation's J2 as its one joint.
+    auto plant = std::make_unique<device::can::EmulatedCanPlant>(profile, std::move(s.plant));
+    if (!r.can_log_path.empty()) {
+      // On the simulation clock the bus runs ~200x real time: a ring of 2^18 frames (6 MB, ~2 s of
+      // such traffic) lets the writer thread keep up with runs of some seconds; drops are counted.
+      device::can::CandumpRecorderOptions options;
+      options.ring_capacity = std::size_t{1} << 18;
+      options.drain_period = std::chrono::milliseconds(5);
+      s.can_log = std::make_unique<device::can::CandumpRecorder>(r.can_log_path, "emulated", options);
+      plant->master().setRecorder(s.can_log.get());
+    }
+    plant->start();
+    s.bus_plant = std::move(plant);
+  }
+
   if (r.mode == RunMode::kPassive) {
     s.passive = std::make_unique<core::PassiveHandler>();
     return s;
   }
-  const core::ControllerConfig config = controllerConfigFor(r);
-  if (auto why = core::checkControllerConfig(config, *joint)) throw std::invalid_argument(*why);
-  core::SafetyLimits limits = core::defaultSafetyLimits(*joint);
-  if (r.velocity_limit_rad_s) {
-    limits.velocity.limit_rad_s = *r.velocity_limit_rad_s;
-    limits.velocity.fault_rad_s = 1.5 * *r.velocity_limit_rad_s;
-    limits.velocity.brake_damping_nms_per_rad =
-        limits.torque.joint_torque_nm / (limits.velocity.fault_rad_s - limits.velocity.limit_rad_s);
-    core::validate(limits);
-  }
-  const double peak_velocity = sweep.qm_rad * sweep.omega_end_rad_s;
-  if (r.mode != RunMode::kPatient && peak_velocity > limits.velocity.limit_rad_s) {
-    throw std::invalid_argument("the sweep's peak velocity qm * omega_max = " + std::to_string(peak_velocity) +
-                                " rad/s exceeds the supervisor's joint-velocity limit " +
-                                std::to_string(limits.velocity.limit_rad_s) +
-                                " rad/s; lower --qm or --omega-max, or raise --velocity-limit");
-  }
   core::TherapyHandlerOptions options;
-  options.joint_index = j;
+  options.joint_index = s.bus_plant ? 0 : j;
   options.start_on_session_start = r.start_on_session_start;
-  s.therapy = std::make_unique<core::TherapyHandler>(profile, config, limits, s.plant->periodSeconds(), options);
+  s.therapy = std::make_unique<core::TherapyHandler>(profile, *config, limits, s.loopPlant().periodSeconds(), options);
   return s;
 }
 

@@ -1,9 +1,11 @@
 #pragma once
-/// The wiring of a headless session on the simulated exoskeleton: the plant with its patient, and
-/// the cycle handler for the chosen mode, from a RunRequest (what `hybridarm-cli run` parses and
-/// the acceptance tests build). No Qt: the CLI, the GUI and the tests share it.
+/// The wiring of a headless session: the plant (the simulated exoskeleton with its patient, the
+/// same simulation behind the emulated CAN nodes, or the real exoskeleton on the profile's CAN
+/// interface) and the cycle handler for the chosen mode, from a RunRequest (what
+/// `hybridarm-cli run` parses and the acceptance tests build). No Qt.
 /// Units SI (rad, N m), pressures kPa. Not real-time; makeRunSession() throws
-/// std::invalid_argument with a clear message for a request that cannot run.
+/// std::invalid_argument with a clear message for a request that cannot run, and for the CAN
+/// plants what opening them throws (core::ProfileError, device::can::CanStartupError).
 
 #include <cstdint>
 #include <functional>
@@ -14,6 +16,7 @@
 
 #include "core/control/therapy_handler.h"
 #include "core/rt/passive_handler.h"
+#include "device/can/transport/candump_recorder.h"
 #include "device/sim/simulated_plant.h"
 
 namespace hybridarm::app {
@@ -21,15 +24,24 @@ namespace hybridarm::app {
 enum class RunMode : std::uint8_t { kPassive, kPatient, kRobot, kAssist };
 enum class PatientKind : std::uint8_t { kNone, kPassiveArm, kActive };
 enum class PneumaticsKind : std::uint8_t { kLowFrequency, kBalance, kFixed, kOff };
+/// sim: the simulated plant; can-emulated: the CANopen master over a socketpair to emulated nodes
+/// backed by the same simulation; can: the profile's SocketCAN interface (the real exoskeleton).
+enum class PlantKind : std::uint8_t { kSim, kCanEmulated, kCan };
 
 std::optional<RunMode> parseRunMode(std::string_view name);
 std::string_view runModeName(RunMode mode);
 std::optional<PatientKind> parsePatientKind(std::string_view name);
 std::optional<PneumaticsKind> parsePneumaticsKind(std::string_view name);
+std::optional<PlantKind> parsePlantKind(std::string_view name);
+std::string_view plantKindName(PlantKind kind);
 
 /// A session to run. Unset optionals take the mode's defaults (docs/control.md "Headless runs").
 struct RunRequest {
   RunMode mode = RunMode::kPassive;
+  PlantKind plant = PlantKind::kSim;
+  /// CAN plants: record every frame the master sends and receives in this candump log ("" none).
+  /// The emulated bus is recorded from its start-up on; the real one from the first cycle.
+  std::string can_log_path;
   double duration_s = 10.0;
   std::uint64_t seed = 1;
   bool realtime = false;
@@ -58,7 +70,14 @@ inline constexpr std::uint32_t kDrivenStateCode = static_cast<std::uint32_t>(cor
 
 struct RunSession {
   core::JointProfile joint;
+  /// The simulation (kSim; null for the CAN plants, whose bus_plant owns it or has none).
   std::unique_ptr<device::SimulatedPlant> plant;
+  /// RunRequest::can_log_path's recorder; outlives the plant that feeds it. stop() it after the run.
+  std::unique_ptr<device::can::CandumpRecorder> can_log;
+  /// kCanEmulated, kCan: the plant the loop drives.
+  std::unique_ptr<core::Plant> bus_plant;
+  /// The plant the loop drives.
+  [[nodiscard]] core::Plant& loopPlant() const { return bus_plant ? *bus_plant : *plant; }
   std::unique_ptr<core::PassiveHandler> passive;
   std::unique_ptr<core::TherapyHandler> therapy;
   double motor_limit_nm = 0.0;

@@ -74,6 +74,40 @@ TEST(RunCommand, RecordsTheSessionSoThatSessionsShowsAndExportsIt) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(RunCommand, TheEmulatedCanPathGivesTheSimulationsFigures) {
+  // The same robot-in-charge run on --plant sim and through the CANopen frames to the emulated
+  // nodes: PDO quantisation (docs/can-protocol.md) is all that differs.
+  const auto run = [](const char* plant) {
+    const auto r = runProcess({HYBRIDARM_CLI, "run", "--plant", plant, "--mode", "robot", "--duration", "7",
+                               "--velocity-limit", "6.5", "--json", "--seed", "3"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto sim = run("sim");
+  const auto can = run("can-emulated");
+  EXPECT_EQ(can["plant"], "can-emulated");
+  EXPECT_EQ(can["cycles"], 7000);
+  EXPECT_EQ(can["faults"], 0);
+  EXPECT_EQ(can["final_state"], "running");
+  EXPECT_LE(can["rms_tracking_error_deg"].get<double>(), 1.0);
+  EXPECT_LE(can["peak_tracking_error_deg"].get<double>(), 3.0);
+  EXPECT_LE(can["peak_motor_torque_nm"].get<double>(), 0.7866);
+  EXPECT_NEAR(can["rms_tracking_error_deg"].get<double>(), sim["rms_tracking_error_deg"].get<double>(), 0.05);
+  EXPECT_NEAR(can["pneumatic_share"].get<double>(), sim["pneumatic_share"].get<double>(), 0.05);
+}
+
+TEST(RunCommand, TheRealCanPlantNamesTheInterfaceItCannotOpen) {
+  // The built-in profile's interface is can0. This machine's kernel has no SocketCAN at all;
+  // elsewhere can0 may be missing or down: every case must name the interface and the cause.
+  const auto r = runProcess({HYBRIDARM_CLI, "run", "--plant", "can", "--mode", "robot", "--duration", "1",
+                             "--qm", "5", "--omega-max", "1"});
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.err.find("can0"), std::string::npos) << r.err;
+  const auto bad = runProcess({HYBRIDARM_CLI, "run", "--plant", "warp", "--duration", "1"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("sim, can-emulated, can"), std::string::npos) << bad.err;
+}
+
 TEST(RunCommand, ASweepFasterThanTheVelocityLimitIsRefused) {
   const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "7"});
   EXPECT_EQ(r.exit_code, 2);
@@ -87,9 +121,6 @@ TEST(RunCommand, BadArgumentsAreUsageErrors) {
   const auto duration = runProcess({HYBRIDARM_CLI, "run", "--duration", "-1"});
   EXPECT_EQ(duration.exit_code, 2);
   EXPECT_NE(duration.err.find("--duration must lie in"), std::string::npos) << duration.err;
-  const auto plant = runProcess({HYBRIDARM_CLI, "run", "--plant", "can", "--duration", "1"});
-  EXPECT_EQ(plant.exit_code, 2);
-  EXPECT_NE(plant.err.find("'can' is not available"), std::string::npos) << plant.err;
   const auto kd = runProcess({HYBRIDARM_CLI, "run", "--mode", "patient", "--kd", "50", "--duration", "1"});
   EXPECT_EQ(kd.exit_code, 2);
   EXPECT_NE(kd.err.find("stiffness Kd = 50"), std::string::npos) << kd.err;
