@@ -7,6 +7,7 @@ add_library(hybridarm_safety STATIC
   joint_velocity_estimator.cpp
   motor_thermal_budget.cpp
   sensor_monitor.cpp
+  pneumatic_hold_monitor.cpp
   exchange_watchdog.cpp
   command_limiter.cpp
   safe_state_sequencer.cpp

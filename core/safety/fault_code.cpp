@@ -63,6 +63,10 @@ constexpr std::array<FaultText, kFaultCodeCount> kTexts{{
     {"controller_output",
      "The control software produced an invalid command, which was not sent; the device was "
      "stopped. Press Reset; if it happens again, report it to the software team."},
+    {"pneumatic_hold",
+     "A muscle does not keep its air while the arm is still (a leak, or a valve that does not "
+     "close), so the device was stopped. Check the air hoses and their connections; if it "
+     "happens again, ask a technician to check the valves."},
 }};
 
 }  // namespace

@@ -27,9 +27,10 @@ enum class FaultCode : std::uint8_t {
   kJointHardLimit,     ///< the joint beyond a hard limit while the device drives it
   kJointOverspeed,     ///< the supervisor's velocity estimate above the fault threshold
   kControllerOutput,   ///< the controller's command non-finite or with an invalid mode
+  kPneumaticHold,      ///< a bundle's valves keep working while the joint is still (detail: 1 a, 2 b)
 };
 
-inline constexpr std::size_t kFaultCodeCount = 16;
+inline constexpr std::size_t kFaultCodeCount = 17;
 
 /// The bit of `code` in a condition mask (SupervisorStatus::conditions); 0 for kNone.
 [[nodiscard]] constexpr std::uint32_t faultBit(FaultCode code) noexcept {

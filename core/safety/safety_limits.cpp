@@ -134,6 +134,17 @@ void validatePlausibility(const PlausibilityLimits& p, const PressureLimits& pre
   atLeastOne("plausibility.arm_plausible_frames", p.arm_plausible_frames);
 }
 
+void validatePneumaticHold(const PneumaticHoldLimits& ph) {
+  positive("pneumatic_hold.still_velocity_rad_s", ph.still_velocity_rad_s);
+  require(std::isfinite(ph.settle_s) && ph.settle_s >= 0.0, "pneumatic_hold.settle_s", ph.settle_s,
+          "finite and >= 0");
+  positive("pneumatic_hold.window_s", ph.window_s);
+  positive("pneumatic_hold.max_valve_activity_s", ph.max_valve_activity_s);
+  require(ph.max_valve_activity_s < 2.0 * ph.window_s, "pneumatic_hold.max_valve_activity_s",
+          ph.max_valve_activity_s, "< 2 x pneumatic_hold.window_s (both valves open throughout)");
+  atLeastOne("pneumatic_hold.windows", ph.windows);
+}
+
 void validateWatchdog(const WatchdogLimits& w) {
   atLeastOne("watchdog.max_bad_exchanges", w.max_bad_exchanges);
   atLeastOne("watchdog.max_overrun_cycles", w.max_overrun_cycles);
@@ -238,6 +249,7 @@ void validate(const SafetyLimits& l) {
   validatePressure(l.pressure);
   validatePlausibility(l.plausibility, l.pressure);
   validateWatchdog(l.watchdog);
+  validatePneumaticHold(l.pneumatic_hold);
   validateSafeState(l.safe_state);
 }
 

@@ -63,6 +63,16 @@ struct PlausibilityLimits {
   std::uint32_t arm_plausible_frames = 0;  ///< plausible frames in a row needed to arm
 };
 
+/// Rule 16: a bundle that does not hold its pressure (pneumatic_hold_monitor.h). In-class defaults
+/// are the documented ones (docs/safety.md "Limits").
+struct PneumaticHoldLimits {
+  double still_velocity_rad_s = 0.02;   ///< |qd| at most this (1.1 deg/s): the joint stands still
+  double settle_s = 3.0;                ///< still this long before the rule judges
+  double window_s = 1.0;                ///< activity is summed over windows this long
+  double max_valve_activity_s = 0.003;  ///< Σ (inlet + exhaust opening) × dt per window, per bundle
+  std::uint32_t windows = 3;            ///< windows in a row above it: FaultCode::kPneumaticHold
+};
+
 /// The device watchdog and the cycle timing.
 struct WatchdogLimits {
   std::uint32_t max_bad_exchanges = 0;      ///< missed or late reads/writes in a row
@@ -97,6 +107,7 @@ struct SafetyLimits {
   PlausibilityLimits plausibility;
   WatchdogLimits watchdog;
   SafeStateParams safe_state;
+  PneumaticHoldLimits pneumatic_hold;
 };
 
 /// The defaults for `joint`, each derived as docs/safety.md documents. No throw for a profile

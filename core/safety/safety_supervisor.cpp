@@ -13,7 +13,10 @@ namespace {
 // command only while it is used.
 constexpr std::uint32_t kMotionConditions =
     faultBit(FaultCode::kJointHardLimit) | faultBit(FaultCode::kJointOverspeed);
-constexpr std::uint32_t kControllerCondition = faultBit(FaultCode::kControllerOutput);
+// The controller's command and rule 16 (a bundle that does not hold) judge the controller's
+// work: only while it drives.
+constexpr std::uint32_t kControllerCondition =
+    faultBit(FaultCode::kControllerOutput) | faultBit(FaultCode::kPneumaticHold);
 constexpr std::uint32_t kAlwaysConditions =
     ((1U << kFaultCodeCount) - 2U) & ~kMotionConditions & ~kControllerCondition;
 constexpr std::uint32_t kCutConditions =
@@ -68,7 +71,8 @@ SafetySupervisor::SafetySupervisor(const JointProfile& joint, const SafetyLimits
                period_s),
       limiter_(limits, joint.params.drive_train),
       gear_ratio_(joint.params.drive_train.gearRatio()),
-      safe_(limits.safe_state, limits.torque.motor_peak_nm, period_s) {
+      safe_(limits.safe_state, limits.torque.motor_peak_nm, period_s),
+      hold_(limits.pneumatic_hold, period_s) {
   status_.phase = safe_.phase();
 }
 
@@ -122,7 +126,18 @@ std::uint32_t SafetySupervisor::evaluate(const CycleInput& in, const CommandFram
     c |= faultBit(FaultCode::kJointOverspeed);
   if (state_ == SupervisorState::kRunning) {
     const bool present = cmd.joint_count > joint_;
-    if (present && !commandWellFormed(cmd.joints[joint_])) c |= kControllerCondition;
+    if (present && !commandWellFormed(cmd.joints[joint_])) {
+      c |= faultBit(FaultCode::kControllerOutput);
+    }
+  }
+  // Rule 16 on the valves as they were last sent (after the walls' and limits' overrides: what the
+  // air did), judged on fresh readings only (a frame that did not come starts afresh; the
+  // watchdog judges those) and not while the supervisor itself relieves a bundle.
+  const std::uint32_t bundle = hold_.assess(
+      state_ == SupervisorState::kRunning && a.fresh && !sent_relief_, a.qd_rad_s, sent_);
+  if (bundle != 0) {
+    hold_detail_ = bundle;
+    c |= faultBit(FaultCode::kPneumaticHold);
   }
   return c;
 }
@@ -163,6 +178,7 @@ void SafetySupervisor::trip(std::uint32_t conditions) noexcept {
 
 std::uint32_t SafetySupervisor::detailFor(FaultCode code) const noexcept {
   if (code == FaultCode::kDriveFault) return drive_detail_;
+  if (code == FaultCode::kPneumaticHold) return hold_detail_;
   if ((sensors_.last().conditions & faultBit(code)) != 0)
     return static_cast<std::uint32_t>(sensors_.last().channel);
   return 0;
@@ -315,6 +331,9 @@ BrakeDemand SafetySupervisor::brakeDemand() const noexcept {
 void SafetySupervisor::finishCycle(const JointCommand& sent) noexcept {
   sent_enable_ = sent.enable;
   sent_torque_nm_ = sent.enable ? sent.motor_torque_nm : 0.0;
+  sent_ = sent;
+  sent_relief_ = (status_.active_limits & (limitBit(SafetyLimit::kPressureReliefA) |
+                                           limitBit(SafetyLimit::kPressureReliefB))) != 0;
   // The budget heats with what the drive delivers; if that exceeds the command (a drive that does
   // not follow), the larger value counts.
   thermal_.account(std::max(std::abs(sent_torque_nm_), std::abs(measured_torque_nm_)));

@@ -32,6 +32,7 @@
 #include "core/safety/safety_limits.h"
 #include "core/safety/sensor_monitor.h"
 #include "core/safety/supervisor_status.h"
+#include "core/safety/pneumatic_hold_monitor.h"
 
 namespace hybridarm::core {
 
@@ -92,6 +93,10 @@ class SafetySupervisor {
   double drive_velocity_rad_s_ = 0.0;
   bool sent_enable_ = false;  // what went out last cycle
   double sent_torque_nm_ = 0.0;
+  JointCommand sent_{};       // the joint's command as it went out last cycle (rule 16)
+  bool sent_relief_ = false;  // ... while the supervisor relieved a bundle
+  PneumaticHoldMonitor hold_;
+  std::uint32_t hold_detail_ = 0;  // the bundle rule 16 found
 };
 
 }  // namespace hybridarm::core

@@ -329,3 +329,84 @@ TEST(SupervisorRules, TheFirstOfSimultaneousConditionsIsLatchedAndAllAreKept) {
 
 }  // namespace
 }  // namespace hybridarm::core
+
+namespace hybridarm::core {
+namespace {
+
+using testing::motorFrame;
+using testing::SyntheticBench;
+
+CommandFrame valveFrame(double inlet_b, double exhaust_a = 0.0) {
+  CommandFrame f = motorFrame(0.1);
+  f.joints[0].bundle_b.inlet_opening = inlet_b;
+  f.joints[0].bundle_a.exhaust_opening = exhaust_a;
+  return f;
+}
+
+TEST(SupervisorRules, ValvesThatKeepWorkingWhileTheJointIsStillFault) {
+  // Rule 16: 1 % inlet opening all the time (10 ms of full opening per second; the limit is 3 ms)
+  // on a still joint: judged after 3 s of stillness, then three windows of 1 s above the limit.
+  SyntheticBench b;
+  b.armAndStart();
+  int cycles = -1;
+  for (int i = 0; i < 8000 && cycles < 0; ++i) {
+    (void)b.step(valveFrame(0.01));
+    if (b.state() == SupervisorState::kFault) cycles = i;
+  }
+  ASSERT_GE(cycles, 0) << "no fault";
+  EXPECT_EQ(b.status().fault, FaultCode::kPneumaticHold);
+  EXPECT_EQ(b.status().fault_detail, 2U) << "bundle b";
+  EXPECT_GE(cycles, 5900);
+  EXPECT_LE(cycles, 6100);  // docs/safety.md: 3 s of stillness + 3 windows
+  // Not a blocking condition: the controller is passive after the reset.
+  b.supervisor.request(SupervisorRequest::kReset);
+  (void)b.step();
+  EXPECT_EQ(b.state(), SupervisorState::kDisabled);
+}
+
+TEST(SupervisorRules, ValveWorkWhileMovingOrInShortBurstsIsNoFault) {
+  // Moving: the volumes change and the loop works; rule 16 does not judge.
+  SyntheticBench moving;
+  moving.armAndStart();
+  for (int i = 0; i < 8000; ++i) {
+    moving.frame.joints[0].q_rad += 0.1 * 1e-3 * ((i / 500) % 2 == 0 ? 1.0 : -1.0);  // 0.1 rad/s
+    (void)moving.step(valveFrame(0.2, 0.2));
+  }
+  EXPECT_EQ(moving.state(), SupervisorState::kRunning) << technicalName(moving.status().fault);
+  // Still, but set-point changes: 0.3 s of a fully open inlet every 3 s, quiet in between; one
+  // that straddles two windows makes two windows in a row, never three.
+  SyntheticBench still;
+  still.armAndStart();
+  for (int i = 0; i < 15000; ++i) (void)still.step(valveFrame(i % 3000 < 300 ? 1.0 : 0.0));
+  EXPECT_EQ(still.state(), SupervisorState::kRunning) << technicalName(still.status().fault);
+  for (int i = 0; i < 15000; ++i) {
+    (void)still.step(valveFrame((i + 850) % 3000 < 300 ? 1.0 : 0.0));  // straddling
+  }
+  EXPECT_EQ(still.state(), SupervisorState::kRunning) << technicalName(still.status().fault);
+  // Below the limit all the time: 2 ms of opening per second.
+  SyntheticBench quiet;
+  quiet.armAndStart();
+  for (int i = 0; i < 8000; ++i) (void)quiet.step(valveFrame(0.002));
+  EXPECT_EQ(quiet.state(), SupervisorState::kRunning) << technicalName(quiet.status().fault);
+}
+
+TEST(SupervisorRules, PneumaticHoldLimitsAreValidated) {
+  SafetyLimits l = defaultSafetyLimits(testing::j2());
+  l.pneumatic_hold.max_valve_activity_s = 0.0;
+  try {
+    validate(l);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pneumatic_hold.max_valve_activity_s"), std::string::npos)
+        << e.what();
+  }
+  l = defaultSafetyLimits(testing::j2());
+  l.pneumatic_hold.windows = 0;
+  EXPECT_THROW(validate(l), std::invalid_argument);
+  l = defaultSafetyLimits(testing::j2());
+  l.pneumatic_hold.settle_s = -1.0;
+  EXPECT_THROW(validate(l), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hybridarm::core

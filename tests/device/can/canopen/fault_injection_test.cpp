@@ -38,11 +38,13 @@ struct Outcome {
 
 class CanFaultRig {
  public:
-  CanFaultRig() {
+  /// `still`: the arm held at q0 (a sweep of zero amplitude) instead of the paper's sweep.
+  explicit CanFaultRig(bool still = false) {
     app::RunRequest r;
     r.mode = app::RunMode::kRobot;
     r.duration_s = 7.0;
     r.velocity_limit_rad_s = 6.5;
+    if (still) r.qm_rad = 0.0;
     session_ = app::makeRunSession(profile_, r);
     plant_ = device::can::makeEmulatedCanPlant(profile_, std::move(session_.plant));
     core::ControlLoopOptions o;
@@ -230,6 +232,57 @@ TEST(CanFaults, UnexpectedFramesAreCountedAndIgnored) {
   EXPECT_EQ(o.final_state, SupervisorState::kRunning);
   EXPECT_EQ(o.counters.unexpected_frames, 1500u);  // three per SYNC: unknown ID, remote, extended
   EXPECT_EQ(o.counters.reads_missed + o.counters.reads_late + o.counters.reads_fault, 0u);
+}
+
+// Rule 16 (docs/safety.md): physical faults behind the node, which it cannot see, while the arm is
+// held still (since the start: the 3 s of settling are over when the fault comes at 2.5 s + the
+// window it falls in): the pressure loop keeps working the valves. Detected within 3 windows of
+// 1 s after the loop has taken the fault on, then the safe state as for every fault.
+constexpr std::int64_t kPneumaticHoldCycles = 4000;
+
+TEST(CanPneumaticFaults, WithoutAFaultAHeldArmRunsOn) {
+  CanFaultRig rig(true);
+  const Outcome o = rig.run([](CanFaultRig&) {}, 6000);
+  EXPECT_EQ(o.fault, FaultCode::kNone) << core::technicalName(o.fault);
+  EXPECT_EQ(o.final_state, SupervisorState::kRunning);
+}
+
+TEST(CanPneumaticFaults, ALeakIsFoundWhileTheArmIsHeld) {
+  CanFaultRig rig(true);
+  const Outcome o = rig.run([](CanFaultRig& r) { r.faults().leak_b = 100; }, 7000);  // 1 %
+  EXPECT_EQ(o.fault, FaultCode::kPneumaticHold) << core::technicalName(o.fault);
+  EXPECT_EQ(o.detail, 2U) << "bundle b";
+  EXPECT_GE(o.latched_after, 2000);  // the window the leak began in, and two more
+  EXPECT_LE(o.latched_after, kPneumaticHoldCycles);
+  expectSafeState(o);
+}
+
+TEST(CanPneumaticFaults, AStuckInletIsFoundWhileTheArmIsHeld) {
+  CanFaultRig rig(true);
+  const Outcome o = rig.run(
+      [](CanFaultRig& r) {
+        r.faults().stuck_valve = 2;  // inlet b, 20 % open
+        r.faults().stuck_opening = 2000;
+      },
+      7000);
+  EXPECT_EQ(o.fault, FaultCode::kPneumaticHold) << core::technicalName(o.fault);
+  EXPECT_EQ(o.detail, 2U);
+  EXPECT_LE(o.latched_after, kPneumaticHoldCycles);
+  expectSafeState(o);
+}
+
+TEST(CanPneumaticFaults, AStuckExhaustIsFoundWhileTheArmIsHeld) {
+  CanFaultRig rig(true);
+  const Outcome o = rig.run(
+      [](CanFaultRig& r) {
+        r.faults().stuck_valve = 3;  // exhaust b, 20 % open
+        r.faults().stuck_opening = 2000;
+      },
+      7000);
+  EXPECT_EQ(o.fault, FaultCode::kPneumaticHold) << core::technicalName(o.fault);
+  EXPECT_EQ(o.detail, 2U);
+  EXPECT_LE(o.latched_after, kPneumaticHoldCycles);
+  expectSafeState(o);
 }
 
 }  // namespace
