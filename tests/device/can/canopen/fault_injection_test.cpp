@@ -247,42 +247,38 @@ TEST(CanPneumaticFaults, WithoutAFaultAHeldArmRunsOn) {
   EXPECT_EQ(o.final_state, SupervisorState::kRunning);
 }
 
+/// Rule 16's verdict on a fault in bundle b while the arm is held: found in time, safe state.
+void expectBundleBDoesNotHold(const Outcome& o) {
+  EXPECT_EQ(o.fault, FaultCode::kPneumaticHold) << core::technicalName(o.fault);
+  EXPECT_EQ(o.detail, 2U) << "bundle b";
+  EXPECT_LE(o.latched_after, kPneumaticHoldCycles);
+  expectSafeState(o);
+}
+
+/// Valve `valve` (2 inlet b, 3 exhaust b) stuck 20 % open while the arm is held.
+Outcome runWithAStuckValve(int valve) {
+  CanFaultRig rig(true);
+  return rig.run(
+      [valve](CanFaultRig& r) {
+        r.faults().stuck_valve = valve;
+        r.faults().stuck_opening = 2000;
+      },
+      7000);
+}
+
 TEST(CanPneumaticFaults, ALeakIsFoundWhileTheArmIsHeld) {
   CanFaultRig rig(true);
   const Outcome o = rig.run([](CanFaultRig& r) { r.faults().leak_b = 100; }, 7000);  // 1 %
-  EXPECT_EQ(o.fault, FaultCode::kPneumaticHold) << core::technicalName(o.fault);
-  EXPECT_EQ(o.detail, 2U) << "bundle b";
   EXPECT_GE(o.latched_after, 2000);  // the window the leak began in, and two more
-  EXPECT_LE(o.latched_after, kPneumaticHoldCycles);
-  expectSafeState(o);
+  expectBundleBDoesNotHold(o);
 }
 
 TEST(CanPneumaticFaults, AStuckInletIsFoundWhileTheArmIsHeld) {
-  CanFaultRig rig(true);
-  const Outcome o = rig.run(
-      [](CanFaultRig& r) {
-        r.faults().stuck_valve = 2;  // inlet b, 20 % open
-        r.faults().stuck_opening = 2000;
-      },
-      7000);
-  EXPECT_EQ(o.fault, FaultCode::kPneumaticHold) << core::technicalName(o.fault);
-  EXPECT_EQ(o.detail, 2U);
-  EXPECT_LE(o.latched_after, kPneumaticHoldCycles);
-  expectSafeState(o);
+  expectBundleBDoesNotHold(runWithAStuckValve(2));
 }
 
 TEST(CanPneumaticFaults, AStuckExhaustIsFoundWhileTheArmIsHeld) {
-  CanFaultRig rig(true);
-  const Outcome o = rig.run(
-      [](CanFaultRig& r) {
-        r.faults().stuck_valve = 3;  // exhaust b, 20 % open
-        r.faults().stuck_opening = 2000;
-      },
-      7000);
-  EXPECT_EQ(o.fault, FaultCode::kPneumaticHold) << core::technicalName(o.fault);
-  EXPECT_EQ(o.detail, 2U);
-  EXPECT_LE(o.latched_after, kPneumaticHoldCycles);
-  expectSafeState(o);
+  expectBundleBDoesNotHold(runWithAStuckValve(3));
 }
 
 }  // namespace
