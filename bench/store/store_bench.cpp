@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "core/store/channels.h"
+#include "core/store/chunk_encoder.h"
 #include "core/store/recorder.h"
 #include "core/store/sample_chunk.h"
 #include "core/store/session_review.h"
@@ -24,7 +25,7 @@ using namespace hybridarm::core;
 namespace fs = std::filesystem;
 
 constexpr std::uint64_t kSamplesPerHour = 3'600'000;  // 1 kHz
-constexpr std::size_t kPoolSize = 1 << 16;
+constexpr std::size_t kPoolSize = 1 << 13;
 
 fs::path scratch(const std::string& name) {
   const char* tmp = std::getenv("TMPDIR");
@@ -80,13 +81,19 @@ struct SamplePool {
 // returns the recorder thread's CPU time [ns].
 std::int64_t recordSamples(SessionStore& store, std::int64_t id, const SamplePool& pool,
                            std::uint64_t first, std::uint64_t n) {
-  SpscRing<TelemetrySample> ring(1 << 15);
+  SpscRing<TelemetrySample> ring(1 << 11);
   RecorderOptions options;
   options.idle_wait = std::chrono::milliseconds(1);
   Recorder recorder(store, id, ring, options);
   recorder.start();
   for (std::uint64_t i = first; i < first + n; ++i) {
-    while (ring.sizeApprox() >= ring.capacity()) std::this_thread::yield();
+    // A full ring: the producer sleeps until half of it is free, as the headless loop waits for
+    // room for its next batch (a spin would take the core that the recorder's encode helper
+    // needs).
+    if (ring.sizeApprox() >= ring.capacity()) {
+      while (ring.sizeApprox() > ring.capacity() / 2)
+        std::this_thread::sleep_for(std::chrono::microseconds(50));
+    }
     ring.push(pool.at(i));
   }
   recorder.stop();
@@ -136,15 +143,16 @@ BENCHMARK(BM_RecorderInsert)
     ->Iterations(3)
     ->UseRealTime();
 
-// The codec alone: one 4096-cycle chunk of every J2 channel, encoded and decoded.
+// The codec alone: one 4096-cycle chunk of every J2 channel, encoded (on one thread, or on two
+// as the recorder does on this machine) and decoded.
 void BM_EncodeChunk(benchmark::State& state) {
   const SamplePool pool(state.range(0) != 0);
   ChunkBuffer buffer(makeSessionChannels(std::vector<std::string>{"J2"}), kDefaultChunkSamples);
   for (std::uint64_t i = 0; i < kDefaultChunkSamples; ++i) buffer.append(pool.at(i + 10'000));
-  ColumnEncoder encoder;
+  ChunkEncoder encoder(static_cast<std::size_t>(state.range(1)));
   EncodedChunk chunk;
   for (auto _ : state) {
-    encodeChunk(buffer, encoder, chunk);
+    encoder.encode(buffer, chunk);
     benchmark::DoNotOptimize(chunk);
   }
   std::size_t bytes = 0;
@@ -153,15 +161,21 @@ void BM_EncodeChunk(benchmark::State& state) {
       static_cast<double>(state.iterations() * kDefaultChunkSamples), benchmark::Counter::kIsRate);
   state.counters["bytes/sample"] = static_cast<double>(bytes) / kDefaultChunkSamples;
 }
-BENCHMARK(BM_EncodeChunk)->Arg(1)->Arg(0)->ArgName("truth")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EncodeChunk)
+    ->Args({1, 1})
+    ->Args({0, 1})
+    ->Args({1, 2})
+    ->ArgNames({"truth", "threads"})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 void BM_DecodeChunk(benchmark::State& state) {
   const SamplePool pool(true);
   ChunkBuffer buffer(makeSessionChannels(std::vector<std::string>{"J2"}), kDefaultChunkSamples);
   for (std::uint64_t i = 0; i < kDefaultChunkSamples; ++i) buffer.append(pool.at(i + 10'000));
-  ColumnEncoder encoder;
+  ChunkEncoder encoder;
   EncodedChunk chunk;
-  encodeChunk(buffer, encoder, chunk);
+  encoder.encode(buffer, chunk);
   ColumnDecoder decoder;
   std::vector<std::uint64_t> words;
   for (auto _ : state) {

@@ -14,8 +14,10 @@ add_library(hybridarm_store STATIC
   store_types.cpp
   channels.cpp
   column_transforms.cpp
+  deflate_writer.cpp
   sample_codec.cpp
   sample_chunk.cpp
+  chunk_encoder.cpp
   session_store.cpp
   recorder.cpp
   session_review.cpp

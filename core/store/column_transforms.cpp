@@ -16,21 +16,19 @@ constexpr double kPlaneByteCost = 0.25;
 
 }  // namespace
 
-std::size_t byteWidth(std::uint64_t z) noexcept {
-  return static_cast<std::size_t>((std::bit_width(z) + 7) / 8);
-}
-
 // The order whose residuals have the fewest significant bits, estimated per block of eight
-// values (the bit width of their OR), from the fourth value on.
+// values (the bit width of their OR), from the fourth value on; every fourth block is enough to
+// tell a smooth signal from a noisy one at a quarter of the cost.
 std::size_t chooseOrder(std::span<const std::uint64_t> words) noexcept {
+  constexpr std::size_t kBlockStride = 32;
   const std::size_t n = words.size();
   if (n <= static_cast<std::size_t>(kMaxPredictorOrder)) return 0;
   std::array<std::uint64_t, kOrders> cost{};
-  std::uint64_t p1 = words[2];
-  std::uint64_t p2 = words[1];
-  std::uint64_t p3 = words[0];
-  for (std::size_t start = kMaxPredictorOrder; start < n; start += 8) {
+  for (std::size_t start = kMaxPredictorOrder; start < n; start += kBlockStride) {
     const std::size_t end = std::min(n, start + 8);
+    std::uint64_t p1 = words[start - 1];
+    std::uint64_t p2 = words[start - 2];
+    std::uint64_t p3 = words[start - 3];
     std::uint64_t b0 = 0;
     std::uint64_t b1 = 0;
     std::uint64_t b2 = 0;
@@ -127,9 +125,39 @@ std::size_t choosePlanes(const std::array<std::size_t, 9>& widths, std::size_t m
 // and the largest value; each candidate is checked on every value, bit for bit, and a column of
 // noise fails on its first values.
 
-double findGrid(std::span<const std::uint64_t> words, std::vector<std::uint64_t>& k_out) {
-  constexpr double kMaxCount = 1099511627776.0;  // 2^40
+namespace {
+
+constexpr double kMaxCount = 1099511627776.0;  // 2^40
+
+// Whether every value is k * step exactly, with the counts k in k_out (sized). The count is
+// v * (1 / step) rounded: for a value on the grid it lies within ulps of an integer, and the
+// product check below catches a miss.
+bool onGrid(std::span<const std::uint64_t> words, double step, std::uint64_t* k_out) noexcept {
+  const double inverse = 1.0 / step;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const std::uint64_t w = words[i];
+    if (w == kNegativeZero) {
+      k_out[i] = kNegativeZeroCount;
+      continue;
+    }
+    const double q = std::bit_cast<double>(w) * inverse;
+    if (!(std::fabs(q) <= kMaxCount)) return false;
+    const auto ki = static_cast<std::int64_t>(q + (q >= 0.0 ? 0.5 : -0.5));
+    if (std::bit_cast<std::uint64_t>(static_cast<double>(ki) * step) != w) return false;
+    k_out[i] = static_cast<std::uint64_t>(ki);
+  }
+  return true;
+}
+
+}  // namespace
+
+double findGrid(std::span<const std::uint64_t> words, std::vector<std::uint64_t>& k_out,
+                double hint) {
   if (words.size() < 16) return 0.0;
+  if (hint > 0.0) {
+    k_out.resize(words.size());
+    if (onGrid(words, hint, k_out.data())) return hint;
+  }
   double largest = 0.0;
   double smallest_step = std::numeric_limits<double>::infinity();
   double previous = std::bit_cast<double>(words[0]);
@@ -151,30 +179,27 @@ double findGrid(std::span<const std::uint64_t> words, std::vector<std::uint64_t>
   k_out.resize(words.size());
   for (const double step :
        {estimate, down, up, std::nextafter(down, 0.0), std::nextafter(up, 2.0 * up)}) {
-    bool exact = step > 0.0;
-    std::size_t i = 0;
-    for (; i < words.size() && exact; ++i) {
-      if (words[i] == kNegativeZero) {
-        k_out[i] = kNegativeZeroCount;
-        continue;
-      }
-      const double k = std::round(std::bit_cast<double>(words[i]) / step);
-      if (!(std::fabs(k) <= kMaxCount)) break;
-      // Checked as the decoder computes it: from the integer, so that -0.0 is no multiple.
-      const auto ki = static_cast<std::int64_t>(k);
-      exact = std::bit_cast<std::uint64_t>(static_cast<double>(ki) * step) == words[i];
-      k_out[i] = static_cast<std::uint64_t>(ki);
-    }
-    if (exact && i == words.size()) return step;
+    // Checked as the decoder computes it: from the integer, so that -0.0 is no multiple.
+    if (step > 0.0 && onGrid(words, step, k_out.data())) return step;
   }
   return 0.0;
 }
 
 double entropyBitsPerByte(const std::uint8_t* p, std::size_t m) noexcept {
-  std::array<std::uint32_t, 256> histogram{};
-  for (std::size_t i = 0; i < m; ++i) ++histogram[p[i]];
+  // Four histograms: runs of one byte value would otherwise wait on their own increments.
+  std::array<std::array<std::uint32_t, 256>, 4> histograms{};
+  std::size_t i = 0;
+  for (; i + 4 <= m; i += 4) {
+    ++histograms[0][p[i]];
+    ++histograms[1][p[i + 1]];
+    ++histograms[2][p[i + 2]];
+    ++histograms[3][p[i + 3]];
+  }
+  for (; i < m; ++i) ++histograms[0][p[i]];
   double sum = 0.0;
-  for (const std::uint32_t c : histogram) {
+  for (std::size_t v = 0; v < 256; ++v) {
+    const std::uint32_t c =
+        histograms[0][v] + histograms[1][v] + histograms[2][v] + histograms[3][v];
     if (c != 0) sum += static_cast<double>(c) * std::log2(static_cast<double>(c));
   }
   const auto n = static_cast<double>(m);

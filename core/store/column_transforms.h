@@ -5,6 +5,7 @@
 /// Thread: pure functions, any thread; no allocation but findGrid's output; no throw.
 
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -27,9 +28,12 @@ constexpr std::uint64_t zigzag(std::uint64_t r) noexcept {
 constexpr std::uint64_t unzigzag(std::uint64_t z) noexcept { return (z >> 1U) ^ (0U - (z & 1U)); }
 
 /// Bytes needed for z: 0 for 0, 8 for anything at or above 2^56.
-[[nodiscard]] std::size_t byteWidth(std::uint64_t z) noexcept;
+[[nodiscard]] constexpr std::size_t byteWidth(std::uint64_t z) noexcept {
+  return static_cast<std::size_t>((std::bit_width(z) + 7) / 8);
+}
 
-/// The predictor order 0..3 whose residuals have the fewest significant bits.
+/// The predictor order 0..3 whose residuals have the fewest significant bits, judged on every
+/// fourth block of eight values (the choice only sets the size, never what is decoded).
 [[nodiscard]] std::size_t chooseOrder(std::span<const std::uint64_t> words) noexcept;
 /// The k-th difference of `words` with zero history, into r (words.size() entries).
 void residualsOfOrder(std::span<const std::uint64_t> words, std::size_t k,
@@ -45,9 +49,10 @@ void undoDifferences(std::vector<std::uint64_t>& words, std::size_t k) noexcept;
                                        std::size_t m) noexcept;
 
 /// The step of a column of doubles that all are k * step exactly, |k| < 2^40, with the counts
-/// in k_out; 0 when the column is no such grid.
+/// in k_out; 0 when the column is no such grid. A `hint` > 0 (the step the column had in its
+/// previous chunk) is tried first, by a multiplication per value instead of a division.
 [[nodiscard]] double findGrid(std::span<const std::uint64_t> words,
-                              std::vector<std::uint64_t>& k_out);
+                              std::vector<std::uint64_t>& k_out, double hint = 0.0);
 /// Counts back to the doubles' bit patterns, in place.
 void toGridValues(std::vector<std::uint64_t>& words, std::uint64_t step_bits) noexcept;
 

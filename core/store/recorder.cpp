@@ -1,12 +1,16 @@
 #include "core/store/recorder.h"
 
+#include "core/store/chunk_encoder.h"
+
 #include <sqlite3.h>
 #include <time.h>
 
 #include <algorithm>
+#include <array>
 #include <memory>
 #include <optional>
 #include <span>
+#include <thread>
 #include <utility>
 
 namespace hybridarm::core {
@@ -21,6 +25,13 @@ std::int64_t threadCpuNs() noexcept {
 }
 
 std::int64_t toInt64(std::uint64_t v) { return static_cast<std::int64_t>(v); }
+
+// Two threads where the machine has two cores: the control loop's core is busy at 1 kHz only
+// for a fraction of each cycle, and a headless run waits for the recorder anyway.
+std::size_t encodeThreads(std::size_t asked) {
+  if (asked != 0) return asked;
+  return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+}
 
 }  // namespace
 
@@ -43,8 +54,10 @@ struct Recorder::Worker {
   Worker(Recorder& owner, std::vector<SessionChannel> channels)
       : r(owner),
         channel_count(channels.size()),
-        buffer(std::move(channels), owner.options_.chunk_samples),
-        batch(owner.options_.batch_samples == 0 ? 1 : owner.options_.batch_samples) {}
+        buffers{ChunkBuffer(channels, owner.options_.chunk_samples),
+                ChunkBuffer(channels, owner.options_.chunk_samples)},
+        batch(owner.options_.batch_samples == 0 ? 1 : owner.options_.batch_samples),
+        encoder(encodeThreads(owner.options_.encode_threads)) {}
 
   void ingest(std::span<const TelemetrySample> samples);
   void checkDrops();
@@ -56,8 +69,9 @@ struct Recorder::Worker {
 
   Recorder& r;
   std::size_t channel_count;
-  ChunkBuffer buffer;
-  ColumnEncoder encoder;
+  // Two buffers: the helpers encode a full one (start(), wait()) while the other fills.
+  std::array<ChunkBuffer, 2> buffers;
+  ChunkBuffer* buffer = &buffers[0];  // the open chunk's samples
   std::vector<Sealed> sealed;  // a pool: the first sealed_count are full and not yet committed
   std::size_t sealed_count = 0;
   EncodedChunk piece;
@@ -71,19 +85,28 @@ struct Recorder::Worker {
   bool failed = false;
   std::string reason;  // the incomplete reason to persist
   Clock::time_point next_retry{};
+  // Last: destroyed first, it joins its helpers before the chunks they write into go.
+  ChunkEncoder encoder;
 };
 
 void Recorder::Worker::ingest(std::span<const TelemetrySample> samples) {
-  for (const TelemetrySample& s : samples) {
-    if (failed) {
-      ++lost;
-      continue;
-    }
-    if (!buffer.empty() && s.cycle != buffer.lastCycle() + 1) seal();
-    buffer.append(s);
-    if (buffer.full()) seal();
+  if (failed) {
+    lost += samples.size();
+    r.lost_.store(lost);
+    return;
   }
-  if (failed) r.lost_.store(lost);
+  // Runs of consecutive cycles that fit the open chunk go in at once; a gap in the cycles (the
+  // ring dropped samples) or a full chunk seals it.
+  while (!samples.empty()) {
+    if (!buffer->empty() && samples.front().cycle != buffer->lastCycle() + 1) seal();
+    const std::size_t room = buffer->capacity() - buffer->size();
+    std::size_t run = 1;
+    while (run < samples.size() && run < room && samples[run].cycle == samples[run - 1].cycle + 1)
+      ++run;
+    buffer->append(samples.first(run));
+    samples = samples.subspan(run);
+    if (buffer->full()) seal();
+  }
 }
 
 void Recorder::Worker::checkDrops() {
@@ -96,15 +119,18 @@ void Recorder::Worker::checkDrops() {
 }
 
 void Recorder::Worker::seal() {
-  if (buffer.empty()) return;
+  if (buffer->empty()) return;
+  // The chunk started before is done, so its buffer is free, and its slot in sealed is written.
+  encoder.wait();
   if (sealed.size() <= sealed_count) sealed.emplace_back();
   Sealed& s = sealed[sealed_count++];
-  encodeChunk(buffer, encoder, s.chunk);
+  encoder.start(*buffer, s.chunk);
   s.index = open_index;
   s.pieces = pieces;
-  s.samples = buffer.size();
+  s.samples = buffer->size();
   s.piece_samples = piece_samples;
-  buffer.clear();
+  buffer = buffer == &buffers[0] ? &buffers[1] : &buffers[0];
+  buffer->clear();
   ++open_index;
   pieces = 0;
   piece_samples = 0;
@@ -120,9 +146,10 @@ void Recorder::Worker::updateSession(sqlite::Database& db, std::uint64_t written
 
 void Recorder::Worker::commit() {
   if (failed) return;
-  const bool new_piece = buffer.size() > piece_samples;
-  if (new_piece) encodeChunkRange(buffer, piece_samples, buffer.size(), encoder, piece);
-  std::uint64_t written = final_samples + buffer.size();
+  encoder.wait();  // the last sealed chunk
+  const bool new_piece = buffer->size() > piece_samples;
+  if (new_piece) encoder.encode(*buffer, piece_samples, buffer->size(), piece);
+  std::uint64_t written = final_samples + buffer->size();
   for (std::size_t i = 0; i < sealed_count; ++i) written += sealed[i].samples;
   try {
     r.store_.withDatabase([&](sqlite::Database& db) {
@@ -148,7 +175,7 @@ void Recorder::Worker::commit() {
   sealed_count = 0;
   if (new_piece) {
     ++pieces;
-    piece_samples = buffer.size();
+    piece_samples = buffer->size();
   }
   r.written_.store(written);
   r.commits_.fetch_add(1);
@@ -165,13 +192,13 @@ void Recorder::Worker::fail(const StoreError& e) {
     next_free = std::max(next_free, s.index + s.pieces);
   }
   final_samples += piece_samples;
-  lost += buffer.size() - piece_samples;
+  lost += buffer->size() - piece_samples;
   r.lost_.store(lost);
   open_index = next_free;
   pieces = 0;
   piece_samples = 0;
   sealed_count = 0;
-  buffer.clear();
+  buffer->clear();
   failed = true;
   std::string text =
       "writing the samples failed (" + std::string(storeErrorKindName(e.kind())) + "): " + e.what();
@@ -301,13 +328,18 @@ void Recorder::threadMain() noexcept {
       if (!k.failed && now >= next_commit) {
         k.commit();
         next_commit = now + options_.commit_interval;
-        cpu_time_ns_.store(threadCpuNs());
+        cpu_time_ns_.store(threadCpuNs() + k.encoder.helperCpuTimeNs());
       }
       if (k.failed && now >= k.next_retry) k.retry();
+      // Fewer than a batch: the ring is drained. Asleep only when little came since the last
+      // look (a 1 kHz loop's 25 ms): a faster producer (a headless run) would fill its ring
+      // meanwhile and wait for the recorder.
       if (n < batch.size()) {
         if (stopping) break;
-        std::unique_lock lock(wake_mutex_);
-        wake_.wait_for(lock, options_.idle_wait, [this] { return stop_requested_.load(); });
+        if (n < batch.size() / 8) {
+          std::unique_lock lock(wake_mutex_);
+          wake_.wait_for(lock, options_.idle_wait, [this] { return stop_requested_.load(); });
+        }
       }
     }
     k.seal();
@@ -318,7 +350,7 @@ void Recorder::threadMain() noexcept {
     setError(std::string("the recorder stopped: ") + e.what());
     setIncomplete(std::string("the recorder stopped: ") + e.what());
   }
-  cpu_time_ns_.store(threadCpuNs());
+  cpu_time_ns_.store(threadCpuNs() + k.encoder.helperCpuTimeNs());
   state_.store(RecorderState::kStopped);
 }
 

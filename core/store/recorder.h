@@ -38,11 +38,17 @@ namespace hybridarm::core {
 struct RecorderOptions {
   std::chrono::milliseconds commit_interval{250};
   std::size_t chunk_samples = kDefaultChunkSamples;
-  std::size_t batch_samples = 1024;  ///< samples popped from the ring at a time
-  /// Sleep when the ring is drained. The loop's ring holds 2 s; a wake-up costs a context
-  /// switch, which at 1 kHz is most of the recorder's CPU time.
+  /// Samples popped from the ring at a time: 256 (280 kB) stay in the cache between the copy out
+  /// of the ring and the copy into the columns.
+  std::size_t batch_samples = 256;
+  /// Sleep when the ring is drained and fewer than batch_samples / 8 had come since the last
+  /// look. The loop's ring holds 2 s; a wake-up costs a context switch, which at 1 kHz is most
+  /// of the recorder's CPU time.
   std::chrono::milliseconds idle_wait{25};
   std::chrono::milliseconds retry_interval{1000};  ///< after a failed write
+  /// Threads that encode a full chunk's columns, the recorder's own included; 0: two on a
+  /// machine with two cores or more, else one.
+  std::size_t encode_threads = 0;
 };
 
 enum class RecorderState : std::uint8_t {
@@ -63,7 +69,7 @@ struct RecorderStatus {
   bool incomplete = false;
   std::string incomplete_reason;
   std::string last_error;        ///< the last failed write's StoreError text
-  std::int64_t cpu_time_ns = 0;  ///< the recorder thread's CPU time so far
+  std::int64_t cpu_time_ns = 0;  ///< CPU time of the recorder thread and its encode helpers
 };
 
 class Recorder {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -86,24 +87,43 @@ void ChunkBuffer::append(const TelemetrySample& sample) noexcept {
   ++size_;
 }
 
-void encodeChunk(const ChunkBuffer& buffer, ColumnEncoder& encoder, EncodedChunk& out) {
-  encodeChunkRange(buffer, 0, buffer.size(), encoder, out);
+void ChunkBuffer::append(std::span<const TelemetrySample> samples) noexcept {
+  constexpr std::size_t kGroup = 8;
+  std::size_t i = 0;
+  for (; i + kGroup <= samples.size(); i += kGroup) {
+    const TelemetrySample* group = samples.data() + i;
+    std::uint64_t* dst = words_.data() + size_;
+    for (const FieldRef& f : fields_) {
+      if (f.size == 8) {  // most channels: the switch in readWord() once per group
+        for (std::size_t j = 0; j < kGroup; ++j) {
+          std::memcpy(dst + j, reinterpret_cast<const unsigned char*>(group + j) + f.offset, 8);
+        }
+      } else {
+        for (std::size_t j = 0; j < kGroup; ++j) dst[j] = readWord(group[j], f);
+      }
+      dst += stride_;
+    }
+    size_ += kGroup;
+  }
+  for (; i < samples.size(); ++i) append(samples[i]);
 }
 
-void encodeChunkRange(const ChunkBuffer& buffer, std::size_t from, std::size_t to,
-                      ColumnEncoder& encoder, EncodedChunk& out) {
+void beginEncodedChunk(const ChunkBuffer& buffer, std::size_t from, std::size_t to,
+                       EncodedChunk& out) {
   out.first_cycle = buffer.cycleAt(from);
   out.sample_count = to - from;
   out.t_first_ns = buffer.timeAt(from);
   out.t_last_ns = buffer.timeAt(to - 1);
   out.columns.resize(buffer.channels().size());
-  for (std::size_t c = 0; c < buffer.channels().size(); ++c) {
-    EncodedColumn& col = out.columns[c];
-    col.data.clear();
-    const auto words = buffer.column(c).subspan(from, to - from);
-    encoder.encode(words, col.data, buffer.channels()[c].type == ChannelType::kF64);
-    columnRange(buffer.channels()[c].type, words, col);
-  }
+}
+
+void encodeChunkColumn(const ChunkBuffer& buffer, std::size_t c, std::size_t from, std::size_t to,
+                       ColumnEncoder& encoder, EncodedColumn& out, double* grid_step) {
+  out.data.clear();
+  const auto words = buffer.column(c).subspan(from, to - from);
+  const ChannelType type = buffer.channels()[c].type;
+  encoder.encode(words, out.data, type == ChannelType::kF64, grid_step);
+  columnRange(type, words, out);
 }
 
 void encodeSamples(std::span<const TelemetrySample> samples,

@@ -31,6 +31,10 @@ class ChunkBuffer {
 
   /// Appends one sample; precondition !full(). Real-time safe.
   void append(const TelemetrySample& sample) noexcept;
+  /// Appends samples; precondition size() + samples.size() <= capacity(). Eight samples at a
+  /// time per channel: one cache line of each column per step, where one sample at a time
+  /// touches a line (and a page) of every column for every sample. Real-time safe.
+  void append(std::span<const TelemetrySample> samples) noexcept;
   void clear() noexcept { size_ = 0; }
 
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
@@ -76,11 +80,14 @@ struct EncodedChunk {
   std::vector<EncodedColumn> columns;  ///< one per channel, in channel order
 };
 
-/// Encodes every column of `buffer` into `out`, reusing out's buffers.
-void encodeChunk(const ChunkBuffer& buffer, ColumnEncoder& encoder, EncodedChunk& out);
-/// The same for samples [from, to) of the buffer (from < to <= size()).
-void encodeChunkRange(const ChunkBuffer& buffer, std::size_t from, std::size_t to,
-                      ColumnEncoder& encoder, EncodedChunk& out);
+/// Sets out's chunk fields for samples [from, to) of the buffer (from < to <= size()) and sizes
+/// its columns, keeping their buffers; encodeChunkColumn() then fills each column.
+void beginEncodedChunk(const ChunkBuffer& buffer, std::size_t from, std::size_t to,
+                       EncodedChunk& out);
+/// Encodes channel c of samples [from, to) into out (its data replaced), with its range.
+/// `grid_step` as in ColumnEncoder::encode.
+void encodeChunkColumn(const ChunkBuffer& buffer, std::size_t c, std::size_t from, std::size_t to,
+                       ColumnEncoder& encoder, EncodedColumn& out, double* grid_step = nullptr);
 
 /// Encodes a span of samples (a black box) with the same codec.
 void encodeSamples(std::span<const TelemetrySample> samples,

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/store/column_transforms.h"
+#include "core/store/deflate_writer.h"
 #include "core/store/store_error.h"
 
 namespace hybridarm::core {
@@ -66,29 +67,22 @@ uInt toUInt(std::size_t n) {
 
 }  // namespace
 
-struct ColumnEncoder::Zlib {
-  z_stream s{};
-};
-
 struct ColumnDecoder::Zlib {
   z_stream s{};
 };
 
-ColumnEncoder::ColumnEncoder() : z_(std::make_unique<Zlib>()) {
-  // Level 1 with Z_RLE: the residual planes are runs of zeros and skewed small bytes; RLE finds
-  // the runs at a fraction of the cost of a full LZ77 match search, for about the same size.
-  // memLevel 6: RLE needs no hash table, and deflateReset() clears 16 KiB instead of 64 KiB.
-  if (deflateInit2(&z_->s, 1, Z_DEFLATED, -15, 6, Z_RLE) != Z_OK) throw std::bad_alloc();
-}
+ColumnEncoder::ColumnEncoder() : deflate_(std::make_unique<DeflateWriter>()) {}
 
-ColumnEncoder::~ColumnEncoder() { deflateEnd(&z_->s); }
+ColumnEncoder::~ColumnEncoder() = default;
 
 void ColumnEncoder::encode(std::span<const std::uint64_t> words, std::vector<std::uint8_t>& out,
-                           bool doubles) {
+                           bool doubles, double* grid_step) {
   if (words.size() > std::numeric_limits<std::uint32_t>::max()) {
     throw StoreError(StoreErrorKind::kInvalidArgument, "a column holds at most 2^32 - 1 values");
   }
-  const double step = doubles ? findGrid(words, grid_) : 0.0;
+  const double step =
+      doubles ? findGrid(words, grid_, grid_step != nullptr ? *grid_step : 0.0) : 0.0;
+  if (grid_step != nullptr) *grid_step = step;
   if (step > 0.0) {
     encodeWords(grid_, out, true, step);
   } else {
@@ -133,29 +127,57 @@ std::pair<unsigned, std::size_t> ColumnEncoder::codeResiduals(std::size_t k) {
   const std::size_t m = n - k;
   const std::uint64_t* r = residuals_.data();
   std::uint64_t* z = coded_.data();
-  std::array<std::size_t, 65> trailing{};  // nonzero residuals by trailing zero bits
   std::uint64_t all = 0;
+  std::size_t odd = 0;
   for (std::size_t i = k; i < n; ++i) {
     all |= r[i];
-    if (r[i] != 0) ++trailing[static_cast<std::size_t>(std::countr_zero(r[i]))];
+    odd += static_cast<std::size_t>(r[i] & 1U);
   }
-  // Most columns share no trailing zeros, and all-zero residuals need no shift: then the
-  // histogram has nothing to choose.
-  const bool no_gain = all == 0 || ((all & 1U) != 0 && trailing[0] * 100 > m);
-  const unsigned shift = no_gain ? 0U : chooseShift(trailing, m);
-  const std::uint64_t shift_mask = shift == 0 ? 0 : (std::uint64_t{1} << shift) - 1;
-  std::array<std::size_t, 9> widths{};
+  // Most columns share no trailing zeros (many odd residuals), and all-zero residuals need no
+  // shift: then the trailing-zero histogram has nothing to choose.
+  const bool no_gain = all == 0 || ((all & 1U) != 0 && odd * 100 > m);
+  unsigned shift = 0;
+  if (!no_gain) {
+    std::array<std::size_t, 65> trailing{};  // nonzero residuals by trailing zero bits
+    for (std::size_t i = k; i < n; ++i) {
+      if (r[i] != 0) ++trailing[static_cast<std::size_t>(std::countr_zero(r[i]))];
+    }
+    shift = chooseShift(trailing, m);
+  }
+  // Byte widths in four histograms, so that a run of equal widths does not wait on itself.
+  std::array<std::array<std::size_t, 9>, 4> widths4{};
   bool misfits = false;
-  for (std::size_t i = k; i < n; ++i) {
-    z[i] = zigzag(static_cast<std::uint64_t>(static_cast<std::int64_t>(r[i]) >> shift));
-    const bool fits = (r[i] & shift_mask) == 0;
-    misfits = misfits || !fits;
-    ++widths[fits ? byteWidth(z[i]) : 0];
+  if (shift == 0) {
+    std::size_t i = k;
+    for (; i + 4 <= n; i += 4) {
+      for (std::size_t j = 0; j < 4; ++j) {
+        z[i + j] = zigzag(r[i + j]);
+        ++widths4[j][byteWidth(z[i + j])];
+      }
+    }
+    for (; i < n; ++i) {
+      z[i] = zigzag(r[i]);
+      ++widths4[0][byteWidth(z[i])];
+    }
+  } else {
+    const std::uint64_t shift_mask = (std::uint64_t{1} << shift) - 1;
+    for (std::size_t i = k; i < n; ++i) {
+      z[i] = zigzag(static_cast<std::uint64_t>(static_cast<std::int64_t>(r[i]) >> shift));
+      const bool fits = (r[i] & shift_mask) == 0;
+      misfits = misfits || !fits;
+      ++widths4[0][fits ? byteWidth(z[i]) : 0];
+    }
   }
+  std::array<std::size_t, 9> widths{};
+  for (std::size_t w = 0; w < widths.size(); ++w)
+    widths[w] = widths4[0][w] + widths4[1][w] + widths4[2][w] + widths4[3][w];
   const std::size_t planes = choosePlanes(widths, m);
   exception_index_.clear();
+  const std::uint64_t shift_mask = shift == 0 ? 0 : (std::uint64_t{1} << shift) - 1;
   const std::uint64_t too_wide = planes >= 8 ? 0 : ~std::uint64_t{0} << (8 * planes);
-  if (misfits || too_wide != 0) {
+  std::size_t wider = 0;
+  for (std::size_t w = planes + 1; w < widths.size(); ++w) wider += widths[w];
+  if (misfits || wider != 0) {
     for (std::size_t i = k; i < n; ++i) {
       if ((r[i] & shift_mask) != 0 || (z[i] & too_wide) != 0) {
         exception_index_.push_back(static_cast<std::uint32_t>(i));
@@ -168,27 +190,8 @@ std::pair<unsigned, std::size_t> ColumnEncoder::codeResiduals(std::size_t k) {
 
 void ColumnEncoder::deflatePlanes(std::vector<std::uint8_t>& out, std::size_t first,
                                   std::size_t planes, std::size_t m) {
-  z_stream& s = z_->s;
-  deflateReset(&s);
-  const std::size_t rest = planes - first;
-  const std::size_t start = out.size();
-  // deflate falls back to stored blocks, so a block never outgrows its input by more than its
-  // header: deflateBound plus a margin per block is enough, and is checked below.
-  out.resize(start + deflateBound(&s, toUInt(rest * m)) + 512 * (rest + 1));
-  s.next_out = out.data() + start;
-  s.avail_out = toUInt(out.size() - start);
-  for (std::size_t b = first; b <= planes; ++b) {
-    // One block per plane: each plane has its own statistics and gets its own Huffman code.
-    const bool last = b + 1 >= planes;
-    s.next_in = b < planes ? planes_.data() + b * m : nullptr;
-    s.avail_in = b < planes ? toUInt(m) : 0;
-    const int rc = deflate(&s, last ? Z_FINISH : Z_BLOCK);
-    if (s.avail_in != 0 || rc != (last ? Z_STREAM_END : Z_OK)) {
-      throw StoreError(StoreErrorKind::kDatabase, "deflate failed");
-    }
-    if (last) break;
-  }
-  out.resize(out.size() - s.avail_out);
+  // One block per plane: each plane has its own statistics and gets its own Huffman code.
+  deflate_->writePlanes(planes_.data() + first * m, planes - first, m, out);
 }
 
 ColumnDecoder::ColumnDecoder() : z_(std::make_unique<Zlib>()) {

@@ -28,6 +28,9 @@
 #include <vector>
 
 namespace hybridarm::core {
+namespace codec {
+class DeflateWriter;
+}
 
 inline constexpr std::uint8_t kColumnFormat = 1;
 inline constexpr std::uint8_t kColumnFormatGrid = 2;
@@ -41,9 +44,11 @@ class ColumnEncoder {
   ~ColumnEncoder();
 
   /// Appends the blob for `words` to `out`. With `doubles` the words are IEEE doubles' bit
-  /// patterns and may be stored as a grid.
+  /// patterns and may be stored as a grid. A `grid_step` carries a channel's grid step from one
+  /// of its columns to the next (0 for none): tried first, it saves time, never changes what is
+  /// decoded; it is updated to this column's step.
   void encode(std::span<const std::uint64_t> words, std::vector<std::uint8_t>& out,
-              bool doubles = false);
+              bool doubles = false, double* grid_step = nullptr);
 
  private:
   void encodeWords(std::span<const std::uint64_t> words, std::vector<std::uint8_t>& out, bool grid,
@@ -54,8 +59,7 @@ class ColumnEncoder {
   void deflatePlanes(std::vector<std::uint8_t>& out, std::size_t first, std::size_t planes,
                      std::size_t m);
 
-  struct Zlib;
-  std::unique_ptr<Zlib> z_;
+  std::unique_ptr<codec::DeflateWriter> deflate_;
   std::vector<std::uint64_t> grid_;       // the integers k of a grid column
   std::vector<std::uint64_t> residuals_;  // the prediction residuals r
   std::vector<std::uint64_t> coded_;      // zigzag(r >> s)

@@ -1,5 +1,6 @@
 # The session store's tests (issue #5). The crash tests run a child process of their own.
 find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # python3 with numpy runs the reader snippet of docs/storage.md; the first interpreter that has
 # numpy wins (a pyenv shim on PATH may lack it while /usr/bin/python3 has python3-numpy).
@@ -18,10 +19,10 @@ if(NOT HYBRIDARM_PYTHON3)
 endif()
 
 hybridarm_add_test(NAME core_store_test LABELS "unit;core"
-  SOURCES sample_codec_test.cpp channels_test.cpp store_open_test.cpp session_store_test.cpp
+  SOURCES sample_codec_test.cpp deflate_writer_test.cpp chunk_encoder_test.cpp channels_test.cpp store_open_test.cpp session_store_test.cpp
           recorder_test.cpp session_review_test.cpp csv_export_test.cpp session_events_test.cpp
           ${PROJECT_SOURCE_DIR}/tests/support/run_process.cpp
-  LIBS hybridarm_store hybridarm_store_testing SQLite::SQLite3)
+  LIBS hybridarm_store hybridarm_store_testing SQLite::SQLite3 ZLIB::ZLIB)
 target_compile_definitions(core_store_test PRIVATE HYBRIDARM_PYTHON3="${HYBRIDARM_PYTHON3}")
 
 add_executable(store_test_child store_test_child.cpp)

@@ -34,7 +34,6 @@ class RecorderTest : public ::testing::Test {
 };
 
 TEST_F(RecorderTest, EveryChannelOfEveryCycleRoundTripsBitExact) {
-  const std::int64_t id = test::beginTestSession(*store_, "P-1", {"J1", "J2", "J3", "J4"});
   std::mt19937_64 rng(21);
   std::vector<TelemetrySample> samples;
   for (std::uint64_t i = 0; i < 10'000; ++i) {
@@ -42,27 +41,36 @@ TEST_F(RecorderTest, EveryChannelOfEveryCycleRoundTripsBitExact) {
     s.cycle = i;  // consecutive cycles; every other field random bits, loop_time included
     samples.push_back(s);
   }
-  SpscRing<TelemetrySample> ring(2048);
-  Recorder recorder(*store_, id, ring);
-  recorder.start();
-  pushAll(ring, samples);
-  recorder.stop();
-  const RecorderStatus st = recorder.status();
-  EXPECT_EQ(st.state, RecorderState::kStopped);
-  EXPECT_EQ(st.samples_received, samples.size());
-  EXPECT_EQ(st.samples_written, samples.size());
-  EXPECT_EQ(st.samples_dropped, 0U);
-  EXPECT_EQ(st.samples_lost, 0U);
-  EXPECT_FALSE(st.incomplete);
-  EXPECT_TRUE(st.last_error.empty()) << st.last_error;
-  EXPECT_GE(st.commits, 1U);
+  // The chunks' columns encoded on the recorder's thread alone, and shared with helpers (the
+  // default on a machine with two cores).
+  for (const std::size_t threads : {1U, 3U}) {
+    SCOPED_TRACE(threads);
+    const std::int64_t id =
+        test::beginTestSession(*store_, "P-" + std::to_string(threads), {"J1", "J2", "J3", "J4"});
+    SpscRing<TelemetrySample> ring(2048);
+    RecorderOptions options;
+    options.encode_threads = threads;
+    Recorder recorder(*store_, id, ring, options);
+    recorder.start();
+    pushAll(ring, samples);
+    recorder.stop();
+    const RecorderStatus st = recorder.status();
+    EXPECT_EQ(st.state, RecorderState::kStopped);
+    EXPECT_EQ(st.samples_received, samples.size());
+    EXPECT_EQ(st.samples_written, samples.size());
+    EXPECT_EQ(st.samples_dropped, 0U);
+    EXPECT_EQ(st.samples_lost, 0U);
+    EXPECT_FALSE(st.incomplete);
+    EXPECT_TRUE(st.last_error.empty()) << st.last_error;
+    EXPECT_GE(st.commits, 1U);
 
-  auto review = SessionReview::open(path_);
-  const auto back = review->loadSamples(id);
-  ASSERT_EQ(back.size(), samples.size());
-  for (std::size_t i = 0; i < samples.size(); ++i)
-    ASSERT_EQ(test::sampleDifference(back[i], samples[i]), "") << "sample " << i;
-  EXPECT_EQ(review->session(id).summary.samples_written, 10'000);
+    auto review = SessionReview::open(path_);
+    const auto back = review->loadSamples(id);
+    ASSERT_EQ(back.size(), samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      ASSERT_EQ(test::sampleDifference(back[i], samples[i]), "") << "sample " << i;
+    EXPECT_EQ(review->session(id).summary.samples_written, 10'000);
+  }
 }
 
 TEST_F(RecorderTest, ChunksHoldConsecutiveCyclesAndARestartAppends) {
