@@ -8,7 +8,9 @@
 namespace hybridarm::core {
 
 struct EstimatorParams {
-  double bandwidth_hz = 40.0;  ///< w_o / (2 pi): higher follows faster, passes more noise
+  /// w_o / (2 pi): higher follows faster, passes more noise. 100 Hz: the patient-in-charge
+  /// acceptance run's optimum (docs/control.md, "Estimator").
+  double bandwidth_hz = 100.0;
 };
 
 struct JointEstimate {

@@ -67,6 +67,35 @@ TEST(JointStateEstimator, EncoderQuantisationNoiseIsSmall) {
   EXPECT_LT(std::sqrt(sum_sq_a / 19000.0), 1.0);
 }
 
+TEST(JointStateEstimator, QuantisationNoiseAtTheDefaultBandwidthIsBounded) {
+  // The default 100 Hz passes far more of the encoder's noise than 25 Hz (acceleration noise
+  // grows with w_o^2.5 for white position noise). Worst case, a one-count dither at rest: the
+  // velocity noise must stay below 0.02 rad/s and the acceleration noise below 4 rad/s^2 RMS,
+  // i.e. below 0.067 kg m^2 * 4 = 0.27 N m through (12)+(13) with the exoskeleton alone
+  // (patient in charge). Measured 0.014 rad/s and 3.0 rad/s^2 (docs/control.md).
+  const EstimatorParams defaults;
+  ASSERT_EQ(defaults.bandwidth_hz, 100.0);
+  JointStateEstimator e(defaults, 1e-3);
+  const double quantum = 2.0 * M_PI / 131072.0;
+  e.reset(0.0);
+  double sum_sq_v = 0.0;
+  double sum_sq_a = 0.0;
+  unsigned state = 12345;
+  for (int i = 0; i < 20000; ++i) {
+    state = state * 1103515245u + 12345u;
+    const auto& x = e.update(((state >> 16) & 1u) ? quantum : 0.0);
+    if (i > 1000) {
+      sum_sq_v += x.qd_rad_s * x.qd_rad_s;
+      sum_sq_a += x.qdd_rad_s2 * x.qdd_rad_s2;
+    }
+  }
+  const double v_rms = std::sqrt(sum_sq_v / 19000.0);
+  const double a_rms = std::sqrt(sum_sq_a / 19000.0);
+  EXPECT_LT(v_rms, 0.02);
+  EXPECT_LT(a_rms, 4.0);
+  EXPECT_GT(a_rms, 1.0);  // and it is not the 25 Hz figure: the trade-off is real
+}
+
 TEST(JointStateEstimator, RejectsBadParameters) {
   EXPECT_THROW(JointStateEstimator({0.0}, 1e-3), std::invalid_argument);
   EXPECT_THROW(JointStateEstimator({600.0}, 1e-3), std::invalid_argument);
