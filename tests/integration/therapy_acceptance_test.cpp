@@ -52,9 +52,13 @@ RunRequest paperSweep(RunMode mode) {
   return r;
 }
 
-// Target of #4: peak reduced at least 5x. Measured (docs/control.md): RMS 9.8x lower, peak 2.7x;
-// the peaks that remain follow the virtual-wall bounces at both ends of the 55 deg sweep, where the
-// estimator lags the jerk. The assertions hold what is achieved; the note reports the miss.
+// Target of #4: peak reduced at least 5x; not met. Measured 2026-12-14 (docs/control.md),
+// estimator at 100 Hz: passive peak 2.543 N m, RMS 1.376 N m; hybrid peak 0.782 N m (3.25x), RMS
+// 0.099 N m (13.9x); seeds 1-6 give peaks 0.763-0.782 N m. The peaks that remain are the few
+// cycles after each virtual-wall exit at both ends of the 55 deg sweep. Even the simulator's exact
+// acceleration, fed to the inertia feed-forward one sample late, gives only 3.7x (at the sample,
+// 5.5x): the target needs an acceleration no angle-only estimate can give. The assertions hold
+// what is achieved, less a small margin.
 TEST(PatientInCharge, HybridControlCutsTheInteractionTorque) {
   // An active patient performs the paper's sweep (q0 = 235 deg, qm = 55 deg, omega 1 -> 6 rad/s).
   // Passive drives: the patient overcomes the exoskeleton's impedance, eq (14). Hybrid: Q = Qr.
@@ -68,8 +72,8 @@ TEST(PatientInCharge, HybridControlCutsTheInteractionTorque) {
               passive.figures.peak_qh_nm, hybrid.figures.peak_qh_nm, hybrid.figures.peak_motor_torque_nm);
   EXPECT_TRUE(passive.figures.qh_from_truth);
   EXPECT_GT(core::radToDeg(hybrid.figures.q_max_rad - hybrid.figures.q_min_rad), 100.0);  // the whole motion
-  EXPECT_GE(passive.figures.peak_qh_free_nm / hybrid.figures.peak_qh_free_nm, 2.5);
-  EXPECT_LT(hybrid.figures.rms_qh_free_nm, passive.figures.rms_qh_free_nm / 5.0);
+  EXPECT_GE(passive.figures.peak_qh_free_nm / hybrid.figures.peak_qh_free_nm, 3.0);  // 3.25
+  EXPECT_LT(hybrid.figures.rms_qh_free_nm, passive.figures.rms_qh_free_nm / 12.0);    // 13.9
   EXPECT_EQ(hybrid.events.faults, 0u) << hybrid.events.first_fault;
 }
 
