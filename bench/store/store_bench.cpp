@@ -25,7 +25,7 @@ using namespace hybridarm::core;
 namespace fs = std::filesystem;
 
 constexpr std::uint64_t kSamplesPerHour = 3'600'000;  // 1 kHz
-constexpr std::size_t kPoolSize = 1 << 13;
+constexpr std::size_t kPoolSize = 1 << 16;
 
 fs::path scratch(const std::string& name) {
   const char* tmp = std::getenv("TMPDIR");

@@ -75,6 +75,24 @@ class SpscRing {
     return count;
   }
 
+  /// Consumer. Hands up to `max` oldest items to `f` in place, in order, as one or two
+  /// contiguous spans (where the ring wraps), then releases them; returns how many. `f` must not
+  /// keep the spans; if it throws, the items stay in the ring.
+  template <typename F>
+  std::size_t consume(std::size_t max, F&& f) {
+    const std::uint64_t tail = tail_.load(std::memory_order_relaxed);
+    if (cached_head_ - tail < max) cached_head_ = head_.load(std::memory_order_acquire);
+    const auto count = static_cast<std::size_t>(
+        std::min<std::uint64_t>(cached_head_ - tail, static_cast<std::uint64_t>(max)));
+    if (count == 0) return 0;
+    const std::size_t first = static_cast<std::size_t>(tail) & mask_;
+    const std::size_t before_wrap = std::min(count, slots_.size() - first);
+    f(std::span<const T>(slots_.data() + first, before_wrap));
+    if (count > before_wrap) f(std::span<const T>(slots_.data(), count - before_wrap));
+    tail_.store(tail + count, std::memory_order_release);
+    return count;
+  }
+
   [[nodiscard]] std::size_t capacity() const noexcept { return slots_.size(); }
   /// Items waiting; exact only when neither side is active.
   [[nodiscard]] std::size_t sizeApprox() const noexcept {

@@ -20,6 +20,7 @@ add_library(hybridarm_store STATIC
   chunk_encoder.cpp
   session_store.cpp
   recorder.cpp
+  wal_checkpointer.cpp
   session_review.cpp
   sample_reader.cpp
   csv_export.cpp

@@ -1,6 +1,7 @@
 #include "core/store/recorder.h"
 
 #include "core/store/chunk_encoder.h"
+#include "core/store/wal_checkpointer.h"
 
 #include <sqlite3.h>
 #include <time.h>
@@ -10,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <system_error>
 #include <thread>
 #include <utility>
 
@@ -56,7 +58,6 @@ struct Recorder::Worker {
         channel_count(channels.size()),
         buffers{ChunkBuffer(channels, owner.options_.chunk_samples),
                 ChunkBuffer(channels, owner.options_.chunk_samples)},
-        batch(owner.options_.batch_samples == 0 ? 1 : owner.options_.batch_samples),
         encoder(encodeThreads(owner.options_.encode_threads)) {}
 
   void ingest(std::span<const TelemetrySample> samples);
@@ -75,7 +76,6 @@ struct Recorder::Worker {
   std::vector<Sealed> sealed;  // a pool: the first sealed_count are full and not yet committed
   std::size_t sealed_count = 0;
   EncodedChunk piece;
-  std::vector<TelemetrySample> batch;
   std::int64_t open_index = 0;      // chunk_index of the open chunk (its first piece)
   std::int64_t pieces = 0;          // the open chunk's committed pieces
   std::uint64_t piece_samples = 0;  // the samples in them
@@ -260,6 +260,7 @@ void Recorder::start() {
     st.reset();
   });
   store_.beginRecording(session_id_);
+  startCheckpointer();
   worker->drop_base = ring_.dropped();
   written_.store(worker->final_samples);
   worker_ = std::move(worker);
@@ -269,9 +270,40 @@ void Recorder::start() {
     thread_ = std::thread([this] { threadMain(); });
   } catch (...) {
     state_.store(RecorderState::kIdle);
+    stopCheckpointer();
     store_.endRecording(session_id_);
     throw;
   }
+}
+
+void Recorder::startCheckpointer() {
+  try {
+    auto checkpointer = std::make_unique<WalCheckpointer>(store_.path());
+    checkpointer->start();
+    store_.withDatabase([](sqlite::Database& db) { db.exec("PRAGMA wal_autocheckpoint = 0"); });
+    checkpointer_ = std::move(checkpointer);
+  } catch (const StoreError&) {
+    // The writer checkpoints in its commits, as SQLite does by default: slower, as safe.
+  } catch (const std::system_error&) {
+  }
+}
+
+void Recorder::stopCheckpointer() noexcept {
+  if (!checkpointer_) return;
+  checkpointer_->stop();  // a last checkpoint: the WAL is in the file
+  const std::int64_t checkpoint_cpu = checkpointer_->cpuTimeNs();
+  checkpointer_.reset();
+  cpu_time_ns_.store(worker_cpu_ns_.load() + checkpoint_cpu);
+  try {
+    store_.withDatabase([](sqlite::Database& db) { db.exec("PRAGMA wal_autocheckpoint = 1000"); });
+  } catch (const StoreError&) {
+    // The connection's auto-checkpoint stays off until it is reopened; the WAL keeps the data.
+  }
+}
+
+void Recorder::publishCpuTime(std::int64_t worker_ns) noexcept {
+  worker_cpu_ns_.store(worker_ns);
+  cpu_time_ns_.store(worker_ns + (checkpointer_ ? checkpointer_->cpuTimeNs() : 0));
 }
 
 void Recorder::stop() noexcept {
@@ -283,6 +315,7 @@ void Recorder::stop() noexcept {
   wake_.notify_all();
   thread_.join();
   worker_.reset();
+  stopCheckpointer();
   store_.endRecording(session_id_);
 }
 
@@ -315,31 +348,44 @@ void Recorder::setError(const std::string& error) {
 
 void Recorder::threadMain() noexcept {
   Worker& k = *worker_;
-  const std::span<TelemetrySample> batch(k.batch);
+  const std::size_t batch = options_.batch_samples == 0 ? 1 : options_.batch_samples;
   auto next_commit = Clock::now() + options_.commit_interval;
+  // Naps of 200 us for up to eight near-empty looks after a busy one, then idle_wait.
+  constexpr auto kBusyNap = std::chrono::microseconds(200);
+  constexpr int kBusyLooks = 8;
+  int busy_looks = 0;
   try {
     for (;;) {
       const bool stopping = stop_requested_.load();
-      const std::size_t n = ring_.popBatch(batch);
+      // In place: a sample is copied once, from its ring slot into the chunk's columns.
+      const std::size_t n =
+          ring_.consume(batch, [&k](std::span<const TelemetrySample> s) { k.ingest(s); });
       received_.fetch_add(n);
-      k.ingest(batch.first(n));
       k.checkDrops();
       const auto now = Clock::now();
       if (!k.failed && now >= next_commit) {
         k.commit();
         next_commit = now + options_.commit_interval;
-        cpu_time_ns_.store(threadCpuNs() + k.encoder.helperCpuTimeNs());
+        publishCpuTime(threadCpuNs() + k.encoder.helperCpuTimeNs());
       }
       if (k.failed && now >= k.next_retry) k.retry();
       // Fewer than a batch: the ring is drained. Asleep only when little came since the last
       // look (a 1 kHz loop's 25 ms): a faster producer (a headless run) would fill its ring
-      // meanwhile and wait for the recorder.
-      if (n < batch.size()) {
+      // meanwhile and wait for the recorder. Right after busy looks, a short nap only: such a
+      // producer was merely slow to get a core back.
+      if (n < batch) {
         if (stopping) break;
-        if (n < batch.size() / 8) {
+        if (n < batch / 8) {
+          const auto nap = busy_looks > 0 ? std::min<Clock::duration>(options_.idle_wait, kBusyNap)
+                                          : Clock::duration(options_.idle_wait);
+          busy_looks = busy_looks > 0 ? busy_looks - 1 : 0;
           std::unique_lock lock(wake_mutex_);
-          wake_.wait_for(lock, options_.idle_wait, [this] { return stop_requested_.load(); });
+          wake_.wait_for(lock, nap, [this] { return stop_requested_.load(); });
+        } else {
+          busy_looks = kBusyLooks;
         }
+      } else {
+        busy_looks = kBusyLooks;
       }
     }
     k.seal();
@@ -350,7 +396,7 @@ void Recorder::threadMain() noexcept {
     setError(std::string("the recorder stopped: ") + e.what());
     setIncomplete(std::string("the recorder stopped: ") + e.what());
   }
-  cpu_time_ns_.store(threadCpuNs() + k.encoder.helperCpuTimeNs());
+  publishCpuTime(threadCpuNs() + k.encoder.helperCpuTimeNs());
   state_.store(RecorderState::kStopped);
 }
 

@@ -38,8 +38,7 @@ namespace hybridarm::core {
 struct RecorderOptions {
   std::chrono::milliseconds commit_interval{250};
   std::size_t chunk_samples = kDefaultChunkSamples;
-  /// Samples popped from the ring at a time: 256 (280 kB) stay in the cache between the copy out
-  /// of the ring and the copy into the columns.
+  /// Samples taken from the ring at a time (in place, into the chunk's columns).
   std::size_t batch_samples = 256;
   /// Sleep when the ring is drained and fewer than batch_samples / 8 had come since the last
   /// look. The loop's ring holds 2 s; a wake-up costs a context switch, which at 1 kHz is most
@@ -68,9 +67,12 @@ struct RecorderStatus {
   std::uint64_t commits = 0;
   bool incomplete = false;
   std::string incomplete_reason;
-  std::string last_error;        ///< the last failed write's StoreError text
-  std::int64_t cpu_time_ns = 0;  ///< CPU time of the recorder thread and its encode helpers
+  std::string last_error;  ///< the last failed write's StoreError text
+  /// CPU time of the recorder thread, its encode helpers and its WAL checkpointer so far
+  std::int64_t cpu_time_ns = 0;
 };
+
+class WalCheckpointer;
 
 class Recorder {
  public:
@@ -90,6 +92,9 @@ class Recorder {
  private:
   struct Worker;
 
+  void startCheckpointer();
+  void stopCheckpointer() noexcept;
+  void publishCpuTime(std::int64_t worker_ns) noexcept;
   void threadMain() noexcept;
   void setIncomplete(const std::string& reason);
   void setError(const std::string& error);
@@ -100,6 +105,10 @@ class Recorder {
   const RecorderOptions options_;
 
   std::unique_ptr<Worker> worker_;  // the recorder thread's, between start() and stop()
+  // Checkpoints the WAL beside the recorder; null where it could not open the database (the
+  // connection's own auto-checkpoint then stays on). Set before the thread starts, reset after.
+  std::unique_ptr<WalCheckpointer> checkpointer_;
+  std::atomic<std::int64_t> worker_cpu_ns_{0};  // the recorder thread's and its encode helpers'
   std::thread thread_;
   std::atomic<bool> stop_requested_{false};
   std::mutex wake_mutex_;  // recorder thread and owner only; the loop never sees it

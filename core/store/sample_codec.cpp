@@ -144,36 +144,36 @@ std::pair<unsigned, std::size_t> ColumnEncoder::codeResiduals(std::size_t k) {
     }
     shift = chooseShift(trailing, m);
   }
-  // Byte widths in four histograms, so that a run of equal widths does not wait on itself.
-  std::array<std::array<std::size_t, 9>, 4> widths4{};
+  // The histogram of byte widths 0..8, counted in nine 7-bit fields of one register (a
+  // histogram in memory waits on its own increments when widths repeat) and emptied every 127
+  // values, before a field can overflow.
+  std::array<std::size_t, 9> widths{};
+  std::uint64_t packed = 0;
+  const auto flush = [&] {
+    for (std::size_t w = 0; w < widths.size(); ++w) widths[w] += (packed >> (7 * w)) & 0x7fU;
+    packed = 0;
+  };
   bool misfits = false;
-  if (shift == 0) {
-    std::size_t i = k;
-    for (; i + 4 <= n; i += 4) {
-      for (std::size_t j = 0; j < 4; ++j) {
-        z[i + j] = zigzag(r[i + j]);
-        ++widths4[j][byteWidth(z[i + j])];
+  const std::uint64_t shift_mask = shift == 0 ? 0 : (std::uint64_t{1} << shift) - 1;
+  for (std::size_t start = k; start < n; start += 127) {
+    const std::size_t end = std::min(n, start + 127);
+    if (shift == 0) {
+      for (std::size_t i = start; i < end; ++i) {
+        z[i] = zigzag(r[i]);
+        packed += std::uint64_t{1} << (7 * byteWidth(z[i]));
+      }
+    } else {
+      for (std::size_t i = start; i < end; ++i) {
+        z[i] = zigzag(static_cast<std::uint64_t>(static_cast<std::int64_t>(r[i]) >> shift));
+        const bool fits = (r[i] & shift_mask) == 0;
+        misfits = misfits || !fits;
+        packed += std::uint64_t{1} << (7 * (fits ? byteWidth(z[i]) : 0));
       }
     }
-    for (; i < n; ++i) {
-      z[i] = zigzag(r[i]);
-      ++widths4[0][byteWidth(z[i])];
-    }
-  } else {
-    const std::uint64_t shift_mask = (std::uint64_t{1} << shift) - 1;
-    for (std::size_t i = k; i < n; ++i) {
-      z[i] = zigzag(static_cast<std::uint64_t>(static_cast<std::int64_t>(r[i]) >> shift));
-      const bool fits = (r[i] & shift_mask) == 0;
-      misfits = misfits || !fits;
-      ++widths4[0][fits ? byteWidth(z[i]) : 0];
-    }
+    flush();
   }
-  std::array<std::size_t, 9> widths{};
-  for (std::size_t w = 0; w < widths.size(); ++w)
-    widths[w] = widths4[0][w] + widths4[1][w] + widths4[2][w] + widths4[3][w];
   const std::size_t planes = choosePlanes(widths, m);
   exception_index_.clear();
-  const std::uint64_t shift_mask = shift == 0 ? 0 : (std::uint64_t{1} << shift) - 1;
   const std::uint64_t too_wide = planes >= 8 ? 0 : ~std::uint64_t{0} << (8 * planes);
   std::size_t wider = 0;
   for (std::size_t w = planes + 1; w < widths.size(); ++w) wider += widths[w];

@@ -81,6 +81,36 @@ TEST(SpscRingTest, PopBatchTakesTheOldestInOrderUpToTheSpan) {
   EXPECT_EQ(ring.popBatch(std::span<int>{}), 0U);
 }
 
+TEST(SpscRingTest, ConsumeHandsTheOldestInPlaceInOneOrTwoSpansAndFreesThem) {
+  SpscRing<int> ring(8);
+  std::vector<std::vector<int>> spans;
+  const auto collect = [&](std::span<const int> s) { spans.emplace_back(s.begin(), s.end()); };
+  EXPECT_EQ(ring.consume(4, collect), 0U);
+  EXPECT_TRUE(spans.empty());  // nothing waiting: f is not called
+  for (int i = 0; i < 6; ++i) ring.push(i);
+  EXPECT_EQ(ring.consume(4, collect), 4U);  // slots 0..3
+  ASSERT_EQ(spans.size(), 1U);
+  EXPECT_EQ(spans[0], (std::vector<int>{0, 1, 2, 3}));
+  for (int i = 6; i < 12; ++i) EXPECT_TRUE(ring.push(i));  // the freed slots take 8..11
+  EXPECT_FALSE(ring.push(99));                             // full again
+  spans.clear();
+  EXPECT_EQ(ring.consume(100, collect), 8U);  // 4..7 at the end, 8..11 from the start
+  ASSERT_EQ(spans.size(), 2U);
+  EXPECT_EQ(spans[0], (std::vector<int>{4, 5, 6, 7}));
+  EXPECT_EQ(spans[1], (std::vector<int>{8, 9, 10, 11}));
+  EXPECT_EQ(ring.sizeApprox(), 0U);
+}
+
+TEST(SpscRingTest, ConsumeThatThrowsLeavesTheItemsInTheRing) {
+  SpscRing<int> ring(4);
+  ring.push(7);
+  EXPECT_THROW(ring.consume(4, [](std::span<const int>) { throw std::runtime_error("x"); }),
+               std::runtime_error);
+  int out = 0;
+  ASSERT_TRUE(ring.pop(out));
+  EXPECT_EQ(out, 7);
+}
+
 // An item whose two halves must agree: a torn read (a slot read while being written) shows.
 struct StressItem {
   std::uint64_t sequence = 0;

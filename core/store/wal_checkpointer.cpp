@@ -1,0 +1,90 @@
+#include "core/store/wal_checkpointer.h"
+
+#include <sqlite3.h>
+#include <time.h>
+
+#include "core/store/sqlite_db.h"
+#include "core/store/store_error.h"
+
+namespace hybridarm::core {
+namespace {
+
+std::int64_t threadCpuNs() noexcept {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0;
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+}  // namespace
+
+struct WalCheckpointer::Connection {
+  sqlite::Database db;
+};
+
+WalCheckpointer::WalCheckpointer(std::filesystem::path path, std::chrono::milliseconds interval)
+    : path_(std::move(path)), interval_(interval) {}
+
+WalCheckpointer::~WalCheckpointer() { stop(); }
+
+void WalCheckpointer::start() {
+  if (thread_.joinable()) return;
+  auto connection = std::make_unique<Connection>();
+  connection->db = sqlite::Database(path_.string(), SQLITE_OPEN_READWRITE);
+  // The copy into the file is synced as the writer's commits are (synchronous = FULL).
+  connection->db.exec("PRAGMA synchronous = FULL");
+  sqlite3_busy_timeout(connection->db.handle(), 0);
+  // A connection learns that the file is in WAL mode, and opens the WAL, at its first read;
+  // until then a checkpoint does nothing and reports no log (-1).
+  (void)connection->db.queryInt("SELECT count(*) FROM sqlite_schema");
+  stopping_ = false;
+  db_ = std::move(connection);
+  try {
+    thread_ = std::thread([this] { threadMain(); });
+  } catch (...) {
+    db_.reset();
+    throw;
+  }
+}
+
+void WalCheckpointer::stop() noexcept {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+  db_.reset();
+}
+
+std::string WalCheckpointer::lastError() const {
+  std::lock_guard lock(error_mutex_);
+  return last_error_;
+}
+
+void WalCheckpointer::checkpoint() noexcept {
+  int log_frames = 0;
+  int copied_frames = 0;
+  const int rc = sqlite3_wal_checkpoint_v2(db_->db.handle(), nullptr, SQLITE_CHECKPOINT_PASSIVE,
+                                           &log_frames, &copied_frames);
+  // SQLITE_BUSY: another checkpoint (the writer's retry after a write failure) holds the lock.
+  if (rc != SQLITE_OK && rc != SQLITE_BUSY) {
+    std::lock_guard lock(error_mutex_);
+    last_error_ = std::string("WAL checkpoint failed: ") + sqlite3_errmsg(db_->db.handle());
+    return;
+  }
+  if (rc == SQLITE_OK && log_frames >= 0) checkpoints_.fetch_add(1);
+}
+
+void WalCheckpointer::threadMain() noexcept {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    wake_.wait_for(lock, interval_, [this] { return stopping_; });
+    lock.unlock();
+    checkpoint();
+    cpu_time_ns_.store(threadCpuNs());
+    lock.lock();
+  }
+}
+
+}  // namespace hybridarm::core
