@@ -20,6 +20,12 @@ hybridarm_add_fuzzer(NAME fuzz_canopen_nmt_heartbeat_emcy SOURCES canopen_nmt_he
 hybridarm_add_fuzzer(NAME fuzz_canopen_pdo SOURCES canopen_pdo_fuzz.cpp LIBS hybridarm_can)
 hybridarm_add_fuzzer(NAME fuzz_canopen_master SOURCES canopen_master_fuzz.cpp LIBS hybridarm_can_emulation)
 
+# --- Session store (core/store): the column codec, lossless both ways, and its decoder of blobs
+# from a file that may be damaged ---
+hybridarm_add_fuzzer(NAME fuzz_column_codec_roundtrip SOURCES column_codec_roundtrip_fuzz.cpp
+  LIBS hybridarm_store)
+hybridarm_add_fuzzer(NAME fuzz_column_decode SOURCES column_decode_fuzz.cpp LIBS hybridarm_store)
+
 # The list scripts/fuzz.sh reads: name|binary|seed folder|dictionary, one fuzzer a line.
 get_property(fuzzers GLOBAL PROPERTY HYBRIDARM_FUZZERS)
 get_property(fuzzer_targets GLOBAL PROPERTY HYBRIDARM_FUZZER_TARGETS)
