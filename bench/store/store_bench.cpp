@@ -78,7 +78,7 @@ struct SamplePool {
 };
 
 // Pushes `n` samples through the real Recorder as fast as it drains them (never dropping);
-// returns the recorder thread's CPU time [ns].
+// returns the CPU time of the recorder's threads (its own, encode helper, checkpointer) [ns].
 std::int64_t recordSamples(SessionStore& store, std::int64_t id, const SamplePool& pool,
                            std::uint64_t first, std::uint64_t n) {
   SpscRing<TelemetrySample> ring(1 << 11);

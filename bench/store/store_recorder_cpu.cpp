@@ -1,7 +1,8 @@
 // The recorder's CPU share during a 1 kHz session (issue #5): a producer thread pushes one
 // synthetic J2 sample per millisecond of wall time (absolute sleeps, like the loop) into the
-// recorder ring for SECONDS (default 10); the Recorder reports its own thread's CPU time
-// (CLOCK_THREAD_CPUTIME_ID). Usage: store_recorder_cpu [SECONDS] [DB]
+// recorder ring for SECONDS (default 10); the Recorder reports the CPU time of its threads (its
+// own, the encode helper's and the WAL checkpointer's, CLOCK_THREAD_CPUTIME_ID). Usage:
+// store_recorder_cpu [SECONDS] [DB]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -54,7 +55,8 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(st.samples_dropped),
                 static_cast<unsigned long long>(st.commits), wall);
     std::printf(
-        "recorder thread CPU %.1f ms while recording = %.3f %% of one core (%.3f %% including the "
+        "recorder CPU (its thread, encode helper, checkpointer) %.1f ms while recording = %.3f %% "
+        "of one core (%.3f %% including the "
         "final drain)\n",
         static_cast<double>(before_stop.cpu_time_ns) / 1e6,
         100.0 * static_cast<double>(before_stop.cpu_time_ns) / 1e9 / wall,

@@ -4,21 +4,20 @@
 /// per column for the fewest significant bits; wrapping integer arithmetic on the words, so any
 /// bit pattern round-trips). The residuals lose the s trailing zero bits they share (values on a
 /// binary grid) and are zigzag-coded; byte planes 0..p-1 of the result (byte b of every residual,
-/// least significant plane first) are deflated (raw deflate, RFC 1951; planes of noise go in
-/// stored blocks). The few residuals that would need more planes or more bits (a double changing
-/// sign, a jump) are kept whole as exceptions.
-/// A column of doubles that all are exact multiples of one step, v = k * step in IEEE double
-/// arithmetic (sensor counts times their scale: an encoder, a drive's torque or velocity), is
-/// stored as the integers k and the step (format 2), after checking every value bit for bit;
-/// the count -2^63 stands for -0.0.
-/// Blob, little-endian: [u8 format: 1, or 2 for a grid][u8 k][u8 s][u8 p][u32 e]
+/// least significant plane first) are deflated (raw deflate, RFC 1951, by our own block writer,
+/// deflate_writer.h; planes of noise go in stored blocks). The few residuals that would need more
+/// planes or more bits (a double changing sign, a jump) are kept whole as exceptions. A column of
+/// doubles that all are exact multiples of one step, v = k * step in IEEE double arithmetic (sensor
+/// counts times their scale: an encoder, a drive's torque or velocity), is stored as the integers k
+/// and the step (format 2), after checking every value bit for bit; the count -2^63 stands for
+/// -0.0. Blob, little-endian: [u8 format: 1, or 2 for a grid][u8 k][u8 s][u8 p][u32 e]
 ///   [format 2 only: f64 step][k x u64: residuals 0..k-1]
 ///   [e x u32: sample index of each exception][e x u64: its residual]
 ///   [raw deflate of p planes x (n - k) bytes: residuals k..n-1, zigzag(r >> s)].
 /// Decoding needs nothing but zlib: numpy does it in a dozen lines (docs/storage.md).
-/// Thread: an encoder or decoder object belongs to one thread; it keeps its zlib state and
-/// buffers between calls so a recorder allocates nothing in steady state. Throws StoreError
-/// (kCorrupt from decode for a damaged blob), std::bad_alloc.
+/// Thread: an encoder or decoder object belongs to one thread; it keeps its deflate writer's or
+/// zlib's state and its buffers between calls so a recorder allocates nothing in steady state.
+/// Throws StoreError (kCorrupt from decode for a damaged blob), std::bad_alloc.
 
 #include <cstddef>
 #include <cstdint>
