@@ -1,17 +1,8 @@
 #include "core/store/chunk_encoder.h"
 
-#include <time.h>
+#include "core/store/thread_cpu.h"
 
 namespace hybridarm::core {
-namespace {
-
-std::int64_t threadCpuNs() noexcept {
-  timespec ts{};
-  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0;
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-}  // namespace
 
 struct ChunkEncoder::Helper {
   ColumnEncoder encoder;

@@ -1,10 +1,10 @@
 #include "core/store/recorder.h"
 
 #include "core/store/chunk_encoder.h"
+#include "core/store/thread_cpu.h"
 #include "core/store/wal_checkpointer.h"
 
 #include <sqlite3.h>
-#include <time.h>
 
 #include <algorithm>
 #include <array>
@@ -19,12 +19,6 @@ namespace hybridarm::core {
 namespace {
 
 using Clock = std::chrono::steady_clock;  // commit cadence only: elapsed time, never a date
-
-std::int64_t threadCpuNs() noexcept {
-  timespec ts{};
-  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0;
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 std::int64_t toInt64(std::uint64_t v) { return static_cast<std::int64_t>(v); }
 

@@ -1,21 +1,12 @@
 #include "core/store/wal_checkpointer.h"
 
 #include <sqlite3.h>
-#include <time.h>
 
 #include "core/store/sqlite_db.h"
 #include "core/store/store_error.h"
+#include "core/store/thread_cpu.h"
 
 namespace hybridarm::core {
-namespace {
-
-std::int64_t threadCpuNs() noexcept {
-  timespec ts{};
-  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0;
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-}  // namespace
 
 struct WalCheckpointer::Connection {
   sqlite::Database db;

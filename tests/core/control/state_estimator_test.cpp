@@ -4,13 +4,15 @@
 
 #include <cmath>
 #include <complex>
+#include <utility>
 
 namespace hybridarm::core {
 namespace {
 
 TEST(JointStateEstimator, GainsPlaceATriplePole) {
   // At 25 Hz and 1 kHz: p = exp(-2 pi 0.025) = 0.8546360; k1 = 1 - p^3 = 1 - 0.6242284 = 0.3757716,
-  // k2 = 1.5 (1 - p)^2 (1 + p) = 1.5 * 0.0211307 * 1.8546360 = 0.0587846, k3 = (1 - p)^3 = 0.0030716.
+  // k2 = 1.5 (1 - p)^2 (1 + p) = 1.5 * 0.0211307 * 1.8546360 = 0.0587846, k3 = (1 - p)^3 =
+  // 0.0030716.
   JointStateEstimator e({25.0}, 1e-3);
   EXPECT_NEAR(e.k1(), 0.3757716, 1e-7);
   EXPECT_NEAR(e.k2(), 0.0587846, 1e-7);
@@ -45,11 +47,9 @@ TEST(JointStateEstimator, SinusoidAtTheSweepsTopFrequencyIsFollowedClosely) {
   EXPECT_LT(worst, 0.005 * 4.2);
 }
 
-TEST(JointStateEstimator, EncoderQuantisationNoiseIsSmall) {
-  // A 17-bit encoder (2 pi / 2^17 = 4.79e-5 rad) at rest on a level boundary: a uniform dither
-  // of one count. The acceleration noise must stay far below what would matter in (13):
-  // 0.594 kg m^2 * 1 rad/s^2 = 0.6 N m.
-  JointStateEstimator e({25.0}, 1e-3);
+// RMS velocity and acceleration of the estimate over 19 000 cycles of a 17-bit encoder (2 pi /
+// 2^17 = 4.79e-5 rad) at rest on a level boundary: a uniform dither of one count.
+std::pair<double, double> ditherNoise(JointStateEstimator& e) {
   const double quantum = 2.0 * M_PI / 131072.0;
   e.reset(0.0);
   double sum_sq_v = 0.0;
@@ -63,8 +63,17 @@ TEST(JointStateEstimator, EncoderQuantisationNoiseIsSmall) {
       sum_sq_a += x.qdd_rad_s2 * x.qdd_rad_s2;
     }
   }
-  EXPECT_LT(std::sqrt(sum_sq_v / 19000.0), 0.01);
-  EXPECT_LT(std::sqrt(sum_sq_a / 19000.0), 1.0);
+  return {std::sqrt(sum_sq_v / 19000.0), std::sqrt(sum_sq_a / 19000.0)};
+}
+
+TEST(JointStateEstimator, EncoderQuantisationNoiseIsSmall) {
+  // A 17-bit encoder (2 pi / 2^17 = 4.79e-5 rad) at rest on a level boundary: a uniform dither
+  // of one count. The acceleration noise must stay far below what would matter in (13):
+  // 0.594 kg m^2 * 1 rad/s^2 = 0.6 N m.
+  JointStateEstimator e({25.0}, 1e-3);
+  const auto [v_rms, a_rms] = ditherNoise(e);
+  EXPECT_LT(v_rms, 0.01);
+  EXPECT_LT(a_rms, 1.0);
 }
 
 TEST(JointStateEstimator, QuantisationNoiseAtTheDefaultBandwidthIsBounded) {
@@ -76,21 +85,7 @@ TEST(JointStateEstimator, QuantisationNoiseAtTheDefaultBandwidthIsBounded) {
   const EstimatorParams defaults;
   ASSERT_EQ(defaults.bandwidth_hz, 100.0);
   JointStateEstimator e(defaults, 1e-3);
-  const double quantum = 2.0 * M_PI / 131072.0;
-  e.reset(0.0);
-  double sum_sq_v = 0.0;
-  double sum_sq_a = 0.0;
-  unsigned state = 12345;
-  for (int i = 0; i < 20000; ++i) {
-    state = state * 1103515245u + 12345u;
-    const auto& x = e.update(((state >> 16) & 1u) ? quantum : 0.0);
-    if (i > 1000) {
-      sum_sq_v += x.qd_rad_s * x.qd_rad_s;
-      sum_sq_a += x.qdd_rad_s2 * x.qdd_rad_s2;
-    }
-  }
-  const double v_rms = std::sqrt(sum_sq_v / 19000.0);
-  const double a_rms = std::sqrt(sum_sq_a / 19000.0);
+  const auto [v_rms, a_rms] = ditherNoise(e);
   EXPECT_LT(v_rms, 0.02);
   EXPECT_LT(a_rms, 4.0);
   EXPECT_GT(a_rms, 1.0);  // and it is not the 25 Hz figure: the trade-off is real
