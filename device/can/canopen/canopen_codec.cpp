@@ -45,6 +45,11 @@ void encodeIndex(CanFrame& f, const SdoMessage& m) noexcept {
   f.data[3] = m.subindex;
 }
 
+void decodeIndex(const CanFrame& f, SdoMessage& m) noexcept {
+  m.index = getU16(&f.data[1]);
+  m.subindex = f.data[3];
+}
+
 /// Initiate frame with data or size: layout shared by download request and upload response.
 void encodeInitiateWithData(CanFrame& f, std::uint8_t cs, const SdoMessage& m) noexcept {
   std::uint8_t b0 = static_cast<std::uint8_t>(cs << 5);
@@ -63,8 +68,7 @@ void encodeInitiateWithData(CanFrame& f, std::uint8_t cs, const SdoMessage& m) n
 
 void decodeInitiateWithData(const CanFrame& f, SdoMessage& m) noexcept {
   const std::uint8_t b0 = f.data[0];
-  m.index = getU16(&f.data[1]);
-  m.subindex = f.data[3];
+  decodeIndex(f, m);
   m.expedited = (b0 & 0x02) != 0;
   m.size_indicated = (b0 & 0x01) != 0;
   if (m.expedited) {
@@ -94,6 +98,12 @@ void encodeAbort(CanFrame& f, const SdoMessage& m) noexcept {
   f.data[0] = kCsAbort << 5;
   encodeIndex(f, m);
   putU32(&f.data[4], m.abort_code);
+}
+
+void decodeAbort(const CanFrame& f, SdoMessage& m) noexcept {
+  m.command = SdoCommand::kAbort;
+  decodeIndex(f, m);
+  m.abort_code = getU32(&f.data[4]);
 }
 
 [[nodiscard]] bool sdoFrame(const CanFrame& f, std::uint32_t base) noexcept {
@@ -363,18 +373,14 @@ std::optional<SdoMessage> decodeSdoRequest(const CanFrame& f) noexcept {
       return m;
     case kCcsInitiateUpload:
       m.command = SdoCommand::kInitiateUpload;
-      m.index = getU16(&f.data[1]);
-      m.subindex = f.data[3];
+      decodeIndex(f, m);
       return m;
     case kCcsUploadSegment:
       m.command = SdoCommand::kUploadSegment;
       m.toggle = (f.data[0] & 0x10) != 0;
       return m;
     case kCsAbort:
-      m.command = SdoCommand::kAbort;
-      m.index = getU16(&f.data[1]);
-      m.subindex = f.data[3];
-      m.abort_code = getU32(&f.data[4]);
+      decodeAbort(f, m);
       return m;
     default:
       return std::nullopt;
@@ -387,8 +393,7 @@ std::optional<SdoMessage> decodeSdoResponse(const CanFrame& f) noexcept {
   switch (f.data[0] >> 5) {
     case kScsInitiateDownload:
       m.command = SdoCommand::kInitiateDownload;
-      m.index = getU16(&f.data[1]);
-      m.subindex = f.data[3];
+      decodeIndex(f, m);
       return m;
     case kScsDownloadSegment:
       m.command = SdoCommand::kDownloadSegment;
@@ -403,10 +408,7 @@ std::optional<SdoMessage> decodeSdoResponse(const CanFrame& f) noexcept {
       decodeSegment(f, m);
       return m;
     case kCsAbort:
-      m.command = SdoCommand::kAbort;
-      m.index = getU16(&f.data[1]);
-      m.subindex = f.data[3];
-      m.abort_code = getU32(&f.data[4]);
+      decodeAbort(f, m);
       return m;
     default:
       return std::nullopt;

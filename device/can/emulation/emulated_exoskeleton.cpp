@@ -88,11 +88,15 @@ void EmulatedExoskeleton::enterFault(std::uint16_t code) noexcept {
   if (cia402_.state() == Cia402State::kFault) return;
   cia402_.fault();
   error_code_ = code;
+  sendEmcy(drive_node_, code);
+}
+
+void EmulatedExoskeleton::sendEmcy(EmulatedNode& node, std::uint16_t code) noexcept {
   Emcy e;
-  e.node_id = drive_node_.nodeId();
+  e.node_id = node.nodeId();
   e.error_code = code;
   e.error_register = errorRegisterFor(code);
-  (void)drive_node_.send(encodeEmcy(e));
+  (void)node.send(encodeEmcy(e));
 }
 
 void EmulatedExoskeleton::injectEvents() noexcept {
@@ -104,20 +108,9 @@ void EmulatedExoskeleton::injectEvents() noexcept {
     (void)channel_.send(f);
   }
   if (const std::uint16_t c = faults_.drive_fault_code.exchange(0); c != 0) enterFault(c);
-  if (const std::uint16_t c = faults_.drive_emcy_code.exchange(0); c != 0) {
-    Emcy e;
-    e.node_id = drive_node_.nodeId();
-    e.error_code = c;
-    e.error_register = errorRegisterFor(c);
-    (void)drive_node_.send(encodeEmcy(e));
-  }
-  if (const std::uint16_t c = faults_.pneumatic_emcy_code.exchange(0); c != 0) {
-    Emcy e;
-    e.node_id = pneu_node_.nodeId();
-    e.error_code = c;
-    e.error_register = errorRegisterFor(c);
-    (void)pneu_node_.send(encodeEmcy(e));
-  }
+  if (const std::uint16_t c = faults_.drive_emcy_code.exchange(0); c != 0) sendEmcy(drive_node_, c);
+  if (const std::uint16_t c = faults_.pneumatic_emcy_code.exchange(0); c != 0)
+    sendEmcy(pneu_node_, c);
 }
 
 void EmulatedExoskeleton::onSync() noexcept {

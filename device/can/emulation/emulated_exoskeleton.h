@@ -66,6 +66,8 @@ class EmulatedExoskeleton final : public BusPeer {
   void handle(const CanFrame& f) noexcept;
   void onSync() noexcept;
   void enterFault(std::uint16_t code) noexcept;
+  /// An EMCY from `node` with `code` and its error register.
+  static void sendEmcy(EmulatedNode& node, std::uint16_t code) noexcept;
   void injectEvents() noexcept;
   void emit(EmulatedNode& node, const CanFrame& f, bool hold) noexcept;
 
