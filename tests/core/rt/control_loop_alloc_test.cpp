@@ -1,5 +1,6 @@
 // The cycle allocates nothing and takes no lock. This binary replaces the global operator new
-// and interposes pthread_mutex_lock/trylock with counting versions; counting is armed per
+// (tests/support/allocation_counter) and interposes pthread_mutex_lock/trylock with counting
+// versions; counting is armed per
 // thread, only while a loop runs its cycles on that thread, so gtest and the setup are free to
 // allocate. A positive control proves that the detector sees an allocation and a lock.
 #include <dlfcn.h>
@@ -8,34 +9,16 @@
 
 #include <atomic>
 #include <chrono>
-#include <cstdlib>
 #include <mutex>
-#include <new>
 
 #include "core/rt/control_loop.h"
 #include "core/rt/passive_handler.h"
 #include "tests/core/rt/loop_test_plant.h"
+#include "tests/support/allocation_counter.h"
 
 namespace {
 
-thread_local bool t_armed = false;
-std::atomic<std::uint64_t> g_allocations{0};
 std::atomic<std::uint64_t> g_mutex_locks{0};
-
-void* countedAlloc(std::size_t size) {
-  if (t_armed) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  void* p = std::malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-
-void* countedAlignedAlloc(std::size_t size, std::align_val_t align) {
-  if (t_armed) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  void* p = nullptr;
-  const auto alignment = std::max(static_cast<std::size_t>(align), sizeof(void*));
-  if (posix_memalign(&p, alignment, size == 0 ? 1 : size) != 0) throw std::bad_alloc();
-  return p;
-}
 
 using MutexFn = int (*)(pthread_mutex_t*);
 
@@ -43,48 +26,17 @@ MutexFn realMutexFn(const char* name) { return reinterpret_cast<MutexFn>(dlsym(R
 
 }  // namespace
 
-void* operator new(std::size_t size) { return countedAlloc(size); }
-void* operator new[](std::size_t size) { return countedAlloc(size); }
-void* operator new(std::size_t size, std::align_val_t align) {
-  return countedAlignedAlloc(size, align);
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  return countedAlignedAlloc(size, align);
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return countedAlloc(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return countedAlloc(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
 // std::mutex, std::condition_variable's mutex and any pthread mutex in code compiled into or
 // linked dynamically with this binary resolve to these. (glibc's own internal locks, as in
 // malloc, do not; those would show as allocations above.)
 extern "C" int pthread_mutex_lock(pthread_mutex_t* mutex) noexcept {
   static const MutexFn real = realMutexFn("pthread_mutex_lock");
-  if (t_armed) g_mutex_locks.fetch_add(1, std::memory_order_relaxed);
+  if (hybridarm::test::thisThreadCounted()) g_mutex_locks.fetch_add(1, std::memory_order_relaxed);
   return real(mutex);
 }
 extern "C" int pthread_mutex_trylock(pthread_mutex_t* mutex) noexcept {
   static const MutexFn real = realMutexFn("pthread_mutex_trylock");
-  if (t_armed) g_mutex_locks.fetch_add(1, std::memory_order_relaxed);
+  if (hybridarm::test::thisThreadCounted()) g_mutex_locks.fetch_add(1, std::memory_order_relaxed);
   return real(mutex);
 }
 
@@ -100,7 +52,7 @@ struct Counts {
   std::uint64_t mutex_locks = 0;
 };
 
-Counts countsNow() { return {g_allocations.load(), g_mutex_locks.load()}; }
+Counts countsNow() { return {hybridarm::test::countedAllocations(), g_mutex_locks.load()}; }
 
 /// The passive handler, plus arming the counters on the loop thread for the whole session: from
 /// before the first cycle to after the last.
@@ -108,7 +60,7 @@ class ArmingHandler final : public CycleHandler {
  public:
   void onStart(const LoopStartInfo& info) noexcept override {
     passive_.onStart(info);
-    t_armed = true;
+    hybridarm::test::countThisThread(true);
   }
   void onCommand(const LoopCommand& command) noexcept override { passive_.onCommand(command); }
   void onCycle(const CycleInput& in, CommandFrame& out,
@@ -116,7 +68,7 @@ class ArmingHandler final : public CycleHandler {
     passive_.onCycle(in, out, outputs);
   }
   void onStop() noexcept override {
-    t_armed = false;
+    hybridarm::test::countThisThread(false);
     passive_.onStop();
   }
 
@@ -126,12 +78,12 @@ class ArmingHandler final : public CycleHandler {
 
 TEST(ControlLoopAllocationTest, TheDetectorSeesAnAllocationAndALock) {
   const Counts before = countsNow();
-  t_armed = true;
-  auto* p = new int(3);
+  hybridarm::test::countThisThread(true);
+  int* volatile p = new int(3);  // volatile: the compiler may not elide the new/delete pair
   std::mutex m;
   m.lock();
   m.unlock();
-  t_armed = false;
+  hybridarm::test::countThisThread(false);
   delete p;
   const Counts after = countsNow();
   EXPECT_EQ(after.allocations - before.allocations, 1U);
@@ -149,11 +101,11 @@ TEST(ControlLoopAllocationTest, SimulatedCyclesInTheCallerThreadAllocateAndLockN
   loop.requestEmergencyStop();
 
   const Counts before = countsNow();
-  t_armed = true;
+  hybridarm::test::countThisThread(true);
   // 5000 cycles: the commands are consumed, the e-stop is read, and past 2048 samples both
   // telemetry rings are full, so the drop path runs too.
   loop.runCycles(5000);
-  t_armed = false;
+  hybridarm::test::countThisThread(false);
   const Counts after = countsNow();
 
   EXPECT_EQ(after.allocations - before.allocations, 0U);

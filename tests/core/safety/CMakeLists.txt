@@ -5,7 +5,7 @@ hybridarm_add_test(NAME core_safety_test LABELS "unit;core"
 
 # Its own binary: it replaces the global operator new.
 hybridarm_add_test(NAME core_safety_alloc_test LABELS "unit;core"
-  SOURCES supervisor_alloc_test.cpp
+  SOURCES supervisor_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
   LIBS hybridarm_safety)
 
 if(TARGET hybridarm_device_sim)

@@ -1,37 +1,15 @@
 // apply(), request() and BlackBox::record() allocate nothing: this binary replaces the global
-// operator new with a counting one, armed only around the calls under test. A positive control
+// operator new with a counting one (tests/support/allocation_counter), armed only around the
+// calls under test. A positive control
 // proves the counter sees an allocation. The run visits every state and several faults.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <limits>
-#include <new>
 #include <vector>
 
 #include "core/safety/black_box.h"
 #include "tests/core/safety/synthetic_cycle.h"
-
-namespace {
-
-bool g_armed = false;
-std::atomic<std::uint64_t> g_allocations{0};
-
-void* countedAlloc(std::size_t size) {
-  if (g_armed) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  void* p = std::malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-
-}  // namespace
-
-void* operator new(std::size_t size) { return countedAlloc(size); }
-void* operator new[](std::size_t size) { return countedAlloc(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace hybridarm::core {
 namespace {
@@ -41,20 +19,20 @@ using testing::passiveFrame;
 
 class Armed {
  public:
-  Armed() { g_armed = true; }
-  ~Armed() { g_armed = false; }
+  Armed() { hybridarm::test::countThisThread(true); }
+  ~Armed() { hybridarm::test::countThisThread(false); }
   Armed(const Armed&) = delete;
   Armed& operator=(const Armed&) = delete;
 };
 
 TEST(SupervisorAlloc, PositiveControlCountsAnAllocation) {
-  const std::uint64_t before = g_allocations.load();
+  const std::uint64_t before = hybridarm::test::countedAllocations();
   {
     Armed armed;
     auto* p = new std::vector<int>(100);
     delete p;
   }
-  EXPECT_GE(g_allocations.load() - before, 1U);
+  EXPECT_GE(hybridarm::test::countedAllocations() - before, 1U);
 }
 
 TEST(SupervisorAlloc, ApplyAndRequestAllocateNothingInAnyState) {
@@ -63,7 +41,7 @@ TEST(SupervisorAlloc, ApplyAndRequestAllocateNothingInAnyState) {
   TelemetrySample sample;
   const CommandFrame motor = motorFrame(0.5);
   const CommandFrame passive = passiveFrame();
-  const std::uint64_t before = g_allocations.load();
+  const std::uint64_t before = hybridarm::test::countedAllocations();
   auto cycle = [&](const CommandFrame& c) {
     Armed armed;
     const CommandFrame out = b.step(c);
@@ -98,7 +76,7 @@ TEST(SupervisorAlloc, ApplyAndRequestAllocateNothingInAnyState) {
   for (int i = 0; i < 10; ++i) cycle(passive);
   b.emergency_stop = true;
   for (int i = 0; i < 10; ++i) cycle(passive);
-  EXPECT_EQ(g_allocations.load() - before, 0U);
+  EXPECT_EQ(hybridarm::test::countedAllocations() - before, 0U);
   EXPECT_EQ(b.status().counters.faults, 2U);  // the NaN, then the e-stop
   EXPECT_EQ(b.state(), SupervisorState::kFault);
   EXPECT_TRUE(box.frozen());

@@ -9,5 +9,5 @@ hybridarm_add_test(NAME device_sim_physics_test LABELS "integration;device"
           friction_test.cpp integrator_test.cpp
   LIBS hybridarm_device_sim)
 hybridarm_add_test(NAME device_sim_realtime_test LABELS "unit;device"
-  SOURCES no_allocation_test.cpp
+  SOURCES no_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
   LIBS hybridarm_device_sim)

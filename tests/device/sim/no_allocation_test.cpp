@@ -3,26 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "sim_test_support.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace hybridarm::device {
 namespace {
@@ -36,7 +18,7 @@ TEST(RealTime, ReadAndWriteDoNotAllocate) {
   core::CommandFrame cmd = test::setpointCommand(100.0, 50.0);
   cmd.joints[0].enable = true;
   core::SensorFrame f;
-  const long before = g_allocations.load();
+  const std::uint64_t before = hybridarm::test::allocations();
   for (int k = 0; k < 3000; ++k) {
     cmd.joints[0].motor_torque_nm = k % 2 == 0 ? 0.2 : -0.2;
     cmd.joints[0].bundle_a.mode = k % 500 < 250 ? core::BundleCommandMode::kValves
@@ -45,7 +27,7 @@ TEST(RealTime, ReadAndWriteDoNotAllocate) {
     plant.write(cmd);
     plant.read(f);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(hybridarm::test::allocations() - before, 0U);
   EXPECT_GT(f.timestamp_ns, 0);
 }
 

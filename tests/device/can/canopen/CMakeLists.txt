@@ -12,5 +12,5 @@ target_link_libraries(hybridarm_vcan_session_check PRIVATE hybridarm_can_emulati
 target_include_directories(hybridarm_vcan_session_check PRIVATE ${PROJECT_SOURCE_DIR})
 # Its own binary: the replaced operator new must not count gtest.
 hybridarm_add_test(NAME device_can_realtime_test LABELS "unit;device"
-  SOURCES no_allocation_test.cpp
+  SOURCES no_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
   LIBS hybridarm_can_emulation)

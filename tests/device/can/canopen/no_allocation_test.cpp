@@ -3,32 +3,9 @@
 // EMCY) are counted with a replaced global operator new in a binary of their own.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "core/profile/device_profile.h"
 #include "device/can/emulation/emulated_can_plant.h"
-
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC pairs the replaced operator new with free() only after inlining gtest's factories and then
-// warns of a mismatch; both sides are ours and use malloc/free.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  if (g_armed.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace hybridarm::device::can {
 namespace {
@@ -39,8 +16,8 @@ TEST(CanRealTime, ReadAndWriteAllocateNothingWhileDrivingAndOnFaults) {
   core::CommandFrame cmd;
   cmd.joint_count = 1;
   core::SensorFrame f;
-  g_allocations = 0;
-  g_armed = true;
+  // Every thread's allocations during the exchanges count, not only this thread's.
+  const std::uint64_t before = hybridarm::test::allocations();
   for (int i = 0; i < 3000; ++i) {
     cmd.joints[0].enable = i > 10 && i < 2500;
     cmd.joints[0].motor_torque_nm = 0.05;
@@ -52,20 +29,19 @@ TEST(CanRealTime, ReadAndWriteAllocateNothingWhileDrivingAndOnFaults) {
     (void)plant->write(cmd);
     (void)plant->read(f);
   }
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  const std::uint64_t during = hybridarm::test::allocations() - before;
+  EXPECT_EQ(during, 0U);
   // The session went where the faults sent it (so the armed code did run those paths).
   EXPECT_GE(plant->master().counters().unexpected_frames, 150u);
   EXPECT_GE(plant->master().counters().emcy_frames, 2u);
 }
 
 TEST(CanRealTime, TheCounterSeesAnAllocation) {
-  g_allocations = 0;
-  g_armed = true;
-  auto* p = new int(3);
-  g_armed = false;
+  const std::uint64_t before = hybridarm::test::allocations();
+  int* volatile p = new int(3);  // volatile: the compiler may not elide the new/delete pair
+  const std::uint64_t during = hybridarm::test::allocations() - before;
   delete p;
-  EXPECT_EQ(g_allocations.load(), 1);
+  EXPECT_EQ(during, 1U);
 }
 
 }  // namespace

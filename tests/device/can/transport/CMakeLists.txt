@@ -6,5 +6,5 @@ hybridarm_add_test(NAME device_can_transport_test LABELS "unit;device"
   LIBS hybridarm_can_transport)
 # A binary of its own: it replaces operator new, which must not count gtest.
 hybridarm_add_test(NAME device_can_transport_realtime_test LABELS "unit;device"
-  SOURCES realtime_test.cpp
+  SOURCES realtime_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
   LIBS hybridarm_can_transport)

@@ -5,55 +5,20 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <filesystem>
-#include <new>
 #include <string>
 
 #include "device/can/transport/can_error.h"
 #include "device/can/transport/candump_log.h"
 #include "device/can/transport/candump_recorder.h"
 #include "device/can/transport/socketcan_channel.h"
-
-namespace {
-
-thread_local bool t_armed = false;
-std::atomic<std::uint64_t> g_allocations{0};
-
-void* countedAlloc(std::size_t size) {
-  if (t_armed) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  void* p = std::malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-
-// Counts the allocations of the calling thread while alive.
-class AllocationWindow {
- public:
-  AllocationWindow() : start_(g_allocations.load()) { t_armed = true; }
-  ~AllocationWindow() { t_armed = false; }
-  AllocationWindow(const AllocationWindow&) = delete;
-  AllocationWindow& operator=(const AllocationWindow&) = delete;
-  [[nodiscard]] std::uint64_t count() const { return g_allocations.load() - start_; }
-
- private:
-  std::uint64_t start_;
-};
-
-}  // namespace
-
-void* operator new(std::size_t size) { return countedAlloc(size); }
-void* operator new[](std::size_t size) { return countedAlloc(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace hybridarm::device::can {
 namespace {
 
 using namespace std::chrono_literals;
+using hybridarm::test::AllocationWindow;
 
 TEST(TransportRealtime, TheCounterSeesAnAllocation) {
   std::uint64_t seen = 0;
