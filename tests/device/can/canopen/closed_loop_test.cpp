@@ -97,7 +97,7 @@ TEST(CanClosedLoop, PatientInChargeGivesTheSimulationsFigures) {
   EXPECT_LT(rel(b.rms_qh_free_nm, a.rms_qh_free_nm), 0.05);
   EXPECT_LT(rel(b.peak_qh_free_nm, a.peak_qh_free_nm), 0.10);
   EXPECT_LT(rel(b.peak_motor_torque_nm, a.peak_motor_torque_nm), 0.05);
-  // And the acceptance figure itself holds over CAN (therapy_acceptance_test: RMS < passive / 5).
+  // And over CAN, too, the patient covers the whole motion of the acceptance run.
   EXPECT_GT(core::radToDeg(b.q_max_rad - b.q_min_rad), 100.0);
 }
 
