@@ -8,7 +8,12 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <system_error>
@@ -29,6 +34,73 @@ std::size_t encodeThreads(std::size_t asked) {
   return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
 }
 
+/// One job at a time on a thread of its own: the recorder's commits, so that SQLite and the file
+/// system write one commit's rows while the recorder thread goes on taking samples from the ring
+/// and sealing chunks. post() and wait() from one owner thread; cpuTimeNs() from any.
+class CommitWriter {
+ public:
+  CommitWriter() : thread_([this] { main(); }) {}
+  CommitWriter(const CommitWriter&) = delete;
+  CommitWriter& operator=(const CommitWriter&) = delete;
+  ~CommitWriter() {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+
+  /// Runs `job` on the writer thread; the job posted before must have been wait()ed for.
+  void post(std::function<void()> job) {
+    {
+      std::lock_guard lock(mutex_);
+      job_ = std::move(job);
+      done_ = false;
+    }
+    changed_.notify_all();
+  }
+  /// Waits for the posted job; returns what it threw (null when it succeeded).
+  std::exception_ptr wait() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [this] { return done_; });
+    return std::exchange(error_, nullptr);
+  }
+  [[nodiscard]] std::int64_t cpuTimeNs() const noexcept { return cpu_time_ns_.load(); }
+
+ private:
+  void main() noexcept {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      changed_.wait(lock, [this] { return stopping_ || job_; });
+      if (!job_) return;  // stopping, nothing posted
+      std::function<void()> job = std::move(job_);
+      job_ = nullptr;
+      lock.unlock();
+      std::exception_ptr error;
+      try {
+        job();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      cpu_time_ns_.store(threadCpuNs());
+      lock.lock();
+      error_ = error;
+      done_ = true;
+      changed_.notify_all();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::function<void()> job_;
+  std::exception_ptr error_;
+  bool done_ = true;
+  bool stopping_ = false;
+  std::atomic<std::int64_t> cpu_time_ns_{0};
+  std::thread thread_;  // last: started once the rest is built
+};
+
 }  // namespace
 
 /// The recorder thread's state and steps. Built by start() on the owner thread, then used by
@@ -38,6 +110,11 @@ std::size_t encodeThreads(std::size_t asked) {
 /// row of its own at the next free chunk_index (so a crash keeps them). When the chunk is full,
 /// it is encoded whole and, in one transaction, replaces its pieces: each sample is encoded twice,
 /// however often a slow session commits, and the stored chunks are large.
+///
+/// Commits are written on a writer thread (CommitWriter): commit() hands the sealed chunks and
+/// the new piece over as a Flight and returns; the next commit() (or the last, at stop) first
+/// collects it. The bookkeeping assumes the flight lands; when it fails, failFlight() takes back
+/// what it did not write before fail() counts the loss.
 struct Recorder::Worker {
   struct Sealed {
     EncodedChunk chunk;
@@ -54,13 +131,36 @@ struct Recorder::Worker {
                 ChunkBuffer(channels, owner.options_.chunk_samples)},
         encoder(encodeThreads(owner.options_.encode_threads)) {}
 
+  /// A commit out on the writer thread: its rows and what the session row gets.
+  struct Flight {
+    std::vector<Sealed> sealed;  // a pool like Worker::sealed; the first count are written
+    std::size_t count = 0;
+    EncodedChunk piece;
+    bool has_piece = false;
+    std::int64_t piece_row = 0;    // the piece's chunk_index
+    std::int64_t piece_chunk = 0;  // the index of the chunk it is a piece of
+    std::int64_t pieces_before = 0;  // that chunk's committed pieces and samples without it
+    std::uint64_t piece_samples_before = 0;
+    std::uint64_t written = 0;
+    std::uint64_t lost = 0;
+    std::string reason;
+    bool out = false;  // posted and not yet collected
+  };
+
   void ingest(std::span<const TelemetrySample> samples);
   void checkDrops();
   void seal();
   void commit();
+  void collect();
+  void write(sqlite::Database& db) const;
+  void failFlight(const StoreError& e);
   void fail(const StoreError& e);
   void retry();
-  void updateSession(sqlite::Database& db, std::uint64_t written);
+  void updateSession(sqlite::Database& db, std::uint64_t written, std::uint64_t lost_samples,
+                     const std::string& incomplete_reason) const;
+  [[nodiscard]] std::int64_t cpuTimeNs() const noexcept {
+    return threadCpuNs() + encoder.helperCpuTimeNs() + writer.cpuTimeNs();
+  }
 
   Recorder& r;
   std::size_t channel_count;
@@ -69,7 +169,7 @@ struct Recorder::Worker {
   ChunkBuffer* buffer = &buffers[0];  // the open chunk's samples
   std::vector<Sealed> sealed;  // a pool: the first sealed_count are full and not yet committed
   std::size_t sealed_count = 0;
-  EncodedChunk piece;
+  Flight flight;
   std::int64_t open_index = 0;      // chunk_index of the open chunk (its first piece)
   std::int64_t pieces = 0;          // the open chunk's committed pieces
   std::uint64_t piece_samples = 0;  // the samples in them
@@ -79,8 +179,9 @@ struct Recorder::Worker {
   bool failed = false;
   std::string reason;  // the incomplete reason to persist
   Clock::time_point next_retry{};
-  // Last: destroyed first, it joins its helpers before the chunks they write into go.
+  // Last: destroyed first, they join their threads before the chunks those use go.
   ChunkEncoder encoder;
+  CommitWriter writer;
 };
 
 void Recorder::Worker::ingest(std::span<const TelemetrySample> samples) {
@@ -130,49 +231,105 @@ void Recorder::Worker::seal() {
   piece_samples = 0;
 }
 
-void Recorder::Worker::updateSession(sqlite::Database& db, std::uint64_t written) {
+void Recorder::Worker::updateSession(sqlite::Database& db, std::uint64_t written,
+                                     std::uint64_t lost_samples,
+                                     const std::string& incomplete_reason) const {
   auto& st = db.cached(
       "UPDATE session SET samples_written = ?2, samples_dropped = ?3, samples_lost = ?4, "
       "incomplete_reason = coalesce(incomplete_reason, ?5) WHERE id = ?1");
   st.bind(1, r.session_id_).bind(2, toInt64(written)).bind(3, toInt64(r.dropped_.load()));
-  st.bind(4, toInt64(lost)).bindTextOrNull(5, reason).run();
+  st.bind(4, toInt64(lost_samples)).bindTextOrNull(5, incomplete_reason).run();
 }
 
 void Recorder::Worker::commit() {
   if (failed) return;
-  encoder.wait();  // the last sealed chunk
-  const bool new_piece = buffer->size() > piece_samples;
-  if (new_piece) encoder.encode(*buffer, piece_samples, buffer->size(), piece);
+  encoder.wait();  // the last sealed chunk: failFlight() may move it
+  collect();       // the commit before, so that at most one is out
+  if (failed) return;
+  Flight& f = flight;
+  f.has_piece = buffer->size() > piece_samples;
+  if (f.has_piece) encoder.encode(*buffer, piece_samples, buffer->size(), f.piece);
   std::uint64_t written = final_samples + buffer->size();
   for (std::size_t i = 0; i < sealed_count; ++i) written += sealed[i].samples;
-  try {
-    r.store_.withDatabase([&](sqlite::Database& db) {
-      sqlite::Transaction tx(db);
-      // In chunk order: a full chunk's pieces go before the next chunk's first piece takes
-      // one of their indices.
-      for (std::size_t i = 0; i < sealed_count; ++i) {
-        const Sealed& s = sealed[i];
-        if (s.pieces > 1)
-          deleteSessionChunks(db, r.session_id_, s.index + 1, s.index + s.pieces - 1,
-                              channel_count);
-        writeSessionChunk(db, r.session_id_, s.index, s.chunk);
-      }
-      if (new_piece) writeSessionChunk(db, r.session_id_, open_index + pieces, piece);
-      updateSession(db, written);
-      tx.commit();
-    });
-  } catch (const StoreError& e) {
-    fail(e);
-    return;
-  }
-  for (std::size_t i = 0; i < sealed_count; ++i) final_samples += sealed[i].samples;
-  sealed_count = 0;
-  if (new_piece) {
+  std::swap(f.sealed, sealed);  // both pools keep their chunks' buffers
+  f.count = std::exchange(sealed_count, 0);
+  f.piece_row = open_index + pieces;
+  f.piece_chunk = open_index;
+  f.pieces_before = pieces;
+  f.piece_samples_before = piece_samples;
+  f.written = written;
+  f.lost = lost;
+  f.reason = reason;
+  if (f.has_piece) {
     ++pieces;
     piece_samples = buffer->size();
   }
-  r.written_.store(written);
-  r.commits_.fetch_add(1);
+  f.out = true;
+  writer.post([this] {
+    r.store_.withDatabase([this](sqlite::Database& db) { write(db); });
+    // Told at once, not at the next collect(): the UI shows what a crash would keep.
+    r.written_.store(flight.written);
+    r.commits_.fetch_add(1);
+  });
+}
+
+void Recorder::Worker::write(sqlite::Database& db) const {
+  const Flight& f = flight;
+  sqlite::Transaction tx(db);
+  // In chunk order: a full chunk's pieces go before the next chunk's first piece takes one of
+  // their indices.
+  for (std::size_t i = 0; i < f.count; ++i) {
+    const Sealed& s = f.sealed[i];
+    if (s.pieces > 1)
+      deleteSessionChunks(db, r.session_id_, s.index + 1, s.index + s.pieces - 1, channel_count);
+    writeSessionChunk(db, r.session_id_, s.index, s.chunk);
+  }
+  if (f.has_piece) writeSessionChunk(db, r.session_id_, f.piece_row, f.piece);
+  updateSession(db, f.written, f.lost, f.reason);
+  tx.commit();
+}
+
+void Recorder::Worker::collect() {
+  Flight& f = flight;
+  if (!f.out) return;
+  f.out = false;
+  const std::exception_ptr error = writer.wait();
+  if (!error) {
+    for (std::size_t i = 0; i < f.count; ++i) final_samples += f.sealed[i].samples;
+    return;
+  }
+  try {
+    std::rethrow_exception(error);
+  } catch (const StoreError& e) {
+    failFlight(e);
+  }  // anything else (std::bad_alloc) goes on to threadMain
+}
+
+void Recorder::Worker::failFlight(const StoreError& e) {
+  // The transaction wrote nothing: its chunks go back in front of those sealed since, and the
+  // chunk its piece belonged to has the pieces it had before.
+  Flight& f = flight;
+  const std::size_t later = sealed_count;
+  while (sealed.size() < f.count + later) sealed.emplace_back();
+  std::move_backward(sealed.begin(), sealed.begin() + static_cast<std::ptrdiff_t>(later),
+                     sealed.begin() + static_cast<std::ptrdiff_t>(f.count + later));
+  std::move(f.sealed.begin(), f.sealed.begin() + static_cast<std::ptrdiff_t>(f.count),
+            sealed.begin());
+  sealed_count = f.count + later;
+  f.count = 0;
+  if (f.has_piece) {
+    if (f.piece_chunk == open_index) {
+      pieces = f.pieces_before;
+      piece_samples = f.piece_samples_before;
+    } else {
+      for (std::size_t i = 0; i < sealed_count; ++i) {
+        if (sealed[i].index != f.piece_chunk) continue;
+        sealed[i].pieces = f.pieces_before;
+        sealed[i].piece_samples = f.piece_samples_before;
+      }
+    }
+  }
+  fail(e);
 }
 
 void Recorder::Worker::fail(const StoreError& e) {
@@ -213,7 +370,7 @@ void Recorder::Worker::retry() {
       // Best effort: a truncated WAL may be all that a file size limit needs to take writes again.
       sqlite3_wal_checkpoint_v2(db.handle(), nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
       sqlite::Transaction tx(db);
-      updateSession(db, final_samples);
+      updateSession(db, final_samples, lost, reason);
       tx.commit();
     });
     failed = false;
@@ -360,7 +517,7 @@ void Recorder::threadMain() noexcept {
       if (!k.failed && now >= next_commit) {
         k.commit();
         next_commit = now + options_.commit_interval;
-        publishCpuTime(threadCpuNs() + k.encoder.helperCpuTimeNs());
+        publishCpuTime(k.cpuTimeNs());
       }
       if (k.failed && now >= k.next_retry) k.retry();
       // Fewer than a batch: the ring is drained. Asleep only when little came since the last
@@ -384,13 +541,14 @@ void Recorder::threadMain() noexcept {
     }
     k.seal();
     k.commit();
+    k.collect();
     if (k.failed) k.retry();
   } catch (const std::exception& e) {
     // Only std::bad_alloc gets here: every database failure is handled by fail()/retry().
     setError(std::string("the recorder stopped: ") + e.what());
     setIncomplete(std::string("the recorder stopped: ") + e.what());
   }
-  publishCpuTime(threadCpuNs() + k.encoder.helperCpuTimeNs());
+  publishCpuTime(k.cpuTimeNs());
   state_.store(RecorderState::kStopped);
 }
 

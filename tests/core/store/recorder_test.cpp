@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <random>
+#include <thread>
 
 #include "core/store/session_review.h"
 #include "core/store/testing/synthetic_telemetry.h"
@@ -214,6 +215,67 @@ TEST_F(RecorderTest, AnUnwritableDatabaseMarksTheSessionAndRecordingResumesAfter
   EXPECT_EQ(back[500].cycle, 1300U);
   for (const auto& b : back)
     ASSERT_EQ(test::sampleDifference(b, synth.sample(b.cycle)), "") << b.cycle;
+}
+
+
+// Commits are written on the writer thread and found failed only at the next commit: by then
+// the chunk whose piece the failed commit held has filled and been sealed. What no commit wrote
+// is counted lost once, what earlier commits wrote stays, and the chunk rows stay consistent.
+TEST_F(RecorderTest, ACommitThatFailsOnTheWriterThreadLosesOnlyWhatItAndLaterSamplesHeld) {
+  store_.reset();
+  OpenOptions quick;
+  quick.busy_timeout_ms = 20;
+  store_ = SessionStore::open(path_, quick);
+  const std::int64_t id = test::beginTestSession(*store_);
+  testing::SyntheticTelemetry synth;
+  SpscRing<TelemetrySample> ring(8192);
+  RecorderOptions options;
+  options.chunk_samples = 100;
+  options.commit_interval = std::chrono::milliseconds(150);
+  options.retry_interval = std::chrono::milliseconds(20);
+  Recorder recorder(*store_, id, ring, options);
+  recorder.start();
+  std::uint64_t next = 0;
+  auto push_some = [&](std::uint64_t n) {
+    for (std::uint64_t i = 0; i < n; ++i) ASSERT_TRUE(ring.push(synth.sample(next++)));
+  };
+  push_some(250);  // two full chunks and a piece of the third
+  ASSERT_TRUE(waitFor([&] { return recorder.status().samples_written == 250; }));
+  sqlite::Database other(path_.string(), SQLITE_OPEN_READWRITE);
+  other.exec("BEGIN IMMEDIATE");
+  // The third chunk fills and a fourth begins; the commit that holds them fails on the writer.
+  push_some(100);
+  std::this_thread::sleep_for(options.commit_interval + std::chrono::milliseconds(60));
+  push_some(100);  // the fourth fills before that failure is collected
+  ASSERT_TRUE(waitFor([&] { return recorder.status().state == RecorderState::kFailed; }));
+  ASSERT_TRUE(waitFor([&] { return recorder.status().samples_received == 450; }));
+  other.exec("ROLLBACK");
+  ASSERT_TRUE(waitFor([&] { return recorder.status().state == RecorderState::kRecording; }));
+  push_some(250);
+  recorder.stop();
+  const RecorderStatus st = recorder.status();
+  EXPECT_EQ(st.samples_received, 700U);
+  EXPECT_EQ(st.samples_written, 500U);  // the 250 before, the 250 after
+  EXPECT_EQ(st.samples_lost, 200U);
+  auto review = SessionReview::open(path_);
+  const auto s = review->session(id).summary;
+  EXPECT_EQ(s.samples_written, 500);
+  EXPECT_EQ(s.samples_lost, 200);
+  sqlite::Database db(path_.string(), SQLITE_OPEN_READONLY);
+  EXPECT_EQ(db.queryInt("SELECT sum(sample_count) FROM sample_chunk"), 500);
+  EXPECT_EQ(db.queryInt("SELECT count(*) FROM chunk_column c LEFT JOIN sample_chunk k USING "
+                        "(session_id, chunk_index) WHERE k.chunk_index IS NULL"),
+            0);
+  const auto back = review->loadSamples(id);
+  ASSERT_EQ(back.size(), 500U);
+  EXPECT_EQ(back[249].cycle, 249U);
+  EXPECT_EQ(back[250].cycle, 450U);
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    if (i > 0) {
+      ASSERT_LT(back[i - 1].cycle, back[i].cycle) << i;
+    }
+    ASSERT_EQ(test::sampleDifference(back[i], synth.sample(back[i].cycle)), "") << back[i].cycle;
+  }
 }
 
 }  // namespace
