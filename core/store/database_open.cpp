@@ -14,6 +14,7 @@
 #include <string>
 
 #include "core/store/schema.h"
+#include "core/store/wal_write_buffer.h"
 #include "core/version.h"
 
 namespace hybridarm::core {
@@ -211,6 +212,7 @@ void configureWriter(sqlite::Database& db, const std::filesystem::path& path, bo
     throw;
   }
   // FULL: every commit reaches the disk, so a power cut loses at most the last commit window.
+  // The WAL write buffer depends on it too: it writes out at the commit's sync of the WAL.
   db.exec("PRAGMA synchronous = FULL");
 }
 
@@ -318,7 +320,10 @@ OpenedDatabase openStoreDatabase(const std::filesystem::path& path, const OpenOp
   if (!exists) out.created = createEmptyFile(path);
   checkWritable(path);
 
-  sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_FULLMUTEX);
+  // The WAL write buffer gathers the WAL's frames into few writes (wal_write_buffer.h); it
+  // relies on the synchronous = FULL that configureWriter() sets.
+  sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_FULLMUTEX,
+                      walWriteBufferVfs());
   // Until the file is accepted, closing must not checkpoint a WAL into it.
   setCheckpointOnClose(db, false);
   setBusyTimeout(db, options.busy_timeout_ms);

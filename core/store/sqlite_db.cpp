@@ -120,8 +120,8 @@ StoreErrorKind errorKindOf(int extended_code) noexcept {
   }
 }
 
-Database::Database(const std::string& path, int flags) : path_(path) {
-  const int rc = sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_EXRESCODE, nullptr);
+Database::Database(const std::string& path, int flags, const char* vfs) : path_(path) {
+  const int rc = sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_EXRESCODE, vfs);
   if (rc != SQLITE_OK) {
     const std::string message = describeError(db_, rc, "cannot open " + path);
     close();

@@ -30,7 +30,8 @@ class Database {
  public:
   Database() = default;
   /// sqlite3_open_v2(path, flags | SQLITE_OPEN_EXRESCODE). Throws StoreError.
-  Database(const std::string& path, int flags);
+  /// `vfs`: the name of a registered SQLite VFS, or null for the default one.
+  Database(const std::string& path, int flags, const char* vfs = nullptr);
   Database(Database&& other) noexcept;
   Database& operator=(Database&& other) noexcept;
   Database(const Database&) = delete;
