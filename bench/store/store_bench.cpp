@@ -78,7 +78,7 @@ struct SamplePool {
 };
 
 // Pushes `n` samples through the real Recorder as fast as it drains them (never dropping);
-// returns the CPU time of the recorder's threads (its own, encode helper, checkpointer) [ns].
+// returns the CPU time of the recorder's threads (its own, encode helper, commit writer, checkpointer) [ns].
 std::int64_t recordSamples(SessionStore& store, std::int64_t id, const SamplePool& pool,
                            std::uint64_t first, std::uint64_t n) {
   SpscRing<TelemetrySample> ring(1 << 11);
@@ -105,7 +105,7 @@ void BM_RecorderInsert(benchmark::State& state) {
   const bool truth = state.range(0) != 0;
   const SamplePool pool(truth);
   const auto path = scratch("hybridarm-bench-insert.sqlite");
-  constexpr std::uint64_t kSamples = 600'000;
+  constexpr std::uint64_t kSamples = 3'000'000;
   std::uint64_t total = 0;
   std::uintmax_t bytes = 0;
   std::int64_t recorder_cpu_ns = 0;

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(st.samples_dropped),
                 static_cast<unsigned long long>(st.commits), wall);
     std::printf(
-        "recorder CPU (its thread, encode helper, checkpointer) %.1f ms while recording = %.3f %% "
+        "recorder CPU (its thread, encode helper, commit writer, checkpointer) %.1f ms while recording = %.3f %% "
         "of one core (%.3f %% including the "
         "final drain)\n",
         static_cast<double>(before_stop.cpu_time_ns) / 1e6,

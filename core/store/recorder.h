@@ -4,7 +4,9 @@
 /// samples into column chunks and commits them in one transaction at least every
 /// commit_interval (250 ms), so a crash or power cut loses at most that window. The open chunk's
 /// new samples are committed as a provisional piece; the full chunk (kDefaultChunkSamples
-/// cycles) replaces its pieces, so each sample is encoded twice at most.
+/// cycles) replaces its pieces, so each sample is encoded twice at most. Besides its own thread
+/// it runs an encode helper (ChunkEncoder), a commit writer (one transaction at a time, while the
+/// recorder thread goes on draining the ring) and a WAL checkpointer (WalCheckpointer).
 /// It never blocks the control loop: the ring is the only thing they share, and a full ring
 /// drops the loop's newest sample and counts it. Such drops, a full disk or a database that
 /// stops accepting writes mark the session incomplete, with the reason, in the database (as soon
