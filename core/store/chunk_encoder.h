@@ -1,7 +1,7 @@
 #pragma once
 /// Encodes the columns of a chunk (sample_chunk.h) on several threads: `threads - 1` helpers of
-/// its own and the caller's, each column taken by whichever thread is free next. A 4096-cycle
-/// chunk of a simulated session costs about 2.5 ms of codec on one core; the recorder's sustained
+/// its own and the caller's, each column taken by whichever thread is free next. An 8192-cycle
+/// chunk of a simulated session costs about 4.5 ms of codec on one core; the recorder's sustained
 /// insert (docs/performance.md) needs that time off its own thread: it start()s a full chunk on
 /// the helpers, goes on filling the next one, and wait()s (taking what columns are left) before
 /// it writes the chunk or starts another.

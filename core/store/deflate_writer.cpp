@@ -144,7 +144,7 @@ void huffmanCodeLengths(const std::uint32_t* freq, std::size_t count, int limit,
     return;
   }
   // By frequency, ties by symbol: an LSD radix sort on the frequency's bytes is stable and the
-  // keys start in symbol order; a plane's frequencies need two passes (m = 4096).
+  // keys start in symbol order; a plane's frequencies (at most 8192 in a chunk) need two passes.
   std::array<std::uint64_t, kLitCodes> spare;
   std::uint64_t* from = keys.data();
   std::uint64_t* to = spare.data();

@@ -20,9 +20,10 @@
 
 namespace hybridarm::core {
 
-/// Cycles per column chunk: about 4 s at 1 kHz. Large enough that zlib and the row overhead
-/// cost little per sample, small enough that a time-range read decodes little it does not need.
-inline constexpr std::size_t kDefaultChunkSamples = 4096;
+/// Cycles per column chunk: about 8 s at 1 kHz. Large enough that the codec's tables and the
+/// rows cost little per sample (4096 cycles gave 55.6 B per cycle of a device session, 8192 give
+/// 54.5: docs/storage.md), small enough that a time-range read decodes little it does not need.
+inline constexpr std::size_t kDefaultChunkSamples = 8192;
 
 class ChunkBuffer {
  public:

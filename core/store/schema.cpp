@@ -8,8 +8,8 @@ namespace {
 
 // Plain (not STRICT) tables so that any SQLite 3.9+ — a researcher's Python included — reads the
 // file; the store binds every value with its type, and CHECKs guard the enumerations.
-// Samples are column chunks: one row per (session, channel, chunk of up to 4096 cycles) holding
-// that channel's values encoded by core/store/sample_codec.h. Why: docs/storage.md.
+// Samples are column chunks: one row per (session, channel, chunk of up to kDefaultChunkSamples
+// cycles) holding that channel's values encoded by core/store/sample_codec.h. Why: docs/storage.md.
 constexpr const char* kSchemaV1 = R"sql(
 CREATE TABLE patient (
   id            INTEGER PRIMARY KEY,
