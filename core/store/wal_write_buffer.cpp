@@ -54,10 +54,19 @@ int walClose(sqlite3_file* file) {
   return flushed != SQLITE_OK ? flushed : closed;
 }
 
-int walRead(sqlite3_file* file, void* out, int n, sqlite3_int64 offset) {
+// Writes out the buffer, then has the default VFS's file do `Method`.
+template <auto Method, typename... Args>
+int flushThen(sqlite3_file* file, Args... args) {
   BufferedWal* w = walOf(file);
   if (const int rc = flush(w); rc != SQLITE_OK) return rc;
-  return innerMethods(w).xRead(w->inner, out, n, offset);
+  return (innerMethods(w).*Method)(w->inner, args...);
+}
+
+// Has the default VFS's file do `Method`; the buffer plays no part in it.
+template <auto Method, typename... Args>
+int forward(sqlite3_file* file, Args... args) {
+  BufferedWal* w = walOf(file);
+  return (innerMethods(w).*Method)(w->inner, args...);
 }
 
 int walWrite(sqlite3_file* file, const void* bytes, int n, sqlite3_int64 offset) {
@@ -81,57 +90,6 @@ int walWrite(sqlite3_file* file, const void* bytes, int n, sqlite3_int64 offset)
   w->size = count;
   w->offset = offset;
   return SQLITE_OK;
-}
-
-int walTruncate(sqlite3_file* file, sqlite3_int64 size) {
-  BufferedWal* w = walOf(file);
-  if (const int rc = flush(w); rc != SQLITE_OK) return rc;
-  return innerMethods(w).xTruncate(w->inner, size);
-}
-
-int walSync(sqlite3_file* file, int flags) {
-  BufferedWal* w = walOf(file);
-  if (const int rc = flush(w); rc != SQLITE_OK) return rc;
-  return innerMethods(w).xSync(w->inner, flags);
-}
-
-int walFileSize(sqlite3_file* file, sqlite3_int64* size) {
-  BufferedWal* w = walOf(file);
-  if (const int rc = flush(w); rc != SQLITE_OK) return rc;
-  return innerMethods(w).xFileSize(w->inner, size);
-}
-
-int walLock(sqlite3_file* file, int level) {
-  BufferedWal* w = walOf(file);
-  if (const int rc = flush(w); rc != SQLITE_OK) return rc;
-  return innerMethods(w).xLock(w->inner, level);
-}
-
-int walUnlock(sqlite3_file* file, int level) {
-  BufferedWal* w = walOf(file);
-  if (const int rc = flush(w); rc != SQLITE_OK) return rc;
-  return innerMethods(w).xUnlock(w->inner, level);
-}
-
-int walCheckReservedLock(sqlite3_file* file, int* out) {
-  BufferedWal* w = walOf(file);
-  return innerMethods(w).xCheckReservedLock(w->inner, out);
-}
-
-int walFileControl(sqlite3_file* file, int op, void* arg) {
-  BufferedWal* w = walOf(file);
-  if (const int rc = flush(w); rc != SQLITE_OK) return rc;
-  return innerMethods(w).xFileControl(w->inner, op, arg);
-}
-
-int walSectorSize(sqlite3_file* file) {
-  BufferedWal* w = walOf(file);
-  return innerMethods(w).xSectorSize(w->inner);
-}
-
-int walDeviceCharacteristics(sqlite3_file* file) {
-  BufferedWal* w = walOf(file);
-  return innerMethods(w).xDeviceCharacteristics(w->inner);
 }
 
 // A WAL file has no shared memory and is never memory-mapped by SQLite; these only forward.
@@ -172,20 +130,21 @@ int walUnfetch(sqlite3_file* file, sqlite3_int64 offset, void* p) {
   return innerMethods(w).xUnfetch(w->inner, offset, p);
 }
 
+using Io = sqlite3_io_methods;
 const sqlite3_io_methods kMethods = {
     3,
     walClose,
-    walRead,
+    flushThen<&Io::xRead, void*, int, sqlite3_int64>,
     walWrite,
-    walTruncate,
-    walSync,
-    walFileSize,
-    walLock,
-    walUnlock,
-    walCheckReservedLock,
-    walFileControl,
-    walSectorSize,
-    walDeviceCharacteristics,
+    flushThen<&Io::xTruncate, sqlite3_int64>,
+    flushThen<&Io::xSync, int>,
+    flushThen<&Io::xFileSize, sqlite3_int64*>,
+    flushThen<&Io::xLock, int>,
+    flushThen<&Io::xUnlock, int>,
+    forward<&Io::xCheckReservedLock, int*>,
+    flushThen<&Io::xFileControl, int, void*>,
+    forward<&Io::xSectorSize>,
+    forward<&Io::xDeviceCharacteristics>,
     walShmMap,
     walShmLock,
     walShmBarrier,

@@ -29,6 +29,14 @@ void pushAll(SpscRing<TelemetrySample>& ring, const std::vector<TelemetrySample>
 
 class RecorderTest : public ::testing::Test {
  protected:
+  // Reopens the store so that a write blocked by another program's lock fails after 20 ms.
+  void reopenWithShortBusyTimeout() {
+    store_.reset();
+    OpenOptions quick;
+    quick.busy_timeout_ms = 20;
+    store_ = SessionStore::open(path_, quick);
+  }
+
   TempDir dir_;
   fs::path path_ = dir_.file("rec.sqlite");
   std::unique_ptr<SessionStore> store_ = SessionStore::open(path_);
@@ -165,10 +173,7 @@ TEST_F(RecorderTest, FallingBehindMarksTheSessionIncompleteAndTheProducerCarries
 }
 
 TEST_F(RecorderTest, AnUnwritableDatabaseMarksTheSessionAndRecordingResumesAfterwards) {
-  store_.reset();
-  OpenOptions quick;
-  quick.busy_timeout_ms = 20;
-  store_ = SessionStore::open(path_, quick);
+  reopenWithShortBusyTimeout();
   const std::int64_t id = test::beginTestSession(*store_);
   testing::SyntheticTelemetry synth;
   SpscRing<TelemetrySample> ring(8192);
@@ -222,10 +227,7 @@ TEST_F(RecorderTest, AnUnwritableDatabaseMarksTheSessionAndRecordingResumesAfter
 // the chunk whose piece the failed commit held has filled and been sealed. What no commit wrote
 // is counted lost once, what earlier commits wrote stays, and the chunk rows stay consistent.
 TEST_F(RecorderTest, ACommitThatFailsOnTheWriterThreadLosesOnlyWhatItAndLaterSamplesHeld) {
-  store_.reset();
-  OpenOptions quick;
-  quick.busy_timeout_ms = 20;
-  store_ = SessionStore::open(path_, quick);
+  reopenWithShortBusyTimeout();
   const std::int64_t id = test::beginTestSession(*store_);
   testing::SyntheticTelemetry synth;
   SpscRing<TelemetrySample> ring(8192);

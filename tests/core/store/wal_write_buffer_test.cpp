@@ -46,17 +46,27 @@ void put(sqlite::Database& db, std::int64_t row, std::int64_t version, std::size
   st.bind(1, row).bind(2, version).bindBlob(3, bytes).run();
 }
 
-// Every row of t read through `db` holds the bytes its id and version name.
+// Row `id` of t, read through `db`, holds the bytes its id and version name.
+::testing::AssertionResult rowIntact(sqlite::Database& db, std::int64_t id) {
+  sqlite::Statement st(db, "SELECT version, data FROM t WHERE id = ?1");
+  st.bind(1, id);
+  if (!st.step()) return ::testing::AssertionFailure() << "row " << id << " is missing";
+  const auto blob = st.columnBlob(1);
+  const auto want = payload(id, st.columnInt(0), blob.size());
+  if (!std::equal(blob.begin(), blob.end(), want.begin()))
+    return ::testing::AssertionFailure() << "row " << id << " holds other bytes";
+  return ::testing::AssertionSuccess();
+}
+
+// Rows 0 .. rows - 1 are intact and there are no others.
 void expectRowsIntact(sqlite::Database& db, std::int64_t rows) {
-  sqlite::Statement st(db, "SELECT id, version, data FROM t ORDER BY id");
-  std::int64_t seen = 0;
-  while (st.step()) {
-    const auto blob = st.columnBlob(2);
-    const auto want = payload(st.columnInt(0), st.columnInt(1), blob.size());
-    ASSERT_TRUE(std::equal(blob.begin(), blob.end(), want.begin())) << "row " << st.columnInt(0);
-    ++seen;
-  }
-  EXPECT_EQ(seen, rows);
+  EXPECT_EQ(db.queryInt("SELECT count(*) FROM t"), rows);
+  for (std::int64_t id = 0; id < rows; ++id) ASSERT_TRUE(rowIntact(db, id));
+}
+
+std::string integrityCheck(sqlite::Database& db) {
+  sqlite::Statement st(db, "PRAGMA integrity_check");
+  return st.step() ? st.columnText(0) : "no answer";
 }
 
 TEST(WalWriteBuffer, GathersTheFramesOfACommitIntoFewWrites) {
@@ -91,12 +101,7 @@ TEST(WalWriteBuffer, EveryCommitIsInTheFileWhenItReturns) {
     // 100 B .. 300 KB: within one flush, and across several full buffers.
     put(writer, i, 1, static_cast<std::size_t>(100 + (i % 7) * 50'000));
     ASSERT_EQ(reader.queryInt("SELECT count(*) FROM t"), i + 1);
-    sqlite::Statement st(reader, "SELECT version, data FROM t WHERE id = ?1");
-    st.bind(1, i);
-    ASSERT_TRUE(st.step());
-    const auto blob = st.columnBlob(1);
-    const auto want = payload(i, st.columnInt(0), blob.size());
-    ASSERT_TRUE(std::equal(blob.begin(), blob.end(), want.begin())) << "row " << i;
+    ASSERT_TRUE(rowIntact(reader, i));
   }
   sqlite::Database fresh(path.string(), SQLITE_OPEN_READONLY);
   expectRowsIntact(fresh, 60);
@@ -117,21 +122,14 @@ TEST(WalWriteBuffer, ATransactionLargerThanTheCacheKeepsItsPages) {
         put(db, i, v, 500 + static_cast<std::size_t>(i % 9) * 700);
         // A row some 20 pages back was spilled a moment ago: it is read from the WAL.
         if (v == 0 && i >= 30) {
-          sqlite::Statement st(db, "SELECT data FROM t WHERE id = ?1");
-          st.bind(1, i - 20);
-          ASSERT_TRUE(st.step());
-          const auto blob = st.columnBlob(0);
-          const auto want = payload(i - 20, 0, blob.size());
-          ASSERT_TRUE(std::equal(blob.begin(), blob.end(), want.begin())) << "row " << i - 20;
+          ASSERT_TRUE(rowIntact(db, i - 20));
         }
       }
     }
     tx.commit();
   }
   EXPECT_EQ(db.queryInt("SELECT count(*) FROM t WHERE version = 2"), 300);
-  sqlite::Statement check(db, "PRAGMA integrity_check");
-  ASSERT_TRUE(check.step());
-  EXPECT_EQ(check.columnText(0), "ok");
+  EXPECT_EQ(integrityCheck(db), "ok");
   expectRowsIntact(db, 300);
   sqlite::Database reader(path.string(), SQLITE_OPEN_READONLY);
   expectRowsIntact(reader, 300);
@@ -173,10 +171,11 @@ TEST(WalWriteBuffer, AWriteThatFailsFailsTheTransactionAndLosesNothingCommitted)
   EXPECT_EQ(db.queryInt("SELECT count(*) FROM t"), 1);
   put(db, 3, 0, 200'000);
   sqlite::Database reader(path.string(), SQLITE_OPEN_READONLY);
-  expectRowsIntact(reader, 2);
-  sqlite::Statement check(reader, "PRAGMA integrity_check");
-  ASSERT_TRUE(check.step());
-  EXPECT_EQ(check.columnText(0), "ok");
+  EXPECT_EQ(reader.queryInt("SELECT count(*) FROM t"), 2);
+  EXPECT_TRUE(rowIntact(reader, 1));
+  EXPECT_TRUE(rowIntact(reader, 3));
+  EXPECT_FALSE(rowIntact(reader, 2));
+  EXPECT_EQ(integrityCheck(reader), "ok");
 }
 
 // Files that are not WALs (here a rollback journal and the database itself) are the default
