@@ -13,6 +13,7 @@
 #include "core/store/schema.h"
 #include "core/store/session_review.h"
 #include "core/store/session_store.h"
+#include "core/store/wal_write_buffer.h"
 #include "tests/core/store/store_test_support.h"
 
 namespace hybridarm::core {
@@ -82,6 +83,23 @@ TEST(StoreOpen, CreatesTheFileWithMode0600WhateverTheUmask) {
   store.reset();
   auto again = SessionStore::open(path);
   EXPECT_FALSE(again->created());
+}
+
+// The writer's connection goes through the WAL write buffer, which writes a commit's frames out
+// at the commit's sync of the WAL: with synchronous below FULL a commit would not sync, and other
+// connections would be told of frames still in the buffer (wal_write_buffer.h).
+TEST(StoreOpen, TheWriterRunsSynchronousFullThroughTheWalWriteBuffer) {
+  TempDir dir;
+  const auto path = dir.file("sync.sqlite");
+  auto store = SessionStore::open(path);
+  store->withDatabase([](sqlite::Database& db) {
+    EXPECT_EQ(db.queryInt("PRAGMA synchronous"), 2);  // FULL
+    sqlite3_vfs* vfs = nullptr;
+    ASSERT_EQ(sqlite3_file_control(db.handle(), "main", SQLITE_FCNTL_VFS_POINTER, &vfs),
+              SQLITE_OK);
+    ASSERT_NE(vfs, nullptr);
+    EXPECT_STREQ(vfs->zName, walWriteBufferVfs());
+  });
 }
 
 TEST(StoreOpen, MissingDirectoryIsNamed) {
