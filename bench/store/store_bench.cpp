@@ -78,7 +78,8 @@ struct SamplePool {
 };
 
 // Pushes `n` samples through the real Recorder as fast as it drains them (never dropping);
-// returns the CPU time of the recorder's threads (its own, encode helper, commit writer, checkpointer) [ns].
+// returns the CPU time of the recorder's threads (its own, encode helper, commit writer,
+// checkpointer) [ns].
 std::int64_t recordSamples(SessionStore& store, std::int64_t id, const SamplePool& pool,
                            std::uint64_t first, std::uint64_t n) {
   SpscRing<TelemetrySample> ring(1 << 11);
@@ -143,8 +144,8 @@ BENCHMARK(BM_RecorderInsert)
     ->Iterations(3)
     ->UseRealTime();
 
-// The codec alone: one 4096-cycle chunk of every J2 channel, encoded (on one thread, or on two
-// as the recorder does on this machine) and decoded.
+// The codec alone: one full chunk (kDefaultChunkSamples cycles) of every J2 channel, encoded (on
+// one thread, or on two as the recorder does on this machine) and decoded.
 void BM_EncodeChunk(benchmark::State& state) {
   const SamplePool pool(state.range(0) != 0);
   ChunkBuffer buffer(makeSessionChannels(std::vector<std::string>{"J2"}), kDefaultChunkSamples);

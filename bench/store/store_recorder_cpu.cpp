@@ -1,8 +1,8 @@
 // The recorder's CPU share during a 1 kHz session (issue #5): a producer thread pushes one
 // synthetic J2 sample per millisecond of wall time (absolute sleeps, like the loop) into the
 // recorder ring for SECONDS (default 10); the Recorder reports the CPU time of its threads (its
-// own, the encode helper's and the WAL checkpointer's, CLOCK_THREAD_CPUTIME_ID). Usage:
-// store_recorder_cpu [SECONDS] [DB]
+// own, the encode helper's, the commit writer's and the WAL checkpointer's,
+// CLOCK_THREAD_CPUTIME_ID). Usage: store_recorder_cpu [SECONDS] [DB]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -55,9 +55,8 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(st.samples_dropped),
                 static_cast<unsigned long long>(st.commits), wall);
     std::printf(
-        "recorder CPU (its thread, encode helper, commit writer, checkpointer) %.1f ms while recording = %.3f %% "
-        "of one core (%.3f %% including the "
-        "final drain)\n",
+        "recorder CPU (its thread, encode helper, commit writer, checkpointer) %.1f ms while "
+        "recording = %.3f %% of one core (%.3f %% including the final drain)\n",
         static_cast<double>(before_stop.cpu_time_ns) / 1e6,
         100.0 * static_cast<double>(before_stop.cpu_time_ns) / 1e9 / wall,
         100.0 * static_cast<double>(st.cpu_time_ns) / 1e9 / wall);
