@@ -155,7 +155,9 @@ const sqlite3_io_methods kMethods = {
 
 int vfsOpen(sqlite3_vfs* /*vfs*/, const char* name, sqlite3_file* file, int flags,
             int* out_flags) {
-  if ((flags & SQLITE_OPEN_WAL) == 0) return g_default->xOpen(g_default, name, file, flags, out_flags);
+  if ((flags & SQLITE_OPEN_WAL) == 0) {
+    return g_default->xOpen(g_default, name, file, flags, out_flags);
+  }
   BufferedWal* w = walOf(file);
   w->base.pMethods = nullptr;
   w->inner = reinterpret_cast<sqlite3_file*>(reinterpret_cast<char*>(file) + kHeaderBytes);

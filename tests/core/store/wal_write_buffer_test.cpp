@@ -31,12 +31,18 @@ std::vector<std::uint8_t> payload(std::int64_t row, std::int64_t version, std::s
   return out;
 }
 
-// A connection as the store's writer opens it: through the buffer, WAL, synchronous = FULL.
+// The table every test writes: put() fills it, rowIntact() checks it.
+constexpr const char* kCreateTable =
+    "CREATE TABLE t (id INTEGER PRIMARY KEY, version INTEGER, data BLOB)";
+
+// A connection as the store's writer opens it (through the buffer, WAL, synchronous = FULL),
+// with table t created.
 sqlite::Database openWriter(const std::filesystem::path& path) {
   sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
                       walWriteBufferVfs());
   db.exec("PRAGMA journal_mode = WAL");
   db.exec("PRAGMA synchronous = FULL");
+  db.exec(kCreateTable);
   return db;
 }
 
@@ -72,7 +78,6 @@ std::string integrityCheck(sqlite::Database& db) {
 TEST(WalWriteBuffer, GathersTheFramesOfACommitIntoFewWrites) {
   test::TempDir dir;
   auto db = openWriter(dir.file("a.sqlite"));
-  db.exec("CREATE TABLE t (id INTEGER PRIMARY KEY, version INTEGER, data BLOB)");
   const WalWriteBufferStats before = walWriteBufferStats();
   {
     sqlite::Transaction tx(db);
@@ -95,7 +100,6 @@ TEST(WalWriteBuffer, EveryCommitIsInTheFileWhenItReturns) {
   const auto path = dir.file("b.sqlite");
   auto writer = openWriter(path);
   writer.exec("PRAGMA wal_autocheckpoint = 0");
-  writer.exec("CREATE TABLE t (id INTEGER PRIMARY KEY, version INTEGER, data BLOB)");
   sqlite::Database reader(path.string(), SQLITE_OPEN_READONLY);
   for (std::int64_t i = 0; i < 60; ++i) {
     // 100 B .. 300 KB: within one flush, and across several full buffers.
@@ -114,7 +118,6 @@ TEST(WalWriteBuffer, ATransactionLargerThanTheCacheKeepsItsPages) {
   const auto path = dir.file("c.sqlite");
   auto db = openWriter(path);
   db.exec("PRAGMA cache_size = 16");
-  db.exec("CREATE TABLE t (id INTEGER PRIMARY KEY, version INTEGER, data BLOB)");
   {
     sqlite::Transaction tx(db);
     for (std::int64_t v = 0; v < 3; ++v) {
@@ -142,7 +145,6 @@ TEST(WalWriteBuffer, AWriteThatFailsFailsTheTransactionAndLosesNothingCommitted)
   const auto path = dir.file("d.sqlite");
   auto db = openWriter(path);
   db.exec("PRAGMA wal_autocheckpoint = 0");
-  db.exec("CREATE TABLE t (id INTEGER PRIMARY KEY, version INTEGER, data BLOB)");
   put(db, 1, 0, 10'000);
   const auto wal_bytes = std::filesystem::file_size(path.string() + "-wal");
 
@@ -188,7 +190,7 @@ TEST(WalWriteBuffer, LeavesEveryOtherFileToTheDefaultVfs) {
     sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
                         walWriteBufferVfs());
     db.exec("PRAGMA journal_mode = DELETE");
-    db.exec("CREATE TABLE t (id INTEGER PRIMARY KEY, version INTEGER, data BLOB)");
+    db.exec(kCreateTable);
     sqlite::Transaction tx(db);
     for (std::int64_t i = 0; i < 20; ++i) put(db, i, 0, 9'000);
     tx.commit();
