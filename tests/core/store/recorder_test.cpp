@@ -37,6 +37,14 @@ class RecorderTest : public ::testing::Test {
     store_ = SessionStore::open(path_, quick);
   }
 
+  // Pushes the next n synthetic samples, their cycles going on from the last call; the ring
+  // must have room for them.
+  void pushNext(SpscRing<TelemetrySample>& ring, std::uint64_t n) {
+    for (std::uint64_t i = 0; i < n; ++i) ASSERT_TRUE(ring.push(synth_.sample(next_++)));
+  }
+
+  testing::SyntheticTelemetry synth_;
+  std::uint64_t next_ = 0;
   TempDir dir_;
   fs::path path_ = dir_.file("rec.sqlite");
   std::unique_ptr<SessionStore> store_ = SessionStore::open(path_);
@@ -175,25 +183,20 @@ TEST_F(RecorderTest, FallingBehindMarksTheSessionIncompleteAndTheProducerCarries
 TEST_F(RecorderTest, AnUnwritableDatabaseMarksTheSessionAndRecordingResumesAfterwards) {
   reopenWithShortBusyTimeout();
   const std::int64_t id = test::beginTestSession(*store_);
-  testing::SyntheticTelemetry synth;
   SpscRing<TelemetrySample> ring(8192);
   RecorderOptions options;
   options.commit_interval = std::chrono::milliseconds(20);
   options.retry_interval = std::chrono::milliseconds(20);
   Recorder recorder(*store_, id, ring, options);
   recorder.start();
-  std::uint64_t next = 0;
-  auto push_some = [&](std::uint64_t n) {
-    for (std::uint64_t i = 0; i < n; ++i) ASSERT_TRUE(ring.push(synth.sample(next++)));
-  };
-  push_some(500);
+  pushNext(ring, 500);
   ASSERT_TRUE(waitFor([&] { return recorder.status().samples_written == 500; }));
   // Another program takes the write lock: the recorder's commits fail with "locked".
   sqlite::Database other(path_.string(), SQLITE_OPEN_READWRITE);
   other.exec("BEGIN IMMEDIATE");
-  push_some(500);
+  pushNext(ring, 500);
   ASSERT_TRUE(waitFor([&] { return recorder.status().state == RecorderState::kFailed; }));
-  push_some(300);  // the loop carries on; these are drained and counted as lost
+  pushNext(ring, 300);  // the loop carries on; these are drained and counted as lost
   ASSERT_TRUE(waitFor([&] { return recorder.status().samples_received == 1300; }));
   RecorderStatus st = recorder.status();
   EXPECT_TRUE(st.incomplete);
@@ -202,7 +205,7 @@ TEST_F(RecorderTest, AnUnwritableDatabaseMarksTheSessionAndRecordingResumesAfter
       << st.incomplete_reason;
   other.exec("ROLLBACK");
   ASSERT_TRUE(waitFor([&] { return recorder.status().state == RecorderState::kRecording; }));
-  push_some(400);
+  pushNext(ring, 400);
   recorder.stop();
   st = recorder.status();
   EXPECT_EQ(st.samples_dropped, 0U);
@@ -219,7 +222,7 @@ TEST_F(RecorderTest, AnUnwritableDatabaseMarksTheSessionAndRecordingResumesAfter
   EXPECT_EQ(back[499].cycle, 499U);
   EXPECT_EQ(back[500].cycle, 1300U);
   for (const auto& b : back)
-    ASSERT_EQ(test::sampleDifference(b, synth.sample(b.cycle)), "") << b.cycle;
+    ASSERT_EQ(test::sampleDifference(b, synth_.sample(b.cycle)), "") << b.cycle;
 }
 
 
@@ -229,7 +232,6 @@ TEST_F(RecorderTest, AnUnwritableDatabaseMarksTheSessionAndRecordingResumesAfter
 TEST_F(RecorderTest, ACommitThatFailsOnTheWriterThreadLosesOnlyWhatItAndLaterSamplesHeld) {
   reopenWithShortBusyTimeout();
   const std::int64_t id = test::beginTestSession(*store_);
-  testing::SyntheticTelemetry synth;
   SpscRing<TelemetrySample> ring(8192);
   RecorderOptions options;
   options.chunk_samples = 100;
@@ -237,23 +239,19 @@ TEST_F(RecorderTest, ACommitThatFailsOnTheWriterThreadLosesOnlyWhatItAndLaterSam
   options.retry_interval = std::chrono::milliseconds(20);
   Recorder recorder(*store_, id, ring, options);
   recorder.start();
-  std::uint64_t next = 0;
-  auto push_some = [&](std::uint64_t n) {
-    for (std::uint64_t i = 0; i < n; ++i) ASSERT_TRUE(ring.push(synth.sample(next++)));
-  };
-  push_some(250);  // two full chunks and a piece of the third
+  pushNext(ring, 250);  // two full chunks and a piece of the third
   ASSERT_TRUE(waitFor([&] { return recorder.status().samples_written == 250; }));
   sqlite::Database other(path_.string(), SQLITE_OPEN_READWRITE);
   other.exec("BEGIN IMMEDIATE");
   // The third chunk fills and a fourth begins; the commit that holds them fails on the writer.
-  push_some(100);
+  pushNext(ring, 100);
   std::this_thread::sleep_for(options.commit_interval + std::chrono::milliseconds(60));
-  push_some(100);  // the fourth fills before that failure is collected
+  pushNext(ring, 100);  // the fourth fills before that failure is collected
   ASSERT_TRUE(waitFor([&] { return recorder.status().state == RecorderState::kFailed; }));
   ASSERT_TRUE(waitFor([&] { return recorder.status().samples_received == 450; }));
   other.exec("ROLLBACK");
   ASSERT_TRUE(waitFor([&] { return recorder.status().state == RecorderState::kRecording; }));
-  push_some(250);
+  pushNext(ring, 250);
   recorder.stop();
   const RecorderStatus st = recorder.status();
   EXPECT_EQ(st.samples_received, 700U);
@@ -276,7 +274,7 @@ TEST_F(RecorderTest, ACommitThatFailsOnTheWriterThreadLosesOnlyWhatItAndLaterSam
     if (i > 0) {
       ASSERT_LT(back[i - 1].cycle, back[i].cycle) << i;
     }
-    ASSERT_EQ(test::sampleDifference(back[i], synth.sample(back[i].cycle)), "") << back[i].cycle;
+    ASSERT_EQ(test::sampleDifference(back[i], synth_.sample(back[i].cycle)), "") << back[i].cycle;
   }
 }
 
