@@ -16,6 +16,7 @@
 #include <mutex>
 #include <optional>
 #include <span>
+#include <string_view>
 #include <system_error>
 #include <thread>
 #include <utility>
@@ -137,8 +138,8 @@ struct Recorder::Worker {
     std::size_t count = 0;
     EncodedChunk piece;
     bool has_piece = false;
-    std::int64_t piece_row = 0;    // the piece's chunk_index
-    std::int64_t piece_chunk = 0;  // the index of the chunk it is a piece of
+    std::int64_t piece_row = 0;      // the piece's chunk_index
+    std::int64_t piece_chunk = 0;    // the index of the chunk it is a piece of
     std::int64_t pieces_before = 0;  // that chunk's committed pieces and samples without it
     std::uint64_t piece_samples_before = 0;
     std::uint64_t written = 0;
@@ -156,6 +157,8 @@ struct Recorder::Worker {
   void failFlight(const StoreError& e);
   void fail(const StoreError& e);
   void retry();
+  // "WHAT (kind): the error", and for an I/O error or a full disk what the file system says.
+  [[nodiscard]] std::string describeFailure(std::string_view what, const StoreError& e) const;
   void updateSession(sqlite::Database& db, std::uint64_t written, std::uint64_t lost_samples,
                      const std::string& incomplete_reason) const;
   [[nodiscard]] std::int64_t cpuTimeNs() const noexcept {
@@ -351,12 +354,7 @@ void Recorder::Worker::fail(const StoreError& e) {
   sealed_count = 0;
   buffer->clear();
   failed = true;
-  std::string text =
-      "writing the samples failed (" + std::string(storeErrorKindName(e.kind())) + "): " + e.what();
-  if (e.kind() == StoreErrorKind::kIo || e.kind() == StoreErrorKind::kDiskFull) {
-    const std::string why = diagnoseWriteFailure(r.store_.path());
-    if (!why.empty()) text += "; " + why;
-  }
+  const std::string text = describeFailure("writing the samples failed", e);
   if (reason.empty()) reason = text;
   r.setError(text);
   r.setIncomplete(text);
@@ -377,9 +375,21 @@ void Recorder::Worker::retry() {
     r.written_.store(final_samples);
     r.state_.store(RecorderState::kRecording);
   } catch (const StoreError& e) {
-    r.setError(e.what());
+    // Still failing: the error says so, in the same words and with the same diagnosis as the
+    // write that failed first (a full disk stays a full disk in what the user reads).
+    r.setError(describeFailure("resuming after a failed write failed", e));
     next_retry = Clock::now() + r.options_.retry_interval;
   }
+}
+
+std::string Recorder::Worker::describeFailure(std::string_view what, const StoreError& e) const {
+  std::string text =
+      std::string(what) + " (" + std::string(storeErrorKindName(e.kind())) + "): " + e.what();
+  if (e.kind() == StoreErrorKind::kIo || e.kind() == StoreErrorKind::kDiskFull) {
+    const std::string why = diagnoseWriteFailure(r.store_.path());
+    if (!why.empty()) text += "; " + why;
+  }
+  return text;
 }
 
 Recorder::Recorder(SessionStore& store, std::int64_t session_id, SpscRing<TelemetrySample>& ring,

@@ -69,7 +69,7 @@ struct RecorderStatus {
   std::uint64_t commits = 0;
   bool incomplete = false;
   std::string incomplete_reason;
-  std::string last_error;  ///< the last failed write's StoreError text
+  std::string last_error;  ///< the last failure: what failed, the StoreError text, a diagnosis
   /// CPU time of the recorder thread, its encode helpers and its WAL checkpointer so far
   std::int64_t cpu_time_ns = 0;
 };

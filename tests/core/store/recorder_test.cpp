@@ -203,6 +203,13 @@ TEST_F(RecorderTest, AnUnwritableDatabaseMarksTheSessionAndRecordingResumesAfter
   EXPECT_NE(st.last_error.find("locked"), std::string::npos) << st.last_error;
   EXPECT_NE(st.incomplete_reason.find("writing the samples failed"), std::string::npos)
       << st.incomplete_reason;
+  // Retries fail while the lock is held: the error says what failed, and why, as clearly.
+  ASSERT_TRUE(waitFor([&] {
+    return recorder.status().last_error.find("resuming after a failed write failed (locked)") !=
+           std::string::npos;
+  })) << recorder.status().last_error;
+  EXPECT_NE(recorder.status().last_error.find("database is locked"), std::string::npos)
+      << recorder.status().last_error;
   other.exec("ROLLBACK");
   ASSERT_TRUE(waitFor([&] { return recorder.status().state == RecorderState::kRecording; }));
   pushNext(ring, 400);
@@ -224,7 +231,6 @@ TEST_F(RecorderTest, AnUnwritableDatabaseMarksTheSessionAndRecordingResumesAfter
   for (const auto& b : back)
     ASSERT_EQ(test::sampleDifference(b, synth_.sample(b.cycle)), "") << b.cycle;
 }
-
 
 // Commits are written on the writer thread and found failed only at the next commit: by then
 // the chunk whose piece the failed commit held has filled and been sealed. What no commit wrote
