@@ -198,7 +198,10 @@ int runRunCommand(const QStringList& args) {
   }
   const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(session.loopPlant().periodSeconds() * 1e9));
 
-  core::ControlFiguresAccumulator figures(0, kDrivenStateCode);
+  // Qh in the free range (between the soft limits) measures the exoskeleton's impedance alone;
+  // beyond them the patient also feels the virtual walls and the end stops, by design.
+  core::ControlFiguresAccumulator figures(0, kDrivenStateCode, session.limits.range.soft_min_rad,
+                                          session.limits.range.soft_max_rad);
   core::HeadlessRunOptions options;
   options.duration_s = request.duration_s;
   options.realtime = request.realtime;
@@ -277,6 +280,11 @@ int runRunCommand(const QStringList& args) {
                   {"overruns", static_cast<qint64>(summary.loop.overruns)},
                   {"peak_qh_nm", f.peak_qh_nm},
                   {"rms_qh_nm", f.rms_qh_nm},
+                  {"free_range_min_deg", deg(session.limits.range.soft_min_rad)},
+                  {"free_range_max_deg", deg(session.limits.range.soft_max_rad)},
+                  {"free_range_samples", static_cast<qint64>(f.free_samples)},
+                  {"peak_qh_free_nm", f.peak_qh_free_nm},
+                  {"rms_qh_free_nm", f.rms_qh_free_nm},
                   {"rms_tracking_error_deg", deg(f.rms_tracking_error_rad)},
                   {"peak_tracking_error_deg", deg(f.peak_tracking_error_rad)},
                   {"peak_motor_torque_nm", f.peak_motor_torque_nm},
@@ -313,6 +321,11 @@ int runRunCommand(const QStringList& args) {
   std::printf("range reached: %.2f .. %.2f deg\n", deg(f.q_min_rad), deg(f.q_max_rad));
   std::printf("interaction torque Qh%s: peak %.3f N m, RMS %.3f N m\n", f.qh_from_truth ? " (simulated)" : " (estimated)",
               f.peak_qh_nm, f.rms_qh_nm);
+  if (f.free_samples > 0) {
+    std::printf("  inside the soft limits (%.1f .. %.1f deg, %llu samples, no wall acting): peak %.3f N m, RMS %.3f N m\n",
+                deg(session.limits.range.soft_min_rad), deg(session.limits.range.soft_max_rad),
+                static_cast<unsigned long long>(f.free_samples), f.peak_qh_free_nm, f.rms_qh_free_nm);
+  }
   if (f.driven_samples > 0) {
     std::printf("tracking error: RMS %.3f deg, peak %.3f deg\n", deg(f.rms_tracking_error_rad),
                 deg(f.peak_tracking_error_rad));

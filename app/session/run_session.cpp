@@ -187,6 +187,8 @@ RunSession makeRunSession(const core::DeviceProfile& profile, const RunRequest& 
     }
   }
 
+  s.limits = limits;
+
   device::SimConfig sim;
   sim.sensors.seed = r.seed;
   if (r.plant == PlantKind::kCan) {

@@ -16,6 +16,7 @@
 
 #include "core/control/therapy_handler.h"
 #include "core/rt/passive_handler.h"
+#include "core/safety/safety_limits.h"
 #include "device/can/transport/candump_recorder.h"
 #include "device/sim/simulated_plant.h"
 
@@ -81,6 +82,9 @@ struct RunSession {
   std::unique_ptr<core::PassiveHandler> passive;
   std::unique_ptr<core::TherapyHandler> therapy;
   double motor_limit_nm = 0.0;
+  /// The supervisor's limits in force (passive mode: those it would enforce). Between the soft
+  /// limits, the free range, neither a virtual wall nor an end stop acts.
+  core::SafetyLimits limits;
   [[nodiscard]] core::CycleHandler& handler() const;
 };
 

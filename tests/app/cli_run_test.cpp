@@ -2,9 +2,11 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -33,6 +35,35 @@ TEST(RunCommand, RobotInChargeFiguresAsJson) {
   EXPECT_LE(j["peak_motor_torque_nm"].get<double>(), 0.7866);
   EXPECT_EQ(j["faults"], 0);
   EXPECT_EQ(j["final_state"], "running");
+}
+
+// The transparency figure the acceptance is judged on, Qh between the soft limits, is printed
+// beside the whole run's; the paper's 55 deg sweep enters the walls, where the patient feels them.
+TEST(RunCommand, PatientInChargePrintsQhInsideTheSoftLimits) {
+  const std::vector<std::string> args = {HYBRIDARM_CLI, "run", "--mode", "patient", "--duration", "4",
+                                         "--velocity-limit", "6.5", "--seed", "3"};
+  auto json_args = args;
+  json_args.push_back("--json");
+  const auto r = runProcess(json_args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["free_range_min_deg"].get<double>(), 190.0, 1e-9);
+  EXPECT_NEAR(j["free_range_max_deg"].get<double>(), 280.0, 1e-9);
+  const auto free = j["free_range_samples"].get<std::int64_t>();
+  EXPECT_GT(free, 1000);
+  EXPECT_LT(free, 4000);  // the sweep reached the walls, whose samples are not in the figure
+  EXPECT_GT(j["peak_qh_free_nm"].get<double>(), 0.0);
+  EXPECT_LT(j["peak_qh_free_nm"].get<double>(), j["peak_qh_nm"].get<double>());
+  EXPECT_LT(j["rms_qh_free_nm"].get<double>(), j["rms_qh_nm"].get<double>());
+
+  const auto text = runProcess(args);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  char expected[160];
+  std::snprintf(expected, sizeof expected,
+                "  inside the soft limits (190.0 .. 280.0 deg, %lld samples, no wall acting): peak %.3f N m, RMS "
+                "%.3f N m\n",
+                static_cast<long long>(free), j["peak_qh_free_nm"].get<double>(), j["rms_qh_free_nm"].get<double>());
+  EXPECT_NE(text.out.find(expected), std::string::npos) << text.out;
 }
 
 TEST(RunCommand, RecordsTheSessionSoThatSessionsShowsAndExportsIt) {
