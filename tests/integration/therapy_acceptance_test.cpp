@@ -8,7 +8,6 @@
 #include "core/control/control_figures.h"
 #include "core/model/units.h"
 #include "core/rt/headless_run.h"
-#include "core/safety/safety_limits.h"
 
 namespace hybridarm {
 namespace {
@@ -21,18 +20,20 @@ struct RunResult {
   app::SessionEvents events;
 };
 
-RunResult runSession(const RunRequest& request) {
+// The figures count the samples whose plant time lies in [from_s, to_s).
+RunResult runSession(const RunRequest& request, double from_s = 0.0, double to_s = 1e9) {
   const core::DeviceProfile profile = core::defaultProfile();
   app::RunSession session = app::makeRunSession(profile, request);
   // Inside the supervisor's soft limits neither a virtual wall nor an end stop acts.
-  const core::SafetyLimits limits = core::defaultSafetyLimits(profile.joints.front());
-  core::ControlFiguresAccumulator acc(0, app::kDrivenStateCode, limits.range.soft_min_rad, limits.range.soft_max_rad);
+  core::ControlFiguresAccumulator acc(0, app::kDrivenStateCode, session.limits.range.soft_min_rad,
+                                      session.limits.range.soft_max_rad);
   RunResult result;
   core::HeadlessRunOptions options;
   options.duration_s = request.duration_s;
   options.loop.rate_hz = 1.0 / session.plant->periodSeconds();
   options.on_sample = [&](const core::TelemetrySample& s) {
-    acc.add(s);
+    const double t_s = static_cast<double>(s.plant_time_ns) * 1e-9;
+    if (t_s >= from_s && t_s < to_s) acc.add(s);
     if ((s.cycle & 255U) == 0) app::drainEvents(session, result.events);
   };
   const auto summary = core::runHeadless(*session.plant, session.handler(), options);
@@ -74,6 +75,36 @@ TEST(PatientInCharge, HybridControlCutsTheInteractionTorque) {
   EXPECT_GT(core::radToDeg(hybrid.figures.q_max_rad - hybrid.figures.q_min_rad), 100.0);  // the whole motion
   EXPECT_GE(passive.figures.peak_qh_free_nm / hybrid.figures.peak_qh_free_nm, 3.0);  // 3.25
   EXPECT_LT(hybrid.figures.rms_qh_free_nm, passive.figures.rms_qh_free_nm / 12.0);    // 13.9
+  EXPECT_EQ(hybrid.events.faults, 0u) << hybrid.events.first_fault;
+}
+
+// The same sweep with an amplitude of 44 deg, which stays 1 deg clear of both soft limits
+// (190 and 280 deg): no wall acts, and the figure is the controller's transparency alone. This
+// does not replace the paper's 55 deg run above (which the target is about); it locates what that
+// run misses in the walls. Measured 2026-12-14: passive peak 2.275 N m, RMS 1.345 N m; hybrid peak
+// 0.260 N m (8.8x), RMS 0.033 N m (41x). The figures cover the sweep, t = 1..6 s: at its end the
+// target motion stops dead from about 1 rad/s, a step in the patient's intended velocity that
+// their own damping turns into a torque spike with any device, in the free range at this
+// amplitude (at 55 deg the sweep ends inside the lower wall).
+TEST(PatientInCharge, InsideTheSoftLimitsTheHybridControlCutsThePeakMoreThanFiveTimes) {
+  RunRequest request = paperSweep(RunMode::kPassive);
+  request.qm_rad = core::degToRad(44.0);
+  const double from_s = request.sweep_start_s;
+  const double to_s = request.sweep_start_s + request.sweep_duration_s;
+  const RunResult passive = runSession(request, from_s, to_s);
+  request.mode = RunMode::kPatient;
+  const RunResult hybrid = runSession(request, from_s, to_s);
+  std::printf("[figures] patient in charge, sweep qm = 44 deg (no wall reached), t = 1..6 s: passive peak Qh "
+              "%.3f N m, RMS %.3f N m; hybrid peak %.3f N m, RMS %.3f N m; peak ratio %.1f, RMS ratio %.1f\n",
+              passive.figures.peak_qh_free_nm, passive.figures.rms_qh_free_nm, hybrid.figures.peak_qh_free_nm,
+              hybrid.figures.rms_qh_free_nm, passive.figures.peak_qh_free_nm / hybrid.figures.peak_qh_free_nm,
+              passive.figures.rms_qh_free_nm / hybrid.figures.rms_qh_free_nm);
+  // Every sample of the sweep was in the free range: no wall or end stop took part.
+  EXPECT_EQ(hybrid.figures.free_samples, hybrid.figures.samples);
+  EXPECT_EQ(passive.figures.free_samples, passive.figures.samples);
+  EXPECT_GT(core::radToDeg(hybrid.figures.q_max_rad - hybrid.figures.q_min_rad), 87.0);  // the whole sweep
+  EXPECT_GE(passive.figures.peak_qh_free_nm / hybrid.figures.peak_qh_free_nm, 5.0);  // 8.8
+  EXPECT_GE(passive.figures.rms_qh_free_nm / hybrid.figures.rms_qh_free_nm, 30.0);   // 41
   EXPECT_EQ(hybrid.events.faults, 0u) << hybrid.events.first_fault;
 }
 
