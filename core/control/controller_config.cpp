@@ -38,6 +38,8 @@ std::optional<std::string> checkTrajectory(const TrajectorySpec& t, const JointP
       if (t.kind == TrajectoryKind::kSweep) {
         if (auto e = outside("final frequency", t.omega_end_rad_s, 0.01, 12.0, "rad/s")) return e;
       }
+      if (auto e = outside("fade-in time", t.fade_in_s, 0.0, 600.0, "s")) return e;
+      if (auto e = outside("fade-out time", t.fade_out_s, 0.0, 600.0, "s")) return e;
       return outside("duration", t.duration_s, 0.1, 3600.0, "s");
   }
   return std::nullopt;

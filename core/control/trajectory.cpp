@@ -2,17 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace hybridarm::core {
 namespace {
 
 TrajectorySample holdAt(double q) { return {q, 0.0, 0.0, true}; }
 
-/// The fade-in envelope a(t) = qm smoothstep(t / T) and its first two derivatives.
+/// An amplitude envelope and its first two time derivatives.
 struct Envelope {
   double a, da, dda;
 };
 
+/// The fade-in envelope a(t) = qm smoothstep(t / T).
 Envelope envelope(const TrajectorySpec& s, double t) {
   if (s.fade_in_s <= 0.0 || t >= s.fade_in_s) return {s.qm_rad, 0.0, 0.0};
   const double big_t = s.fade_in_s;
@@ -21,18 +23,46 @@ Envelope envelope(const TrajectorySpec& s, double t) {
           s.qm_rad * 6.0 * (1.0 - 2.0 * x) / (big_t * big_t)};
 }
 
-/// q0 + a(t) sin(phi(t)) with phi' = w, phi'' = dw: product rule, exact.
-TrajectorySample modulated(const TrajectorySpec& s, double t, double phi, double w, double dw) {
-  const Envelope e = envelope(s, t);
+/// The fade-out envelope after the motion's end, tau = t - duration in [0, fade_out_s):
+/// a = a_end (1 - (10x^3 - 15x^4 + 6x^5)), x = tau / T, a_end the amplitude at the end (qm once
+/// faded in). It leaves the plain motion with a' = a'' = 0 and reaches 0 the same way, at
+/// whatever phase the motion ends.
+Envelope fadeOut(const TrajectorySpec& s, double tau) {
+  const double a_end = envelope(s, s.duration_s).a;
+  const double big_t = s.fade_out_s;
+  const double x = tau / big_t;
+  const double x2 = x * x;
+  const double x3 = x2 * x;
+  return {a_end * (1.0 - x3 * (10.0 - 15.0 * x + 6.0 * x2)),
+          -a_end * 30.0 * x2 * (1.0 - x) * (1.0 - x) / big_t,
+          -a_end * 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / (big_t * big_t)};
+}
+
+/// q0 + a sin(phi) with phi' = w, phi'' = dw and the envelope e: product rule, exact.
+TrajectorySample modulated(const TrajectorySpec& s, const Envelope& e, double phi, double w, double dw) {
   const double sn = std::sin(phi);
   const double cs = std::cos(phi);
   return {s.q0_rad + e.a * sn, e.da * sn + e.a * w * cs,
           e.dda * sn + 2.0 * e.da * w * cs + e.a * (dw * cs - w * w * sn), false};
 }
 
+TrajectorySample modulated(const TrajectorySpec& s, double t, double phi, double w, double dw) {
+  return modulated(s, envelope(s, t), phi, w, dw);
+}
+
+/// Past the motion's end (t >= duration): the fade-out at the final frequency w_end from the
+/// phase phi_end, then the final position at rest (q0 once faded out).
+TrajectorySample ending(const TrajectorySpec& s, double t, double phi_end, double w_end) {
+  const double tau = t - s.duration_s;
+  const double phi = phi_end + w_end * std::min(tau, std::max(s.fade_out_s, 0.0));
+  if (s.fade_out_s <= 0.0) return holdAt(s.q0_rad + envelope(s, s.duration_s).a * std::sin(phi));
+  if (tau >= s.fade_out_s) return holdAt(s.q0_rad);
+  return modulated(s, fadeOut(s, tau), phi, w_end, 0.0);
+}
+
 TrajectorySample harmonic(const TrajectorySpec& s, double t) {
   const double w = s.omega_start_rad_s;
-  if (t >= s.duration_s) return holdAt(s.q0_rad + envelope(s, s.duration_s).a * std::sin(w * s.duration_s));
+  if (t >= s.duration_s) return ending(s, t, w * s.duration_s, w);
   return modulated(s, t, w * t, w, 0.0);
 }
 
@@ -41,7 +71,7 @@ TrajectorySample sweep(const TrajectorySpec& s, double t) {
   const double slope = (s.omega_end_rad_s - s.omega_start_rad_s) / big_t;  // d(omega)/dt
   const double tc = std::min(t, big_t);
   const double phi = s.omega_start_rad_s * tc + 0.5 * slope * tc * tc;
-  if (t >= big_t) return holdAt(s.q0_rad + envelope(s, big_t).a * std::sin(phi));
+  if (t >= big_t) return ending(s, t, phi, s.omega_end_rad_s);
   const double w = s.omega_start_rad_s + slope * t;  // instantaneous frequency phi'
   return modulated(s, t, phi, w, slope);
 }
@@ -68,6 +98,23 @@ TrajectorySample evaluateTrajectory(const TrajectorySpec& spec, double t_s) noex
     case TrajectoryKind::kMinimumJerk: return minimumJerk(spec, t_s);
   }
   return holdAt(spec.q_from_rad);
+}
+
+void fadeOverOnePeriod(TrajectorySpec& spec) noexcept {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  const double w_end = spec.kind == TrajectoryKind::kSweep ? spec.omega_end_rad_s : spec.omega_start_rad_s;
+  spec.fade_in_s = spec.omega_start_rad_s > 0.0 ? kTwoPi / spec.omega_start_rad_s : 0.0;
+  spec.fade_out_s = w_end > 0.0 ? kTwoPi / w_end : 0.0;
+}
+
+double trajectoryEndS(const TrajectorySpec& spec) noexcept {
+  switch (spec.kind) {
+    case TrajectoryKind::kHold: return 0.0;
+    case TrajectoryKind::kHarmonic:
+    case TrajectoryKind::kSweep: return spec.duration_s + std::max(spec.fade_out_s, 0.0);
+    case TrajectoryKind::kMinimumJerk: return spec.duration_s;
+  }
+  return 0.0;
 }
 
 TrajectorySpec minimumJerkMove(double from_rad, double to_rad, double speed_rad_s, double min_duration_s) {

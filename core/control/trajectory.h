@@ -9,7 +9,7 @@ namespace hybridarm::core {
 
 enum class TrajectoryKind : std::uint8_t {
   kHold,         ///< q = q_from for ever
-  kHarmonic,     ///< q = q0 + qm sin(w t), fixed w, for `duration_s`
+  kHarmonic,     ///< q = q0 + qm sin(w t), fixed w, for `duration_s` (+ `fade_out_s`)
   kSweep,        ///< q = q0 + qm sin(phi(t)), instantaneous frequency rising linearly w0 -> w1
   kMinimumJerk,  ///< q_from -> q_to over duration_s, 10 s^3 - 15 s^4 + 6 s^5
 };
@@ -26,6 +26,11 @@ struct TrajectorySpec {
   /// Harmonic/sweep: the amplitude rises from 0 to qm over this time with a smoothstep
   /// 3s^2 - 2s^3, so the motion starts at rest instead of with q' = qm w0 (0: no fade, as (6)).
   double fade_in_s = 0.0;
+  /// Harmonic/sweep: after duration_s the motion goes on at its final frequency while the
+  /// amplitude falls from qm to 0 over this time (1 - (10s^3 - 15s^4 + 6s^5), whose first two
+  /// derivatives vanish at both ends), so it ends at q0 at rest with a continuous acceleration.
+  /// 0: it stops dead where it is, a step of its velocity (up to qm w) to zero.
+  double fade_out_s = 0.0;
 
   bool operator==(const TrajectorySpec&) const = default;
 };
@@ -36,6 +41,15 @@ struct TrajectorySample {
   double qdd_rad_s2 = 0.0;
   bool finished = false;  ///< past the end: the sample holds the final position at rest
 };
+
+/// Harmonic/sweep: fade in over one period of the start frequency and out over one period of the
+/// final frequency, so that the motion starts and ends at q0 at rest (the UI's sessions). The
+/// fade-out's own rate, at most 1.875 qm / T, stays below qm w_end at one period T = 2 pi / w_end.
+void fadeOverOnePeriod(TrajectorySpec& spec) noexcept;
+
+/// When a harmonic or sweep ends, fade-out included (the move time of a minimum-jerk move; 0 for
+/// a hold).
+[[nodiscard]] double trajectoryEndS(const TrajectorySpec& spec) noexcept;
 
 /// The reference at time t since the trajectory started. The sweep's phase is the integral of the
 /// instantaneous frequency, phi = w0 t + (w1 - w0) t^2 / (2 T), so its derivatives are exact; the

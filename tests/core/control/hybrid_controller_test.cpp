@@ -180,6 +180,19 @@ TEST_F(HybridControllerTest, InvalidConfigurationIsRefusedWithTheReason) {
   EXPECT_THROW(HybridController(j2_, 9.81, kT, cfg), std::invalid_argument);
   cfg = robotHold(300.0);
   EXPECT_NE(checkControllerConfig(cfg, j2_)->find("hold position"), std::string::npos);
+  cfg = robotHold(235.0);
+  cfg.trajectory.kind = TrajectoryKind::kHarmonic;
+  cfg.trajectory.q0_rad = degToRad(235.0);
+  cfg.trajectory.qm_rad = degToRad(20.0);
+  cfg.trajectory.duration_s = 10.0;
+  ASSERT_FALSE(checkControllerConfig(cfg, j2_).has_value()) << *checkControllerConfig(cfg, j2_);
+  cfg.trajectory.fade_out_s = -1.0;
+  EXPECT_NE(checkControllerConfig(cfg, j2_)->find("fade-out time = -1"), std::string::npos);
+  cfg.trajectory.fade_out_s = std::nan("");
+  EXPECT_NE(checkControllerConfig(cfg, j2_)->find("fade-out time"), std::string::npos);
+  cfg.trajectory.fade_out_s = 1.0;
+  cfg.trajectory.fade_in_s = 601.0;
+  EXPECT_NE(checkControllerConfig(cfg, j2_)->find("fade-in time = 601"), std::string::npos);
 }
 
 }  // namespace

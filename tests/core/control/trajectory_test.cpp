@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace hybridarm::core {
 namespace {
@@ -56,6 +57,66 @@ TEST(Trajectory, FadedSweepStartsAtRestWithExactDerivatives) {
   TrajectorySpec plain = s;
   plain.fade_in_s = 0.0;
   EXPECT_DOUBLE_EQ(evaluateTrajectory(s, 2.5).q_rad, evaluateTrajectory(plain, 2.5).q_rad);
+}
+
+// Without a fade-out the motion stops dead where it ends: the step a fade-out removes.
+TEST(Trajectory, WithoutAFadeOutTheSweepStopsDeadAtItsEnd) {
+  TrajectorySpec s{TrajectoryKind::kSweep, 4.1, 0.7, 1.0, 6.0, 5.0, 0.0, 0.0, 1.0};
+  const auto before = evaluateTrajectory(s, 5.0 - 1e-9);
+  const auto after = evaluateTrajectory(s, 5.0);
+  EXPECT_GT(std::abs(before.qd_rad_s), 0.5);  // 0.7 * 6 * cos(17.5) = 0.78 rad/s
+  EXPECT_EQ(after.qd_rad_s, 0.0);
+  EXPECT_TRUE(after.finished);
+  EXPECT_NEAR(after.q_rad, before.q_rad, 1e-8);
+  EXPECT_DOUBLE_EQ(trajectoryEndS(s), 5.0);
+}
+
+// A fade-out continues the motion at its final frequency with the amplitude falling to zero:
+// position, velocity and acceleration are continuous where the sweep ends and where the fade-out
+// does, and the motion ends at q0 at rest.
+TEST(Trajectory, AFadedOutSweepEndsAtTheCentreAtRestWithoutSteps) {
+  TrajectorySpec s{TrajectoryKind::kSweep, 4.1, 0.7, 1.0, 6.0, 5.0, 0.0, 0.0, 1.0, 1.0};
+  EXPECT_DOUBLE_EQ(trajectoryEndS(s), 6.0);
+  for (const double edge : {5.0, 6.0}) {
+    const auto a = evaluateTrajectory(s, edge - 1e-9);
+    const auto b = evaluateTrajectory(s, edge);
+    EXPECT_NEAR(a.q_rad, b.q_rad, 1e-8) << edge;
+    EXPECT_NEAR(a.qd_rad_s, b.qd_rad_s, 1e-7) << edge;
+    // At the sweep's end the frequency stops rising: a step of qm (dw/dt) cos(phi), here
+    // 0.7 * 1 * cos(17.5) = 0.154 rad/s^2.
+    EXPECT_NEAR(a.qdd_rad_s2, b.qdd_rad_s2, edge == 5.0 ? 0.16 : 1e-6) << edge;
+  }
+  const auto end = evaluateTrajectory(s, 6.0);
+  EXPECT_TRUE(end.finished);
+  EXPECT_DOUBLE_EQ(end.q_rad, 4.1);
+  EXPECT_DOUBLE_EQ(end.qd_rad_s, 0.0);
+  EXPECT_FALSE(evaluateTrajectory(s, 5.5).finished);
+  expectConsistentDerivatives(s, 6.5);
+  // The fade-out never moves faster than the sweep's top speed qm w_end ...
+  for (double t = 5.0; t < 6.0; t += 1e-4) {
+    EXPECT_LE(std::abs(evaluateTrajectory(s, t).qd_rad_s), 0.7 * 6.0 * 1.05) << t;
+  }
+  // ... and leaves the sweep itself unchanged.
+  TrajectorySpec plain = s;
+  plain.fade_out_s = 0.0;
+  for (double t = 0.0; t < 5.0; t += 0.0137) {
+    EXPECT_EQ(evaluateTrajectory(s, t).q_rad, evaluateTrajectory(plain, t).q_rad) << t;
+  }
+}
+
+TEST(Trajectory, AFadedOutHarmonicEndsAtTheCentreAtRest) {
+  // Ten whole periods end at q0 at full speed qm w: the fade-out brings that to rest.
+  const double w = 2.0 * std::numbers::pi * 0.25;
+  TrajectorySpec s{TrajectoryKind::kHarmonic, 4.1, 0.5, w, w, 10.0 * 2.0 * std::numbers::pi / w,
+                   0.0, 0.0, 4.0, 4.0};
+  const double end = s.duration_s;
+  EXPECT_NEAR(evaluateTrajectory(s, end - 1e-9).qd_rad_s, 0.5 * w, 1e-6);
+  EXPECT_NEAR(evaluateTrajectory(s, end).qd_rad_s, 0.5 * w, 1e-6);
+  expectConsistentDerivatives(s, end + 5.0);
+  const auto rest = evaluateTrajectory(s, end + 4.0);
+  EXPECT_TRUE(rest.finished);
+  EXPECT_DOUBLE_EQ(rest.q_rad, 4.1);
+  EXPECT_DOUBLE_EQ(trajectoryEndS(s), end + 4.0);
 }
 
 TEST(Trajectory, HarmonicDerivativesAreExact) {
