@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/control/trajectory.h"
 #include "core/model/units.h"
 
 namespace hybridarm::ui {
@@ -81,6 +82,8 @@ core::ControllerConfig defaultConfigFor(core::ControlMode mode) {
       c.damping_nms_per_rad = 1.0;
       break;
   }
+  // The motion starts and ends at rest instead of with a step of velocity qm w.
+  core::fadeOverOnePeriod(c.trajectory);
   return c;
 }
 
@@ -123,6 +126,8 @@ std::vector<NamedValue> flattenConfig(const core::ControllerConfig& c) {
       {"controller.trajectory.duration_s", number(t.duration_s)},
       {"controller.trajectory.q_from_rad", number(t.q_from_rad)},
       {"controller.trajectory.q_to_rad", number(t.q_to_rad)},
+      {"controller.trajectory.fade_in_s", number(t.fade_in_s)},
+      {"controller.trajectory.fade_out_s", number(t.fade_out_s)},
       {"controller.resist.viscous_nms_per_rad", number(c.resist.viscous_nms_per_rad)},
       {"controller.resist.constant_nm", number(c.resist.constant_nm)},
       {"controller.resist.velocity_band_rad_s", number(c.resist.velocity_band_rad_s)},

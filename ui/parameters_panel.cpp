@@ -15,6 +15,7 @@
 #include <numbers>
 
 #include "core/control/pressure_allocation.h"
+#include "core/control/trajectory.h"
 #include "core/model/units.h"
 #include "ui/config_json.h"
 #include "ui/field_row.h"
@@ -255,6 +256,7 @@ core::ControllerConfig ParametersPanel::config() const {
         t.kind == core::TrajectoryKind::kHarmonic && length_box_->currentIndex() == 0;
     t.duration_s =
         by_repetitions ? repetitions_->value() * kTwoPi / t.omega_start_rad_s : duration_->value();
+    core::fadeOverOnePeriod(t);
   }
   c.pneumatic.mode = static_cast<core::PneumaticMode>(pneumatic_box_->currentData().toInt());
   c.pneumatic.cocontraction_kpa = cocontraction_->value();

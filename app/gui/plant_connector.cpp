@@ -6,6 +6,7 @@
 
 #include "core/control/pressure_allocation.h"
 #include "core/control/therapy_handler.h"
+#include "core/control/trajectory.h"
 #include "core/model/units.h"
 #include "core/safety/safety_limits.h"
 #include "device/can/canopen/socketcan_plant.h"
@@ -38,6 +39,7 @@ core::TrajectorySpec patientMotion(const core::ControllerConfig& c) {
   t.omega_start_rad_s = 2.0 * std::numbers::pi * 0.25;
   t.duration_s = 3600.0;
   t.q_from_rad = t.q0_rad;
+  core::fadeOverOnePeriod(t);
   return t;
 }
 

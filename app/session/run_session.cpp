@@ -50,6 +50,7 @@ core::TrajectorySpec sweepOf(const RunRequest& r) {
   t.omega_end_rad_s = r.omega_max_rad_s.value_or(6.0);
   t.duration_s = r.sweep_duration_s;
   t.fade_in_s = r.sweep_fade_in_s;
+  t.fade_out_s = r.sweep_fade_out_s;
   t.q_from_rad = t.q0_rad;
   return t;
 }

@@ -55,6 +55,7 @@ struct RunRequest {
   double sweep_start_s = 1.0;            ///< plant time the sweep starts (the paper: t = 1 s)
   double sweep_duration_s = 5.0;         ///< the paper: t = 1..6 s
   double sweep_fade_in_s = 1.0;          ///< amplitude fade-in: the motion starts at rest
+  double sweep_fade_out_s = 1.0;         ///< amplitude fade-out after the sweep: it ends at q0 at rest
   std::optional<PneumaticsKind> pneumatics;
   std::optional<double> pa_kpa;
   std::optional<double> pb_kpa;

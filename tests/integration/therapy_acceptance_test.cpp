@@ -16,30 +16,37 @@ using app::RunMode;
 using app::RunRequest;
 
 struct RunResult {
-  core::ControlFigures figures;
+  core::ControlFigures figures;  ///< the whole run
+  /// The paper's sweep, plant time t = 1..6 s (RunRequest::sweep_start_s, sweep_duration_s): the
+  /// simulated patient's motion, without the second before it and the fade-out after it.
+  core::ControlFigures sweep;
   app::SessionEvents events;
 };
 
-// The figures count the samples whose plant time lies in [from_s, to_s).
-RunResult runSession(const RunRequest& request, double from_s = 0.0, double to_s = 1e9) {
+RunResult runSession(const RunRequest& request) {
   const core::DeviceProfile profile = core::defaultProfile();
   app::RunSession session = app::makeRunSession(profile, request);
   // Inside the supervisor's soft limits neither a virtual wall nor an end stop acts.
-  core::ControlFiguresAccumulator acc(0, app::kDrivenStateCode, session.limits.range.soft_min_rad,
-                                      session.limits.range.soft_max_rad);
+  const auto& range = session.limits.range;
+  core::ControlFiguresAccumulator whole(0, app::kDrivenStateCode, range.soft_min_rad, range.soft_max_rad);
+  core::ControlFiguresAccumulator sweep(0, app::kDrivenStateCode, range.soft_min_rad, range.soft_max_rad);
+  const double sweep_from_s = request.sweep_start_s;
+  const double sweep_to_s = request.sweep_start_s + request.sweep_duration_s;
   RunResult result;
   core::HeadlessRunOptions options;
   options.duration_s = request.duration_s;
   options.loop.rate_hz = 1.0 / session.plant->periodSeconds();
   options.on_sample = [&](const core::TelemetrySample& s) {
+    whole.add(s);
     const double t_s = static_cast<double>(s.plant_time_ns) * 1e-9;
-    if (t_s >= from_s && t_s < to_s) acc.add(s);
+    if (t_s >= sweep_from_s && t_s < sweep_to_s) sweep.add(s);
     if ((s.cycle & 255U) == 0) app::drainEvents(session, result.events);
   };
   const auto summary = core::runHeadless(*session.plant, session.handler(), options);
   app::drainEvents(session, result.events);
   EXPECT_EQ(summary.loop.telemetry_dropped[0], 0u);
-  result.figures = acc.figures();
+  result.figures = whole.figures();
+  result.sweep = sweep.figures();
   return result;
 }
 
@@ -53,58 +60,60 @@ RunRequest paperSweep(RunMode mode) {
   return r;
 }
 
-// Target of #4: peak reduced at least 5x; not met. Measured 2026-12-14 (docs/control.md),
-// estimator at 100 Hz: passive peak 2.543 N m, RMS 1.376 N m; hybrid peak 0.782 N m (3.25x), RMS
-// 0.099 N m (13.9x); seeds 1-6 give peaks 0.763-0.782 N m. The peaks that remain are the few
-// cycles after each virtual-wall exit at both ends of the 55 deg sweep. Even the simulator's exact
-// acceleration, fed to the inertia feed-forward one sample late, gives only 3.7x (at the sample,
-// 5.5x): the target needs an acceleration no angle-only estimate can give. The assertions hold
-// what is achieved, less a small margin.
+// Target of #4: peak reduced at least 5x; not met. Counted over the paper's sweep, t = 1..6 s.
+// Measured 2026-12-14 (docs/control.md), estimator at 100 Hz: passive peak 2.543 N m, RMS
+// 1.553 N m; hybrid peak 0.782 N m (3.25x), RMS 0.113 N m (13.7x). The peaks that remain are the
+// few cycles after each virtual-wall exit at both ends of the 55 deg sweep, which spans J2's whole
+// range. Even the simulator's exact acceleration, fed to the inertia feed-forward one sample late,
+// gives only 3.7x (at the sample, 5.5x): the target needs an acceleration no angle-only estimate
+// can give. The assertions hold what is achieved, less a small margin. The whole run adds the
+// fade-out after the sweep, a further second at 6 rad/s through both walls (hybrid peak 1.04 N m).
 TEST(PatientInCharge, HybridControlCutsTheInteractionTorque) {
   // An active patient performs the paper's sweep (q0 = 235 deg, qm = 55 deg, omega 1 -> 6 rad/s).
   // Passive drives: the patient overcomes the exoskeleton's impedance, eq (14). Hybrid: Q = Qr.
   const RunResult passive = runSession(paperSweep(RunMode::kPassive));
   const RunResult hybrid = runSession(paperSweep(RunMode::kPatient));
-  std::printf("[figures] patient in charge, free range: passive peak Qh %.3f N m, RMS %.3f N m; hybrid peak %.3f "
-              "N m, RMS %.3f N m; peak ratio %.1f; whole run incl. walls/end stops: passive peak %.3f, hybrid "
-              "peak %.3f N m; hybrid peak Qm %.3f N m\n",
-              passive.figures.peak_qh_free_nm, passive.figures.rms_qh_free_nm, hybrid.figures.peak_qh_free_nm,
-              hybrid.figures.rms_qh_free_nm, passive.figures.peak_qh_free_nm / hybrid.figures.peak_qh_free_nm,
-              passive.figures.peak_qh_nm, hybrid.figures.peak_qh_nm, hybrid.figures.peak_motor_torque_nm);
-  EXPECT_TRUE(passive.figures.qh_from_truth);
-  EXPECT_GT(core::radToDeg(hybrid.figures.q_max_rad - hybrid.figures.q_min_rad), 100.0);  // the whole motion
-  EXPECT_GE(passive.figures.peak_qh_free_nm / hybrid.figures.peak_qh_free_nm, 3.0);  // 3.25
-  EXPECT_LT(hybrid.figures.rms_qh_free_nm, passive.figures.rms_qh_free_nm / 12.0);    // 13.9
+  const auto& p = passive.sweep;
+  const auto& h = hybrid.sweep;
+  std::printf("[figures] patient in charge, the sweep t = 1..6 s, free range: passive peak Qh %.3f N m, RMS %.3f "
+              "N m; hybrid peak %.3f N m, RMS %.3f N m; peak ratio %.2f, RMS ratio %.1f; whole run, free range: "
+              "hybrid peak %.3f N m; whole run incl. walls/end stops: passive peak %.3f, hybrid peak %.3f N m; "
+              "hybrid peak Qm %.3f N m\n",
+              p.peak_qh_free_nm, p.rms_qh_free_nm, h.peak_qh_free_nm, h.rms_qh_free_nm,
+              p.peak_qh_free_nm / h.peak_qh_free_nm, p.rms_qh_free_nm / h.rms_qh_free_nm,
+              hybrid.figures.peak_qh_free_nm, passive.figures.peak_qh_nm, hybrid.figures.peak_qh_nm,
+              hybrid.figures.peak_motor_torque_nm);
+  EXPECT_TRUE(p.qh_from_truth);
+  EXPECT_GT(core::radToDeg(h.q_max_rad - h.q_min_rad), 100.0);  // the whole motion
+  EXPECT_GE(p.peak_qh_free_nm / h.peak_qh_free_nm, 3.0);         // 3.25
+  EXPECT_LT(h.rms_qh_free_nm, p.rms_qh_free_nm / 12.0);          // 13.7
   EXPECT_EQ(hybrid.events.faults, 0u) << hybrid.events.first_fault;
 }
 
 // The same sweep with an amplitude of 44 deg, which stays 1 deg clear of both soft limits
 // (190 and 280 deg): no wall acts, and the figure is the controller's transparency alone. This
 // does not replace the paper's 55 deg run above (which the target is about); it locates what that
-// run misses in the walls. Measured 2026-12-14: passive peak 2.275 N m, RMS 1.345 N m; hybrid peak
-// 0.260 N m (8.8x), RMS 0.033 N m (41x). The figures cover the sweep, t = 1..6 s: at its end the
-// target motion stops dead from about 1 rad/s, a step in the patient's intended velocity that
-// their own damping turns into a torque spike with any device, in the free range at this
-// amplitude (at 55 deg the sweep ends inside the lower wall).
+// run misses in the walls. Measured 2026-12-14, the whole run: passive peak 2.275 N m, RMS
+// 1.203 N m; hybrid peak 0.260 N m (8.8x), RMS 0.034 N m (35x); over the sweep alone the same
+// peaks, RMS 41x.
 TEST(PatientInCharge, InsideTheSoftLimitsTheHybridControlCutsThePeakMoreThanFiveTimes) {
   RunRequest request = paperSweep(RunMode::kPassive);
   request.qm_rad = core::degToRad(44.0);
-  const double from_s = request.sweep_start_s;
-  const double to_s = request.sweep_start_s + request.sweep_duration_s;
-  const RunResult passive = runSession(request, from_s, to_s);
+  const RunResult passive = runSession(request);
   request.mode = RunMode::kPatient;
-  const RunResult hybrid = runSession(request, from_s, to_s);
-  std::printf("[figures] patient in charge, sweep qm = 44 deg (no wall reached), t = 1..6 s: passive peak Qh "
+  const RunResult hybrid = runSession(request);
+  const auto& p = passive.figures;
+  const auto& h = hybrid.figures;
+  std::printf("[figures] patient in charge, sweep qm = 44 deg (no wall reached), whole run: passive peak Qh "
               "%.3f N m, RMS %.3f N m; hybrid peak %.3f N m, RMS %.3f N m; peak ratio %.1f, RMS ratio %.1f\n",
-              passive.figures.peak_qh_free_nm, passive.figures.rms_qh_free_nm, hybrid.figures.peak_qh_free_nm,
-              hybrid.figures.rms_qh_free_nm, passive.figures.peak_qh_free_nm / hybrid.figures.peak_qh_free_nm,
-              passive.figures.rms_qh_free_nm / hybrid.figures.rms_qh_free_nm);
-  // Every sample of the sweep was in the free range: no wall or end stop took part.
-  EXPECT_EQ(hybrid.figures.free_samples, hybrid.figures.samples);
-  EXPECT_EQ(passive.figures.free_samples, passive.figures.samples);
-  EXPECT_GT(core::radToDeg(hybrid.figures.q_max_rad - hybrid.figures.q_min_rad), 87.0);  // the whole sweep
-  EXPECT_GE(passive.figures.peak_qh_free_nm / hybrid.figures.peak_qh_free_nm, 5.0);  // 8.8
-  EXPECT_GE(passive.figures.rms_qh_free_nm / hybrid.figures.rms_qh_free_nm, 30.0);   // 41
+              p.peak_qh_free_nm, p.rms_qh_free_nm, h.peak_qh_free_nm, h.rms_qh_free_nm,
+              p.peak_qh_free_nm / h.peak_qh_free_nm, p.rms_qh_free_nm / h.rms_qh_free_nm);
+  // Every sample was in the free range: no wall or end stop took part.
+  EXPECT_EQ(h.free_samples, h.samples);
+  EXPECT_EQ(p.free_samples, p.samples);
+  EXPECT_GT(core::radToDeg(h.q_max_rad - h.q_min_rad), 87.0);  // the whole sweep
+  EXPECT_GE(p.peak_qh_free_nm / h.peak_qh_free_nm, 5.0);        // 8.8
+  EXPECT_GE(p.rms_qh_free_nm / h.rms_qh_free_nm, 25.0);         // 35
   EXPECT_EQ(hybrid.events.faults, 0u) << hybrid.events.first_fault;
 }
 
@@ -122,10 +131,13 @@ TEST(RobotInCharge, TracksThePaperSweepWithinOneDegreeRms) {
               f.peak_motor_torque_nm, f.rms_motor_torque_nm, f.rms_qp_nm, f.rms_qe_nm, 100.0 * f.pneumatic_share,
               electric.figures.peak_motor_torque_nm, core::radToDeg(electric.figures.rms_tracking_error_rad),
               static_cast<unsigned long long>(electric.events.faults));
-  EXPECT_GT(f.following_samples, 4700u);  // the 5 s sweep, less the 0.2 s enable ramp
+  EXPECT_GT(f.following_samples, 5700u);  // the 5 s sweep and its 1 s fade-out, less the 0.2 s enable ramp
   EXPECT_LE(core::radToDeg(f.rms_tracking_error_rad), 1.0);
   EXPECT_LE(core::radToDeg(f.peak_tracking_error_rad), 3.0);
   EXPECT_LE(f.peak_motor_torque_nm, 0.7866);  // min(drive peak, gearhead limit)
+  // 0.590: the motor does not saturate. (It did, at 0.787, when the sweep stopped dead from
+  // 0.9 rad/s at its end; the fade-out brings the arm to rest at q0 instead.)
+  EXPECT_LT(f.peak_motor_torque_nm, 0.70);
   EXPECT_LE(f.rms_motor_torque_nm, 0.434);    // the continuous limit
   EXPECT_GT(f.pneumatic_share, 0.3);
   EXPECT_EQ(hybrid.events.faults, 0u) << hybrid.events.first_fault;

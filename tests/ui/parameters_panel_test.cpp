@@ -8,6 +8,10 @@
 #include <QSignalSpy>
 #include <QtTest>
 
+#include <cmath>
+#include <numbers>
+
+#include "core/control/trajectory.h"
 #include "core/profile/device_profile.h"
 #include "ui/field_row.h"
 #include "ui/mode_panel.h"
@@ -24,6 +28,7 @@ class ParametersPanelTest : public QObject {
   void eachModeShowsOnlyItsSettings();
   void balanceGravityShowsThePressuresItComputes();
   void applyEmitsTheSettingsAndThenShowsThemInForce();
+  void theMotionStartsAndEndsAtRest();
 
  private:
   core::DeviceProfile profile_ = core::defaultProfile();
@@ -114,6 +119,25 @@ void ParametersPanelTest::applyEmitsTheSettingsAndThenShowsThemInForce() {
   panel.setApplied(config);
   QVERIFY(!panel.pending());
   QVERIFY(!panel.applyButton()->isEnabled());
+}
+
+// A harmonic of whole periods would end at q0 at full speed and start with it: the panel's motion
+// fades in over its first period and out over one more, so it starts and ends at rest.
+void ParametersPanelTest::theMotionStartsAndEndsAtRest() {
+  ParametersPanel panel(joint(), profile_.gravity_m_s2);
+  panel.setMode(core::ControlMode::kRobotInCharge);
+  const core::TrajectorySpec t = panel.config().trajectory;
+  QCOMPARE(t.kind, core::TrajectoryKind::kHarmonic);
+  const double period_s = 2.0 * std::numbers::pi / t.omega_start_rad_s;  // 4 s at 0.25 Hz
+  QCOMPARE(t.fade_in_s, period_s);
+  QCOMPARE(t.fade_out_s, period_s);
+  const core::TrajectorySample start = core::evaluateTrajectory(t, 0.0);
+  const core::TrajectorySample end = core::evaluateTrajectory(t, core::trajectoryEndS(t));
+  QCOMPARE(start.qd_rad_s, 0.0);
+  QVERIFY(end.finished);
+  QCOMPARE(end.q_rad, t.q0_rad);
+  // Just before the end the motion has all but stopped (it would be qm w = 0.82 rad/s).
+  QVERIFY(std::abs(core::evaluateTrajectory(t, core::trajectoryEndS(t) - 0.01).qd_rad_s) < 1e-3);
 }
 
 }  // namespace hybridarm::ui
