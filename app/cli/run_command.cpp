@@ -200,8 +200,8 @@ int runRunCommand(const QStringList& args) {
 
   // Qh in the free range (between the soft limits) measures the exoskeleton's impedance alone;
   // beyond them the patient also feels the virtual walls and the end stops, by design.
-  core::ControlFiguresAccumulator figures(0, kDrivenStateCode, session.limits.range.soft_min_rad,
-                                          session.limits.range.soft_max_rad);
+  const core::RangeLimits& free_range = session.limits.range;
+  core::ControlFiguresAccumulator figures(0, kDrivenStateCode, free_range.soft_min_rad, free_range.soft_max_rad);
   core::HeadlessRunOptions options;
   options.duration_s = request.duration_s;
   options.realtime = request.realtime;
@@ -280,8 +280,8 @@ int runRunCommand(const QStringList& args) {
                   {"overruns", static_cast<qint64>(summary.loop.overruns)},
                   {"peak_qh_nm", f.peak_qh_nm},
                   {"rms_qh_nm", f.rms_qh_nm},
-                  {"free_range_min_deg", deg(session.limits.range.soft_min_rad)},
-                  {"free_range_max_deg", deg(session.limits.range.soft_max_rad)},
+                  {"free_range_min_deg", deg(free_range.soft_min_rad)},
+                  {"free_range_max_deg", deg(free_range.soft_max_rad)},
                   {"free_range_samples", static_cast<qint64>(f.free_samples)},
                   {"peak_qh_free_nm", f.peak_qh_free_nm},
                   {"rms_qh_free_nm", f.rms_qh_free_nm},
@@ -323,7 +323,7 @@ int runRunCommand(const QStringList& args) {
               f.peak_qh_nm, f.rms_qh_nm);
   if (f.free_samples > 0) {
     std::printf("  inside the soft limits (%.1f .. %.1f deg, %llu samples, no wall acting): peak %.3f N m, RMS %.3f N m\n",
-                deg(session.limits.range.soft_min_rad), deg(session.limits.range.soft_max_rad),
+                deg(free_range.soft_min_rad), deg(free_range.soft_max_rad),
                 static_cast<unsigned long long>(f.free_samples), f.peak_qh_free_nm, f.rms_qh_free_nm);
   }
   if (f.driven_samples > 0) {

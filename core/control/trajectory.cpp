@@ -53,11 +53,10 @@ TrajectorySample modulated(const TrajectorySpec& s, double t, double phi, double
 /// Past the motion's end (t >= duration): the fade-out at the final frequency w_end from the
 /// phase phi_end, then the final position at rest (q0 once faded out).
 TrajectorySample ending(const TrajectorySpec& s, double t, double phi_end, double w_end) {
+  if (s.fade_out_s <= 0.0) return holdAt(s.q0_rad + envelope(s, s.duration_s).a * std::sin(phi_end));
   const double tau = t - s.duration_s;
-  const double phi = phi_end + w_end * std::min(tau, std::max(s.fade_out_s, 0.0));
-  if (s.fade_out_s <= 0.0) return holdAt(s.q0_rad + envelope(s, s.duration_s).a * std::sin(phi));
   if (tau >= s.fade_out_s) return holdAt(s.q0_rad);
-  return modulated(s, fadeOut(s, tau), phi, w_end, 0.0);
+  return modulated(s, fadeOut(s, tau), phi_end + w_end * tau, w_end, 0.0);
 }
 
 TrajectorySample harmonic(const TrajectorySpec& s, double t) {
