@@ -123,7 +123,7 @@ std::uint32_t CommandLimiter::limitWalls(const JointSnapshot& s, double& tau) no
     const double depth =
         (range_.soft_min_rad - s.q_rad) / (range_.soft_min_rad - range_.hard_min_rad);
     if (tau < 0.0) tau *= std::clamp(1.0 - depth, 0.0, 1.0);
-    const double spring = range_.wall_stiffness_nm_per_rad * std::max(wall_lo_rad_ - s.q_rad, 0.0);
+    const double spring = wallSpringTorque(range_, wall_lo_rad_ - s.q_rad);
     const double push = spring + range_.wall_damping_nms_per_rad * std::max(-s.qd_rad_s, 0.0);
     tau += motorTorqueFor(push, s.qd_rad_s);
     bits |= limitBit(SafetyLimit::kSoftWallLower);
@@ -131,7 +131,7 @@ std::uint32_t CommandLimiter::limitWalls(const JointSnapshot& s, double& tau) no
     const double depth =
         (s.q_rad - range_.soft_max_rad) / (range_.hard_max_rad - range_.soft_max_rad);
     if (tau > 0.0) tau *= std::clamp(1.0 - depth, 0.0, 1.0);
-    const double spring = range_.wall_stiffness_nm_per_rad * std::max(s.q_rad - wall_hi_rad_, 0.0);
+    const double spring = wallSpringTorque(range_, s.q_rad - wall_hi_rad_);
     const double push = -(spring + range_.wall_damping_nms_per_rad * std::max(s.qd_rad_s, 0.0));
     tau += motorTorqueFor(push, s.qd_rad_s);
     bits |= limitBit(SafetyLimit::kSoftWallUpper);

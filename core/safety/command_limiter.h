@@ -1,13 +1,14 @@
 #pragma once
 /// The supervisor's edits of the controller's joint command while Running, and the pressure
 /// relief that applies in every state. Motor torque, in this order: the virtual walls (outward
-/// torque scaled down across the wall, a spring-damper pushing back), the velocity limit (torque
-/// along the motion cut, a brake added), the joint torque limit, the motor peak and the thermal
-/// foldback. Bundles: openings clamped to [0, 1], set-points to [0, max - relief hysteresis], and
-/// in a wall zone the bundle that pulls outward may not be inflated. Joint torques become motor
-/// torques through the paper's (16) Qm = Qe C / n, with C chosen by the power-flow direction
-/// (core/model/drive_train.h). Units: rad, rad/s, N m at the motor axis unless a name says joint,
-/// kPa gauge. Real-time safe: noexcept, allocation-free; one owner thread; no throw.
+/// torque scaled down across the wall, a spring with a soft onset and a damper pushing back), the
+/// velocity limit (torque along the motion cut, a brake added), the joint torque limit, the motor
+/// peak and the thermal foldback. Bundles: openings clamped to [0, 1], set-points to
+/// [0, max - relief hysteresis], and in a wall zone the bundle that pulls outward may not be
+/// inflated. Joint torques become motor torques through the paper's (16) Qm = Qe C / n, with C
+/// chosen by the power-flow direction (core/model/drive_train.h). Units: rad, rad/s, N m at the
+/// motor axis unless a name says joint, kPa gauge. Real-time safe: noexcept, allocation-free; one
+/// owner thread; no throw.
 
 #include <array>
 #include <cstdint>

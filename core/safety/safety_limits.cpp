@@ -16,6 +16,7 @@ namespace {
 // Project choices, each argued in docs/safety.md ("Defaults").
 constexpr double kSoftMarginDeg = 10.0;
 constexpr double kHardMarginDeg = 1.0;
+constexpr double kWallOnsetDeg = 4.0;
 constexpr double kVelocityLimitRadS = std::numbers::pi;  // 180 deg/s
 constexpr double kVelocityFaultFactor = 1.5;
 constexpr double kVelocityFilterHz = 50.0;
@@ -82,6 +83,10 @@ void validateRange(const RangeLimits& r) {
   positive("range.wall_stiffness_nm_per_rad", r.wall_stiffness_nm_per_rad);
   require(std::isfinite(r.wall_damping_nms_per_rad) && r.wall_damping_nms_per_rad >= 0.0,
           "range.wall_damping_nms_per_rad", r.wall_damping_nms_per_rad, "finite and >= 0");
+  const double zone = std::min(r.soft_min_rad - r.hard_min_rad, r.hard_max_rad - r.soft_max_rad);
+  require(std::isfinite(r.wall_onset_rad) && r.wall_onset_rad >= 0.0 && r.wall_onset_rad < zone,
+          "range.wall_onset_rad", r.wall_onset_rad,
+          ">= 0 and less than the narrower wall zone (soft to hard limit)");
 }
 
 void validateVelocity(const VelocityLimits& v) {
@@ -171,6 +176,27 @@ void validateSafeState(const SafeStateParams& s) {
 
 }  // namespace
 
+double wallSpringTorque(const RangeLimits& range, double depth_rad) noexcept {
+  if (!(depth_rad > 0.0)) return 0.0;
+  const double k = range.wall_stiffness_nm_per_rad;
+  const double d = range.wall_onset_rad;
+  if (depth_rad >= d) return k * (depth_rad - 0.5 * d);
+  return k * depth_rad * depth_rad / (2.0 * d);
+}
+
+double equalEnergyWallStiffness(double max_torque_nm, double zone_rad, double onset_rad) noexcept {
+  // With F = max_torque, Z = zone, d = onset and the cap reached at x1 = d/2 + F/K (in [d, Z]),
+  // the stored energy is K d^2/24 + F Z - F d/2 - F^2/(2K); equal to F Z / 2 when
+  // K^2 d^2 + 12 F (Z - d) K - 12 F^2 = 0, whose positive root is below.
+  const double f = max_torque_nm;
+  const double z = zone_rad;
+  const double d = onset_rad;
+  if (!(d > 0.0)) return f / z;
+  const double r = z - d;
+  // 6 F / d^2 (sqrt(r^2 + d^2/3) - r), written without the cancellation for a small onset.
+  return 2.0 * f / (std::sqrt(r * r + d * d / 3.0) + r);
+}
+
 SafetyLimits defaultSafetyLimits(const JointProfile& joint) {
   const JointGeometry& g = joint.params.geometry;
   const DriveTrainParams& d = joint.params.drive_train;
@@ -194,12 +220,17 @@ SafetyLimits defaultSafetyLimits(const JointProfile& joint) {
              g.range_max_rad - hard,
              0.0,
              0.0};
-  // The wall reaches the joint torque limit at the hard limit; critically damped with the
-  // heaviest load (exoskeleton + arm) and the motor's inertia reflected through n.
-  l.range.wall_stiffness_nm_per_rad = l.torque.joint_torque_nm / (soft - hard);
+  // The wall starts soft (its stiffness rises from zero over the onset) and then stiffens, so that
+  // up to the hard limit it stores what a linear spring reaching the joint torque limit at the
+  // hard limit would; damped critically for that linear spring with the heaviest load
+  // (exoskeleton + arm) and the motor's inertia reflected through n.
+  const double linear_stiffness = l.torque.joint_torque_nm / (soft - hard);
+  l.range.wall_onset_rad = degToRad(kWallOnsetDeg);
+  l.range.wall_stiffness_nm_per_rad =
+      equalEnergyWallStiffness(l.torque.joint_torque_nm, soft - hard, l.range.wall_onset_rad);
   const double inertia = joint.loads.exoskeleton_with_arm.inertia_kgm2 +
                          (d.rotor_inertia_kgm2 + d.gearhead_inertia_kgm2) * n * n;
-  l.range.wall_damping_nms_per_rad = 2.0 * std::sqrt(l.range.wall_stiffness_nm_per_rad * inertia);
+  l.range.wall_damping_nms_per_rad = 2.0 * std::sqrt(linear_stiffness * inertia);
 
   l.velocity.limit_rad_s = kVelocityLimitRadS;
   l.velocity.fault_rad_s = kVelocityFaultFactor * kVelocityLimitRadS;

@@ -17,9 +17,26 @@ struct RangeLimits {
   double soft_max_rad = 0.0;               ///< above it the upper wall pushes back
   double hard_min_rad = 0.0;               ///< below it, while driving: FaultCode::kJointHardLimit
   double hard_max_rad = 0.0;               ///< above it, while driving: FaultCode::kJointHardLimit
-  double wall_stiffness_nm_per_rad = 0.0;  ///< joint torque per rad of penetration
+  /// The wall's stiffness beyond its onset [joint N m per rad of penetration]: wallSpringTorque().
+  double wall_stiffness_nm_per_rad = 0.0;
   double wall_damping_nms_per_rad = 0.0;   ///< joint torque per rad/s, only while moving outward
+  /// Depth over which the wall's stiffness rises from zero to wall_stiffness [rad]; 0: a linear
+  /// spring from the wall's start. Less than either wall zone (soft to hard limit).
+  double wall_onset_rad = 0.0;
 };
+
+/// The wall's spring at penetration depth x >= 0 [rad] (docs/safety.md, "Limits"): with onset
+/// d > 0, K x^2 / (2 d) up to d, where its stiffness has risen linearly from 0 to K, then
+/// K (x - d / 2); with d = 0, K x. Joint N m, not yet limited to the joint torque limit; 0 for
+/// x <= 0. Real-time safe.
+[[nodiscard]] double wallSpringTorque(const RangeLimits& range, double depth_rad) noexcept;
+
+/// The stiffness K that makes a wall with this onset store, up to the end of a zone `zone_rad`
+/// deep and capped at `max_torque_nm`, the same energy as the linear spring that reaches
+/// max_torque_nm at the zone's end (max_torque_nm zone_rad / 2) [N m/rad]. onset 0: max / zone.
+/// Requires 0 <= onset <= 3/4 zone (beyond it the cap is reached inside the onset).
+[[nodiscard]] double equalEnergyWallStiffness(double max_torque_nm, double zone_rad,
+                                              double onset_rad) noexcept;
 
 /// The joint-velocity limit on the supervisor's own estimate.
 struct VelocityLimits {

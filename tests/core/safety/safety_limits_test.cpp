@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -34,9 +35,12 @@ TEST(SafetyLimits, DefaultsFollowTheProfile) {
   EXPECT_NEAR(radToDeg(l.range.hard_max_rad), 289.0, 1e-9);
   // Joint torque: the gearhead's 7 N m through the 2:1 belt.
   EXPECT_NEAR(l.torque.joint_torque_nm, 14.0, 1e-12);
-  // K = 14 N m / 9 deg = 14 / 0.15708 = 89.13 N m/rad.
-  EXPECT_NEAR(l.range.wall_stiffness_nm_per_rad, 14.0 / degToRad(9.0), 1e-9);
-  EXPECT_NEAR(l.range.wall_stiffness_nm_per_rad, 89.13, 0.01);
+  // The wall's onset is 4 deg; beyond it K = 2 F / (sqrt(r^2 + d^2/3) + r) with F = 14 N m,
+  // d = 4 deg = 0.06981 rad, r = 9 - 4 deg = 0.08727 rad: 28 / (0.09613 + 0.08727) = 152.68
+  // N m/rad.
+  EXPECT_NEAR(radToDeg(l.range.wall_onset_rad), 4.0, 1e-9);
+  EXPECT_NEAR(l.range.wall_stiffness_nm_per_rad, 152.68, 0.01);
+  // Damped critically for the linear spring 14 N m / 9 deg = 89.13 N m/rad it replaces:
   // J = 0.594 + (1.70e-5 + 5.1e-7) 20^2 = 0.601 kg m^2; D = 2 sqrt(89.13 * 0.601) = 14.64.
   EXPECT_NEAR(l.range.wall_damping_nms_per_rad, 14.64, 0.01);
   EXPECT_NEAR(l.torque.motor_nominal_nm, 0.434, 1e-12);
@@ -51,6 +55,64 @@ TEST(SafetyLimits, DefaultsFollowTheProfile) {
   EXPECT_DOUBLE_EQ(l.pressure.fault_margin_kpa, 60.0);
   EXPECT_DOUBLE_EQ(l.plausibility.pressure_max_kpa, 900.0);
   EXPECT_NO_THROW(validateForJoint(l, j2()));
+}
+
+// The wall's spring (docs/safety.md, "Limits"): it starts with neither force nor stiffness, its
+// force and stiffness are continuous where the onset ends, and up to the hard limit, capped at the
+// joint torque limit, it stores what the linear spring reaching that limit at the hard limit does.
+TEST(SafetyLimits, TheWallStartsSoftAndStoresTheLinearWallsEnergy) {
+  const RangeLimits r = defaultSafetyLimits(j2()).range;
+  const double k = r.wall_stiffness_nm_per_rad;
+  const double d = r.wall_onset_rad;
+  EXPECT_EQ(wallSpringTorque(r, 0.0), 0.0);
+  EXPECT_EQ(wallSpringTorque(r, -0.01), 0.0);
+  EXPECT_EQ(wallSpringTorque(r, std::nan("")), 0.0);
+  const double h = 1e-7;
+  EXPECT_LT(wallSpringTorque(r, h) / h, 1e-3);  // no stiffness at the wall's start (K h / 2d)
+  // 0.05 rad: 152.68 x 0.05^2 / (2 x 0.06981) = 2.734 N m.
+  EXPECT_NEAR(wallSpringTorque(r, 0.05), 2.734, 1e-3);
+  EXPECT_NEAR(wallSpringTorque(r, d - h), wallSpringTorque(r, d + h), 1e-4);
+  const double slope_in = (wallSpringTorque(r, d - h) - wallSpringTorque(r, d - 2 * h)) / h;
+  const double slope_out = (wallSpringTorque(r, d + 2 * h) - wallSpringTorque(r, d + h)) / h;
+  EXPECT_NEAR(slope_in, k, 1e-3 * k);
+  EXPECT_NEAR(slope_out, k, 1e-3 * k);
+  // It reaches 14 N m at d/2 + 14/K = 2 deg + 5.254 deg = 7.25 deg, before the hard limit (9 deg).
+  const double zone = r.soft_min_rad - r.hard_min_rad;
+  EXPECT_NEAR(radToDeg(0.5 * d + 14.0 / k), 7.254, 1e-3);
+  EXPECT_GT(wallSpringTorque(r, degToRad(7.3)), 14.0);
+  EXPECT_LT(wallSpringTorque(r, degToRad(7.2)), 14.0);
+  // Weaker than the linear wall (89.13 N m/rad) up to K d / 2 / (K - 89.13) = 4.80 deg, stronger
+  // beyond.
+  const double linear = 14.0 / zone;
+  EXPECT_LT(wallSpringTorque(r, degToRad(4.75)), linear * degToRad(4.75));
+  EXPECT_GT(wallSpringTorque(r, degToRad(4.85)), linear * degToRad(4.85));
+  // The energy up to the hard limit, the force capped at 14 N m: the linear wall's 14 x zone / 2.
+  const int steps = 100000;
+  double energy = 0.0;
+  for (int i = 0; i < steps; ++i) {
+    const double x = (i + 0.5) * zone / steps;
+    energy += std::min(wallSpringTorque(r, x), 14.0) * zone / steps;
+  }
+  EXPECT_NEAR(energy, 0.5 * 14.0 * zone, 1e-6);
+  // Without an onset: the linear spring.
+  EXPECT_NEAR(equalEnergyWallStiffness(14.0, zone, 0.0), linear, 1e-12);
+  EXPECT_NEAR(equalEnergyWallStiffness(14.0, zone, 1e-9), linear, 1e-6);
+  RangeLimits lin = r;
+  lin.wall_onset_rad = 0.0;
+  lin.wall_stiffness_nm_per_rad = linear;
+  EXPECT_NEAR(wallSpringTorque(lin, 0.05), linear * 0.05, 1e-12);
+}
+
+TEST(SafetyLimits, AWallOnsetOutsideTheZoneIsRefused) {
+  const SafetyLimits good = defaultSafetyLimits(j2());
+  for (const double onset : {-0.01, degToRad(9.0), degToRad(20.0), std::nan("")}) {
+    SafetyLimits l = good;
+    l.range.wall_onset_rad = onset;
+    EXPECT_NE(messageOf(l).find("SafetyLimits.range.wall_onset_rad"), std::string::npos) << onset;
+  }
+  SafetyLimits l = good;
+  l.range.wall_onset_rad = 0.0;  // a linear wall is allowed
+  EXPECT_NO_THROW(validate(l));
 }
 
 TEST(SafetyLimits, ValidateNamesTheField) {

@@ -94,10 +94,11 @@ TEST(SupervisorLimits, TheLowerWallPushesBackAndFadesOutwardTorque) {
   const RangeLimits& r = b.supervisor.limits().range;
   moveTo(b, r.soft_min_rad - 0.05);
   CommandFrame out = b.step(motorFrame(0.0));
-  // Spring 89.13 N m/rad x 0.05 rad = 4.457 N m at the joint; at rest C = 1/eta: 4.457 / 17.8.
-  const double push = r.wall_stiffness_nm_per_rad * 0.05 / (kN * kEta);
+  // 0.05 rad is inside the 4 deg onset: 152.68 N m/rad x 0.05^2 / (2 x 0.06981) = 2.734 N m at
+  // the joint; at rest C = 1/eta: 2.734 / 17.8.
+  const double push = wallSpringTorque(r, 0.05) / (kN * kEta);
   EXPECT_NEAR(out.joints[0].motor_torque_nm, push, 1e-6);
-  EXPECT_NEAR(push, 0.2504, 1e-4);
+  EXPECT_NEAR(push, 0.1536, 1e-4);
   EXPECT_TRUE(has(b.status(), SafetyLimit::kSoftWallLower));
   // Outward -0.4 N m is scaled by 1 - 0.05 / (9 deg = 0.1571 rad) = 0.682.
   out = b.step(motorFrame(-0.4));
@@ -114,8 +115,7 @@ TEST(SupervisorLimits, TheUpperWallIsTheMirrorImage) {
   const RangeLimits& r = b.supervisor.limits().range;
   moveTo(b, r.soft_max_rad + 0.05);
   const CommandFrame out = b.step(motorFrame(0.0));
-  EXPECT_NEAR(out.joints[0].motor_torque_nm, -r.wall_stiffness_nm_per_rad * 0.05 / (kN * kEta),
-              1e-6);
+  EXPECT_NEAR(out.joints[0].motor_torque_nm, -wallSpringTorque(r, 0.05) / (kN * kEta), 1e-6);
   EXPECT_TRUE(has(b.status(), SafetyLimit::kSoftWallUpper));
 }
 
@@ -129,13 +129,14 @@ TEST(SupervisorLimits, AJointThatStartsInsideAWallIsNotPushedOutButHeld) {
   EXPECT_NEAR(out.joints[0].motor_torque_nm, 0.0, 1e-12);  // no jolt at start
   moveTo(b, r.soft_min_rad - 0.12);  // 0.02 rad further out: the spring acts from the start angle
   out = b.step(motorFrame(0.0));
-  EXPECT_NEAR(out.joints[0].motor_torque_nm, r.wall_stiffness_nm_per_rad * 0.02 / (kN * kEta),
-              1e-6);
+  // Its onset starts there too: 152.68 x 0.02^2 / (2 x 0.06981) = 0.4374 N m, / 17.8.
+  const double push = wallSpringTorque(r, 0.02) / (kN * kEta);
+  EXPECT_NEAR(out.joints[0].motor_torque_nm, push, 1e-6);
+  EXPECT_NEAR(push, 0.02457, 1e-5);
   moveTo(b, r.soft_min_rad - 0.03);  // the wall ratchets behind the joint as it leaves
   moveTo(b, r.soft_min_rad - 0.05);
   out = b.step(motorFrame(0.0));
-  EXPECT_NEAR(out.joints[0].motor_torque_nm, r.wall_stiffness_nm_per_rad * 0.02 / (kN * kEta),
-              1e-6);
+  EXPECT_NEAR(out.joints[0].motor_torque_nm, push, 1e-6);
 }
 
 TEST(SupervisorLimits, BeyondAHardLimitWhileRunningFaults) {

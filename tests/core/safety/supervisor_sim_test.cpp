@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "tests/core/safety/sim_rig.h"
 
@@ -336,4 +337,78 @@ TEST(SimSupervisor, AStopRequestBrakesTheArmThenReadyHoldsIt) {
 }
 
 }  // namespace
+
+/// The deepest penetration past the soft limit when a constant motor torque drives the joint at
+/// the velocity limit into the wall at one end, with `limits`; and whether anything faulted.
+struct WallStop {
+  double depth_rad = 0.0;
+  double hold_depth_rad = 0.0;  ///< where it rests at the end
+  bool faulted = false;
+};
+
+WallStop stopInTheWall(const SafetyLimits& limits, bool with_arm, double motor_torque_nm) {
+  RigOptions o;
+  const JointProfile j = defaultProfile().joints.at(0);
+  const LoadParams load = with_arm ? j.loads.exoskeleton_with_arm : j.loads.exoskeleton;
+  o.load = with_arm ? device::LoadChoice::kExoskeletonWithArm : device::LoadChoice::kExoskeleton;
+  o.pb0_kpa = testing::balancePbKpa(j, load, o.q0_deg * kDeg);
+  SimRig rig(o, &limits);
+  rig.handler.law = [j, load, motor_torque_nm](const SensorFrame& f, JointCommand& c) {
+    c.enable = true;
+    c.motor_torque_nm = motor_torque_nm;
+    c.bundle_a = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0, 0.0};
+    c.bundle_b = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0,
+                  testing::balancePbKpa(j, load, f.joints[0].q_rad)};
+  };
+  rig.armAndStart();
+  rig.run(3000);
+  const RangeLimits& r = limits.range;
+  WallStop w;
+  for (const CycleRow& row : rig.rows()) {
+    const double depth =
+        motor_torque_nm > 0 ? row.q_rad - r.soft_max_rad : r.soft_min_rad - row.q_rad;
+    w.depth_rad = std::max(w.depth_rad, depth);
+    w.faulted = w.faulted || faulted(row);
+  }
+  const double q_end = rig.rows().back().q_rad;
+  w.hold_depth_rad = motor_torque_nm > 0 ? q_end - r.soft_max_rad : r.soft_min_rad - q_end;
+  return w;
+}
+
+// docs/safety.md, "Limits": the wall's soft onset against the linear wall it replaced (the same
+// energy up to the hard limit). A constant motor torque drives the joint at the velocity limit into
+// either end, the bare exoskeleton and with the patient's arm (bundle b balancing it). Measured:
+// bare, +-0.3 / +-0.6 N m: soft onset 3.19 / 2.57 / 4.22 / 3.72 deg deep, linear 2.46 / 1.76 /
+// 3.98 / 3.30 deg (the onset is weaker up to 4.8 deg: a moderate push rests up to 0.8 deg
+// deeper); with the arm the damper stops it, to the same depth within 0.01 deg (-0.3: 5.98,
+// -0.6: 7.93 deg), and at the upper end, where gravity and 5-11 N m drive the heavy arm, both
+// reach the hard limit and fault.
+TEST(SimSupervisor, TheSoftOnsetWallStopsWhatTheLinearWallStoppedAtMostADegreeDeeper) {
+  const SafetyLimits soft = defaultSafetyLimits(defaultProfile().joints.at(0));
+  SafetyLimits linear = soft;
+  linear.range.wall_onset_rad = 0.0;
+  linear.range.wall_stiffness_nm_per_rad = 14.0 / (9.0 * kDeg);
+  for (const bool arm : {false, true}) {
+    for (const double tau : {0.3, -0.3, 0.6, -0.6}) {
+      const WallStop a = stopInTheWall(soft, arm, tau);
+      const WallStop b = stopInTheWall(linear, arm, tau);
+      SCOPED_TRACE(::testing::Message() << "arm " << arm << ", motor torque " << tau
+                                        << " N m: soft onset " << a.depth_rad / kDeg
+                                        << " deg, linear " << b.depth_rad / kDeg << " deg");
+      EXPECT_EQ(a.faulted, b.faulted);
+      EXPECT_LT(a.depth_rad, b.depth_rad + 1.0 * kDeg);
+      if (!a.faulted) {
+        EXPECT_LT(a.depth_rad, 9.0 * kDeg);  // stopped before the hard limit
+        EXPECT_GT(a.hold_depth_rad, 0.0);    // and held in the wall
+      }
+      if (arm) {
+        EXPECT_NEAR(a.depth_rad, b.depth_rad, 0.05 * kDeg);  // the damper did it
+      }
+    }
+  }
+  // Without the arm nothing reaches the hard limit; with it, the upper end does for both walls.
+  EXPECT_FALSE(stopInTheWall(soft, false, 0.6).faulted);
+  EXPECT_TRUE(stopInTheWall(soft, true, 0.6).faulted);
+}
+
 }  // namespace hybridarm::core
