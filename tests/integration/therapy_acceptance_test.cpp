@@ -62,14 +62,14 @@ RunRequest paperSweep(RunMode mode) {
   return r;
 }
 
-// Target of #4: peak reduced at least 5x; not met. Counted over the paper's sweep, t = 1..6 s.
-// Measured 2026-12-14 (docs/control.md), estimator at 100 Hz: passive peak 2.543 N m, RMS
-// 1.553 N m; hybrid peak 0.782 N m (3.25x), RMS 0.113 N m (13.7x). The peaks that remain are the
-// few cycles after each virtual-wall exit at both ends of the 55 deg sweep, which spans J2's whole
-// range. Even the simulator's exact acceleration, fed to the inertia feed-forward one sample late,
-// gives only 3.7x (at the sample, 5.5x): the target needs an acceleration no angle-only estimate
-// can give. The assertions hold what is achieved, less a small margin. The whole run adds the
-// fade-out after the sweep, a further second at 6 rad/s through both walls (hybrid peak 1.04 N m).
+// Target of #4: peak reduced at least 5x. Counted over the paper's sweep, t = 1..6 s, inside the
+// soft limits. Measured 2026-12-15 (docs/control.md), estimator at 100 Hz, seed 1: passive peak
+// 2.543 N m, RMS 1.553 N m; hybrid peak 0.439 N m (5.79x), RMS 0.056 N m (27.6x); seeds 2-5:
+// 5.86-6.17x. The 55 deg sweep spans J2's whole range, so the patient meets the virtual walls at
+// both ends; the largest free-range torques are the few cycles after each wall exit. With the
+// former linear wall (stiff from the soft limit) the arm left it slower than the patient meant and
+// the peak was 0.782 N m (3.25x); the wall's soft onset lets it leave in step (docs/safety.md).
+// The whole run adds the fade-out after the sweep, a further second at 6 rad/s through both walls.
 TEST(PatientInCharge, HybridControlCutsTheInteractionTorque) {
   // An active patient performs the paper's sweep (q0 = 235 deg, qm = 55 deg, omega 1 -> 6 rad/s).
   // Passive drives: the patient overcomes the exoskeleton's impedance, eq (14). Hybrid: Q = Qr.
@@ -87,17 +87,17 @@ TEST(PatientInCharge, HybridControlCutsTheInteractionTorque) {
               hybrid.figures.peak_motor_torque_nm);
   EXPECT_TRUE(p.qh_from_truth);
   EXPECT_GT(core::radToDeg(h.q_max_rad - h.q_min_rad), 100.0);  // the whole motion
-  EXPECT_GE(p.peak_qh_free_nm / h.peak_qh_free_nm, 3.0);         // 3.25
-  EXPECT_LT(h.rms_qh_free_nm, p.rms_qh_free_nm / 12.0);          // 13.7
+  EXPECT_GE(p.peak_qh_free_nm / h.peak_qh_free_nm, 5.0);         // 5.79
+  EXPECT_GE(p.rms_qh_free_nm / h.rms_qh_free_nm, 20.0);          // 27.6
+  EXPECT_LT(hybrid.figures.peak_qh_free_nm, p.peak_qh_free_nm / 5.0);  // the fade-out too: 0.439
   EXPECT_EQ(hybrid.events.faults, 0u) << hybrid.events.first_fault;
 }
 
 // The same sweep with an amplitude of 44 deg, which stays 1 deg clear of both soft limits
-// (190 and 280 deg): no wall acts, and the figure is the controller's transparency alone. This
-// does not replace the paper's 55 deg run above (which the target is about); it locates what that
-// run misses in the walls. Measured 2026-12-14, the whole run: passive peak 2.275 N m, RMS
-// 1.203 N m; hybrid peak 0.260 N m (8.8x), RMS 0.034 N m (35x); over the sweep alone the same
-// peaks, RMS 41x.
+// (190 and 280 deg): no wall acts, and the figure is the controller's transparency alone, beside
+// the paper's 55 deg run above (which the target is about). Measured 2026-12-14, the whole run:
+// passive peak 2.275 N m, RMS 1.203 N m; hybrid peak 0.260 N m (8.8x), RMS 0.034 N m (35x); over
+// the sweep alone the same peaks, RMS 41x.
 TEST(PatientInCharge, InsideTheSoftLimitsTheHybridControlCutsThePeakMoreThanFiveTimes) {
   RunRequest request = paperSweep(RunMode::kPassive);
   request.qm_rad = core::degToRad(44.0);
