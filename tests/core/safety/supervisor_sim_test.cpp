@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "tests/core/safety/sim_rig.h"
 
@@ -336,8 +335,6 @@ TEST(SimSupervisor, AStopRequestBrakesTheArmThenReadyHoldsIt) {
   EXPECT_EQ(rig.find(faulted), rig.rows().size());
 }
 
-}  // namespace
-
 /// The deepest penetration past the soft limit when a constant motor torque drives the joint at
 /// the velocity limit into the wall at one end, with `limits`; and whether anything faulted.
 struct WallStop {
@@ -379,10 +376,10 @@ WallStop stopInTheWall(const SafetyLimits& limits, bool with_arm, double motor_t
 // energy up to the hard limit). A constant motor torque drives the joint at the velocity limit into
 // either end, the bare exoskeleton and with the patient's arm (bundle b balancing it). Measured:
 // bare, +-0.3 / +-0.6 N m: soft onset 3.19 / 2.57 / 4.22 / 3.72 deg deep, linear 2.46 / 1.76 /
-// 3.98 / 3.30 deg (the onset is weaker up to 4.8 deg: a moderate push rests up to 0.8 deg
-// deeper); with the arm the damper stops it, to the same depth within 0.01 deg (-0.3: 5.98,
-// -0.6: 7.93 deg), and at the upper end, where gravity and 5-11 N m drive the heavy arm, both
-// reach the hard limit and fault.
+// 3.98 / 3.30 deg (the onset is weaker up to 4.8 deg: a moderate push rests up to 0.81 deg
+// deeper); with the arm the damper stops it at the lower end, to the same depth within 0.01 deg
+// (-0.3: 5.98, -0.6: 7.93 deg), and at the upper end the heavy arm reaches the hard limit with
+// either wall, where the hard-limit fault acts.
 TEST(SimSupervisor, TheSoftOnsetWallStopsWhatTheLinearWallStoppedAtMostADegreeDeeper) {
   const SafetyLimits soft = defaultSafetyLimits(defaultProfile().joints.at(0));
   SafetyLimits linear = soft;
@@ -411,4 +408,5 @@ TEST(SimSupervisor, TheSoftOnsetWallStopsWhatTheLinearWallStoppedAtMostADegreeDe
   EXPECT_TRUE(stopInTheWall(soft, true, 0.6).faulted);
 }
 
+}  // namespace
 }  // namespace hybridarm::core
