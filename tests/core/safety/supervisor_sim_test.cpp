@@ -27,6 +27,18 @@ void constantTorque(SimRig& rig, double torque_nm) {
   };
 }
 
+/// A constant motor torque while bundle b is held at the pressure that balances `load` at the
+/// measured angle (bundle a empty).
+void balancedConstantTorque(SimRig& rig, const LoadParams& load, double torque_nm) {
+  rig.handler.law = [j = rig.joint(), load, torque_nm](const SensorFrame& f, JointCommand& c) {
+    c.enable = true;
+    c.motor_torque_nm = torque_nm;
+    c.bundle_a = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0, 0.0};
+    c.bundle_b = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0,
+                  testing::balancePbKpa(j, load, f.joints[0].q_rad)};
+  };
+}
+
 double maxOf(const SimRig& rig, std::size_t from, std::size_t to, double (*f)(const CycleRow&)) {
   double m = -1e300;
   for (std::size_t i = from; i < to && i < rig.rows().size(); ++i)
@@ -211,16 +223,8 @@ TEST(SimSupervisor, ReliefHoldsAMuscleBelowItsMaximumOnAnOverPressuredSupply) {
 /// The fastest motion the supervisor allows (the velocity limit) with the patient's arm in the
 /// exoskeleton, balanced by bundle b, and an e-stop at 245 deg. Returns the e-stop's cycle.
 std::size_t emergencyStopAtTheFastestMotion(SimRig& rig) {
-  const JointProfile j = rig.joint();
-  const LoadParams load = j.loads.exoskeleton_with_arm;
   rig.plant.setHuman(0, {device::HumanMode::kPassiveArm});
-  rig.handler.law = [j, load](const SensorFrame& f, JointCommand& c) {
-    c.enable = true;
-    c.motor_torque_nm = 0.6;
-    c.bundle_a = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0, 0.0};
-    c.bundle_b = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0,
-                  testing::balancePbKpa(j, load, f.joints[0].q_rad)};
-  };
+  balancedConstantTorque(rig, rig.joint().loads.exoskeleton_with_arm, 0.6);
   rig.armAndStart();
   rig.runUntil([](const CycleRow& r) { return r.q_rad > 245.0 * kDeg; }, 3000);
   rig.emergencyStop();
@@ -350,13 +354,7 @@ WallStop stopInTheWall(const SafetyLimits& limits, bool with_arm, double motor_t
   o.load = with_arm ? device::LoadChoice::kExoskeletonWithArm : device::LoadChoice::kExoskeleton;
   o.pb0_kpa = testing::balancePbKpa(j, load, o.q0_deg * kDeg);
   SimRig rig(o, &limits);
-  rig.handler.law = [j, load, motor_torque_nm](const SensorFrame& f, JointCommand& c) {
-    c.enable = true;
-    c.motor_torque_nm = motor_torque_nm;
-    c.bundle_a = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0, 0.0};
-    c.bundle_b = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0,
-                  testing::balancePbKpa(j, load, f.joints[0].q_rad)};
-  };
+  balancedConstantTorque(rig, load, motor_torque_nm);
   rig.armAndStart();
   rig.run(3000);
   const RangeLimits& r = limits.range;
