@@ -19,6 +19,12 @@ and unpacked with `dpkg -x` into the cache (default $HYBRIDARM_QEMU_CACHE, else
 can-utils (installer/setup.sh). Exits 0 only when the guest ran every program, each exited 0 and
 each host check passed; any missing tool, download failure, boot failure or timeout is a failure
 with a message saying which.
+
+The guest runs on KVM only when a probe boot (a few seconds at most) proves that KVM works here,
+otherwise under software emulation (qemu_accel.py); the log says which and why.
+Environment: HYBRIDARM_QEMU_ACCEL=auto|kvm|tcg forces the accelerator; HYBRIDARM_KVM_PROBE_DEADLINE_S
+(default 5) bounds the probe; HYBRIDARM_QEMU and HYBRIDARM_KVM_DEVICE name another qemu binary and
+KVM device node (for the accelerator's tests).
 """
 
 import argparse
@@ -34,14 +40,22 @@ import tempfile
 import time
 from pathlib import Path
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import qemu_accel  # noqa: E402  (beside this script; its name has no hyphen so it imports)
+
 MODULES = [  # load order: each needs the ones before it (modinfo -F depends)
     "kernel/net/can/can.ko",
     "kernel/net/can/can-raw.ko",
     "kernel/drivers/net/can/dev/can-dev.ko",
     "kernel/drivers/net/can/vcan.ko",
 ]
+# HYBRIDARM_QEMU names another qemu binary (the accelerator tests use a fake one).
+QEMU = os.environ.get("HYBRIDARM_QEMU", "qemu-system-x86_64")
+# HYBRIDARM_KVM_DEVICE names another KVM device node (the tests stand a plain file in for it).
+KVM_DEVICE = os.environ.get("HYBRIDARM_KVM_DEVICE", "/dev/kvm")
 TOOLS = {
-    "qemu-system-x86_64": "qemu-system-x86",
+    QEMU: "qemu-system-x86",
     "cpio": "cpio",
     "candump": "can-utils",
     "apt-get": "apt",
@@ -227,21 +241,54 @@ def build_initramfs(work: Path, programs, mods):
     init = root / "init"
     init.write_text(init_script([p.name for p in programs]))
     init.chmod(0o755)
+    return cpio_gzip(root, work / "initrd.gz")
+
+
+def cpio_gzip(root: Path, dest: Path):
     files = sorted(str(p.relative_to(root)) for p in root.rglob("*"))
     cpio = subprocess.run(["cpio", "-o", "-H", "newc", "--quiet"], cwd=root,
                           input="\n".join(files).encode(), capture_output=True)
     if cpio.returncode != 0:
         raise Failure(f"cpio failed: {cpio.stderr.decode().strip()}")
-    initrd = work / "initrd.gz"
-    initrd.write_bytes(gzip.compress(cpio.stdout, compresslevel=1))
-    return initrd
+    dest.write_bytes(gzip.compress(cpio.stdout, compresslevel=1))
+    return dest
+
+
+def build_probe_initramfs(work: Path):
+    """The KVM probe's guest: busybox and an /init that prints the probe's marker and powers off."""
+    root = work / "probe-initramfs"
+    if root.exists():
+        shutil.rmtree(root)
+    (root / "bin").mkdir(parents=True)
+    shutil.copy2(BUSYBOX, root / "bin/busybox")
+    init = root / "init"
+    init.write_text(f"#!/bin/busybox sh\n/bin/busybox echo {qemu_accel.PROBE_MARK}\n"
+                    "/bin/busybox poweroff -f\n")
+    init.chmod(0o755)
+    return cpio_gzip(root, work / "probe-initrd.gz")
+
+
+def qemu_command(vmlinuz: Path, initrd: Path, memory_mb: int):
+    return [QEMU, "-m", str(memory_mb), "-nographic", "-no-reboot", "-kernel", str(vmlinuz),
+            "-initrd", str(initrd), "-append", "console=ttyS0 quiet loglevel=1 panic=-1"]
+
+
+def choose_accelerator(work: Path, vmlinuz: Path):
+    deadline = float(os.environ.get("HYBRIDARM_KVM_PROBE_DEADLINE_S",
+                                    qemu_accel.DEFAULT_PROBE_DEADLINE_S))
+    try:
+        choice = qemu_accel.choose_accelerator(
+            lambda: qemu_command(vmlinuz, build_probe_initramfs(work), 128),
+            kvm_device=KVM_DEVICE, deadline_s=deadline)
+    except ValueError as e:
+        raise Failure(str(e)) from e
+    log(f"accelerator: {choice.accel}, because {choice.reason}")
+    return choice
 
 
 def boot(work: Path, vmlinuz: Path, initrd: Path, timeout: float):
-    cmd = ["qemu-system-x86_64", "-m", "512", "-nographic", "-no-reboot", "-kernel", str(vmlinuz),
-           "-initrd", str(initrd), "-append", "console=ttyS0 quiet loglevel=1 panic=-1"]
-    if os.access("/dev/kvm", os.R_OK | os.W_OK):
-        cmd[1:1] = ["-enable-kvm", "-cpu", "host"]
+    cmd = qemu_command(vmlinuz, initrd, 512)
+    cmd[1:1] = choose_accelerator(work, vmlinuz).qemu_args()
     log("booting: " + " ".join(cmd))
     t0 = time.monotonic()
     try:
