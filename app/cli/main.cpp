@@ -1,7 +1,14 @@
 // hybridarm-cli: headless research and batch work on the same core as the GUI.
 #include <QApplication>
+#include <QCoreApplication>
+#include <QDir>
+#include <QFile>
+#include <QTemporaryDir>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <memory>
+#include <optional>
 
 #include "app/cli/cli_support.h"
 #include "app/cli/commands.h"
@@ -34,22 +41,35 @@ constexpr const char* kUsage =
     "  -h, --help     this text\n"
     "  -v, --version  the version\n";
 
-}  // namespace
+/// Qt's GUI platform wants a runtime directory and warns on stderr when XDG_RUNTIME_DIR is unset,
+/// as on a headless build machine (#14). A command that renders gets a private one (0700, removed
+/// at exit) instead of the warning.
+class RuntimeDirForRendering {
+ public:
+  RuntimeDirForRendering() {
+    if (!qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) return;
+    dir_.emplace(QDir::tempPath() + QStringLiteral("/hybridarm-cli-runtime-XXXXXX"));
+    if (dir_->isValid()) qputenv("XDG_RUNTIME_DIR", QFile::encodeName(dir_->path()));
+  }
 
-int main(int argc, char* argv[]) {
-  // Headless by design: plots are rendered offscreen, whatever display the environment names.
-  qputenv("QT_QPA_PLATFORM", "offscreen");
-  QApplication app(argc, argv);
-  QApplication::setApplicationName(QStringLiteral("hybridarm-cli"));
-  QApplication::setApplicationVersion(QString::fromUtf8(hybridarm::core::kSoftwareVersion.data(),
-                                                        static_cast<qsizetype>(hybridarm::core::kSoftwareVersion.size())));
-  QStringList args = QApplication::arguments();
+ private:
+  std::optional<QTemporaryDir> dir_;
+};
+
+/// Only the commands that draw figures need a GUI application (offscreen); the others run on a
+/// core application and load no platform plugin.
+bool rendersFigures(int argc, char* argv[]) {
+  return argc >= 2 && std::strcmp(argv[1], "reproduce") == 0;
+}
+
+int dispatch(QStringList args) {
   if (args.size() < 2) {
     std::fputs(kUsage, stderr);
     return hybridarm::app::kExitUsage;
   }
   const QString command = args.at(1);
-  if (command == QLatin1String("-h") || command == QLatin1String("--help") || command == QLatin1String("help")) {
+  if (command == QLatin1String("-h") || command == QLatin1String("--help") ||
+      command == QLatin1String("help")) {
     std::fputs(kUsage, stdout);
     return hybridarm::app::kExitOk;
   }
@@ -72,10 +92,29 @@ int main(int argc, char* argv[]) {
     std::fprintf(stderr, "hybridarm-cli %s: %s\n", qPrintable(command), e.what());
     return hybridarm::app::kExitUsage;
   } catch (const hybridarm::core::ProfileError& e) {
-    std::fprintf(stderr, "hybridarm-cli %s: invalid device profile: %s\n", qPrintable(command), e.what());
+    std::fprintf(stderr, "hybridarm-cli %s: invalid device profile: %s\n", qPrintable(command),
+                 e.what());
     return hybridarm::app::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hybridarm-cli %s: %s\n", qPrintable(command), e.what());
     return hybridarm::app::kExitFailure;
   }
+}
+
+}  // namespace
+
+int main(int argc, char* argv[]) {
+  QCoreApplication::setApplicationName(QStringLiteral("hybridarm-cli"));
+  QCoreApplication::setApplicationVersion(
+      QString::fromUtf8(hybridarm::core::kSoftwareVersion.data(),
+                        static_cast<qsizetype>(hybridarm::core::kSoftwareVersion.size())));
+  if (rendersFigures(argc, argv)) {
+    // Headless by design: plots are rendered offscreen, whatever display the environment names.
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+    const RuntimeDirForRendering runtime_dir;
+    QApplication app(argc, argv);
+    return dispatch(QCoreApplication::arguments());
+  }
+  QCoreApplication app(argc, argv);
+  return dispatch(QCoreApplication::arguments());
 }

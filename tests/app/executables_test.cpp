@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/version.h"
 #include "tests/support/run_process.h"
@@ -39,6 +40,59 @@ TEST(Executables, GuiVersionAndHelp) {
   const auto h = runProcess({HYBRIDARM_GUI, "--help"});
   EXPECT_EQ(h.exit_code, 0);
   EXPECT_NE(h.out.find("--profile"), std::string::npos);
+}
+
+// #14: a headless machine (no display, no platform chosen) gets help, the version and usage
+// errors, not "could not connect to display" and an abort.
+TEST(Executables, GuiHelpVersionAndUsageErrorsNeedNoDisplay) {
+  const test::EnvChanges headless{{"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM"}, {}};
+  const auto h = runProcess({HYBRIDARM_GUI, "--help"}, headless);
+  EXPECT_EQ(h.exit_code, 0) << h.err;
+  EXPECT_NE(h.out.find("--plant"), std::string::npos) << h.out;
+  EXPECT_EQ(h.err, "");
+  const auto v = runProcess({HYBRIDARM_GUI, "--version"}, headless);
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_NE(v.out.find(std::string(core::kSoftwareVersion)), std::string::npos) << v.out;
+  const auto typo = runProcess({HYBRIDARM_GUI, "--plnt", "sim"}, headless);
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("Unknown option 'plnt'"), std::string::npos) << typo.err;
+  const auto plant = runProcess({HYBRIDARM_GUI, "--plant", "warp"}, headless);
+  EXPECT_EQ(plant.exit_code, 2);
+  EXPECT_NE(plant.err.find("'warp' is not available"), std::string::npos) << plant.err;
+  EXPECT_EQ(plant.err.find("display"), std::string::npos) << plant.err;
+}
+
+// Qt's own options still reach QApplication (here: the platform), and ours are parsed after it.
+TEST(Executables, GuiTakesQtsOwnOptions) {
+  const test::EnvChanges headless{{"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM"}, {}};
+  const auto r = runProcess({HYBRIDARM_GUI, "-platform", "offscreen", "--plant", "warp"}, headless);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("'warp' is not available"), std::string::npos) << r.err;
+}
+
+// #14: a clean headless CLI run says nothing on stderr (Qt's XDG_RUNTIME_DIR warning included)
+// and leaves nothing beside its database but the database.
+TEST(Executables, CliRunIsQuietOnStderrAndLeavesOnlyTheDatabase) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hybridarm-cli-quiet-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const test::EnvChanges headless{{"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM", "XDG_RUNTIME_DIR"}, {}};
+  const auto run = runProcess({HYBRIDARM_CLI, "run", "--mode", "passive", "--duration", "1"}, headless);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  const std::string db = (dir / "s.sqlite").string();
+  const auto rec = runProcess(
+      {HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "0.5", "--qm", "10", "--db", db}, headless);
+  EXPECT_EQ(rec.exit_code, 0) << rec.err;
+  EXPECT_EQ(rec.err, "");
+  const auto list = runProcess({HYBRIDARM_CLI, "sessions", "list", "--db", db}, headless);
+  EXPECT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_EQ(list.err, "");
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files.push_back(e.path().filename());
+  EXPECT_EQ(files, std::vector<std::string>{"s.sqlite"});
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Executables, GuiStartsOnTheSimulatedPlantAndQuits) {

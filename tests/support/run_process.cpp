@@ -14,7 +14,31 @@ extern char** environ;
 
 namespace hybridarm::test {
 
-ProcessResult runProcess(const std::vector<std::string>& argv) {
+namespace {
+
+std::vector<std::string> changedEnvironment(const EnvChanges& env) {
+  std::vector<std::string> out;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const std::string name = entry.substr(0, entry.find('='));
+    bool drop = false;
+    for (const auto& u : env.unset) drop = drop || u == name;
+    for (const auto& s : env.set) drop = drop || s.substr(0, s.find('=')) == name;
+    if (!drop) out.push_back(entry);
+  }
+  out.insert(out.end(), env.set.begin(), env.set.end());
+  return out;
+}
+
+}  // namespace
+
+ProcessResult runProcess(const std::vector<std::string>& argv) { return runProcess(argv, {}); }
+
+ProcessResult runProcess(const std::vector<std::string>& argv, const EnvChanges& env) {
+  std::vector<std::string> env_entries = changedEnvironment(env);
+  std::vector<char*> envp;
+  for (auto& e : env_entries) envp.push_back(e.data());
+  envp.push_back(nullptr);
   int out_pipe[2];
   int err_pipe[2];
   if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
@@ -28,7 +52,7 @@ ProcessResult runProcess(const std::vector<std::string>& argv) {
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   close(out_pipe[1]);
   close(err_pipe[1]);
