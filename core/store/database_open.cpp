@@ -159,14 +159,25 @@ std::string fileUri(const std::filesystem::path& path) {
 // A WAL database needs its -shm file even to be read. On read-only media (or a directory the user
 // may not write) with no -wal and no -shm beside the file, no writer can be at work and every
 // commit is in the file itself: SQLite may then read it as immutable.
+// Where the file and its folder may be written, the reader's connection is opened read-write
+// (and made query_only by openReader): SQLite removes the -wal and -shm only when the last
+// connection to close can write, and a read-only one would leave the two it needed beside the
+// database after every `sessions list` (#14). It checkpoints on close only once the file has been
+// accepted, as the writer does, so that a refused file is left as it was.
 sqlite::Database openReadOnlyConnection(const std::filesystem::path& path) {
   const auto parent = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
   std::error_code ec;
   const bool sidecars = std::filesystem::exists(path.string() + "-wal", ec) ||
                         std::filesystem::exists(path.string() + "-shm", ec);
-  if (::access(parent.c_str(), W_OK) != 0 && !sidecars) {
+  const bool folder_writable = ::access(parent.c_str(), W_OK) == 0;
+  if (!folder_writable && !sidecars) {
     return sqlite::Database(fileUri(path) + "?immutable=1",
                             SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_FULLMUTEX);
+  }
+  if (folder_writable && ::access(path.c_str(), W_OK) == 0) {
+    sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_FULLMUTEX);
+    setCheckpointOnClose(db, false);
+    return db;
   }
   return sqlite::Database(path.string(), SQLITE_OPEN_READONLY | SQLITE_OPEN_FULLMUTEX);
 }
@@ -191,6 +202,7 @@ sqlite::Database openReader(const std::filesystem::path& path, const OpenOptions
             std::to_string(kSchemaVersion));
   }
   db.exec("PRAGMA query_only = ON");
+  if (sqlite3_db_readonly(db.handle(), "main") == 0) setCheckpointOnClose(db, true);
   return db;
 }
 
@@ -234,44 +246,72 @@ void migrate(sqlite::Database& db, const std::filesystem::path& path) {
   }
 }
 
-}  // namespace
-
-WriterLock::WriterLock(const std::filesystem::path& db_path) {
-  const auto lock_path = writerLockPath(db_path);
-  fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
-  if (fd_ < 0) {
-    throw StoreError(StoreErrorKind::kIo,
-                     "cannot open the writer lock " + lock_path.string() + ": " + errnoText(errno));
-  }
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
-    ::close(fd_);
-    fd_ = -1;
-    if (err == EWOULDBLOCK) {
-      refuse(StoreErrorKind::kLocked, db_path,
-             "another HybridArm process is writing to it (it holds " + lock_path.string() +
-                 "); only one recorder or administrator at a time");
-    }
-    throw StoreError(StoreErrorKind::kIo,
-                     "cannot lock " + lock_path.string() + ": " + errnoText(err));
-  }
+bool sameFile(const struct stat& a, const struct stat& b) {
+  return a.st_dev == b.st_dev && a.st_ino == b.st_ino;
 }
 
-WriterLock::WriterLock(WriterLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+}  // namespace
+
+// The lock file is removed when the writer closes. Removal and locking race unless every locker
+// checks, once it holds the flock, that its descriptor is still the file at the path: a writer
+// that opened the file just before its holder removed it would otherwise lock a dead inode while
+// a third one locks a new file. So: lock, compare (device, inode) with the path, retry if they
+// differ. The holder removes the path while it still holds the lock.
+WriterLock::WriterLock(const std::filesystem::path& db_path) : path_(writerLockPath(db_path)) {
+  constexpr int kAttempts = 16;  // each retry means another writer closed in between: rare
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    const int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+    if (fd < 0) {
+      throw StoreError(StoreErrorKind::kIo,
+                       "cannot open the writer lock " + path_.string() + ": " + errnoText(errno));
+    }
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      ::close(fd);
+      if (err == EWOULDBLOCK) {
+        refuse(StoreErrorKind::kLocked, db_path,
+               "another HybridArm process is writing to it (it holds " + path_.string() +
+                   "); only one recorder or administrator at a time");
+      }
+      throw StoreError(StoreErrorKind::kIo,
+                       "cannot lock " + path_.string() + ": " + errnoText(err));
+    }
+    struct stat held {};
+    struct stat named {};
+    if (::fstat(fd, &held) == 0 && ::stat(path_.c_str(), &named) == 0 && sameFile(held, named)) {
+      fd_ = fd;
+      return;
+    }
+    ::close(fd);  // the holder removed the file meanwhile: lock the one at the path now
+  }
+  throw StoreError(StoreErrorKind::kLocked,
+                   "cannot take the writer lock " + path_.string() +
+                       ": other writers keep opening and closing the database");
+}
+
+WriterLock::WriterLock(WriterLock&& other) noexcept
+    : fd_(other.fd_), path_(std::move(other.path_)) {
+  other.fd_ = -1;
+}
 
 WriterLock& WriterLock::operator=(WriterLock&& other) noexcept {
   if (this != &other) {
-    if (fd_ >= 0) ::close(fd_);
+    release();
     fd_ = other.fd_;
+    path_ = std::move(other.path_);
     other.fd_ = -1;
   }
   return *this;
 }
 
-// The lock file stays: unlinking it would let a second writer lock a fresh inode meanwhile.
-WriterLock::~WriterLock() {
-  if (fd_ >= 0) ::close(fd_);
+void WriterLock::release() noexcept {
+  if (fd_ < 0) return;
+  ::unlink(path_.c_str());  // while still locked: see the constructor
+  ::close(fd_);
+  fd_ = -1;
 }
+
+WriterLock::~WriterLock() { release(); }
 
 std::string diagnoseWriteFailure(const std::filesystem::path& path) {
   constexpr std::uintmax_t kLowSpaceBytes = 64ULL << 20U;

@@ -31,18 +31,23 @@ struct OpenOptions {
 class WriterLock {
  public:
   WriterLock() = default;
-  /// Locks writerLockPath(db_path). Throws StoreError kLocked when another process (or another
-  /// WriterLock in this one) holds it.
+  /// Locks writerLockPath(db_path), creating the file. Throws StoreError kLocked when another
+  /// process (or another WriterLock in this one) holds it.
   explicit WriterLock(const std::filesystem::path& db_path);
   WriterLock(WriterLock&& other) noexcept;
   WriterLock& operator=(WriterLock&& other) noexcept;
   WriterLock(const WriterLock&) = delete;
   WriterLock& operator=(const WriterLock&) = delete;
+  /// Removes the lock file, then releases the lock: a clean close leaves nothing beside the
+  /// database (#14). A crash leaves the file; the next writer locks and removes it.
   ~WriterLock();
   [[nodiscard]] bool held() const noexcept { return fd_ >= 0; }
 
  private:
+  void release() noexcept;
+
   int fd_ = -1;
+  std::filesystem::path path_;
 };
 
 /// "<db>-writer.lock".

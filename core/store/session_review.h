@@ -1,6 +1,6 @@
 #pragma once
 /// The review API: what the UI and the CLI read from a session database. Opens its own
-/// read-only connection (SQLITE_OPEN_READONLY, no writer lock), so it reads beside a recording
+/// query_only connection (no writer lock; docs/storage.md says when it is read-write), so it reads beside a recording
 /// SessionStore in the same or another process (WAL) and from read-only media; each call sees
 /// the last commit at its start.
 /// Channels are named as in channels.h ("loop_time", "J2.q"); the time axis is the loop clock

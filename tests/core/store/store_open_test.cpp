@@ -48,7 +48,7 @@ void rawExec(const fs::path& p, const char* sql) {
 }
 
 // A HybridArm database with `patients` rows of 300-byte notes (a few dozen pages), in one
-// transaction, checkpointed and closed; the writer lock file it leaves is removed.
+// transaction, checkpointed and closed.
 void makeStoreWithPatients(const fs::path& p, int patients) {
   {
     auto store = SessionStore::open(p);
@@ -65,7 +65,6 @@ void makeStoreWithPatients(const fs::path& p, int patients) {
       tx.commit();
     });
   }
-  fs::remove(writerLockPath(p));
 }
 
 TEST(StoreOpen, CreatesTheFileWithMode0600WhateverTheUmask) {
@@ -249,6 +248,40 @@ TEST(StoreOpen, ASecondWriterIsRefusedAndAReaderIsWelcome) {
   EXPECT_EQ(review->listSessions()[0].id, id);
   first.reset();
   EXPECT_NO_THROW((void)SessionStore::open(path));
+}
+
+// #14: a clean close leaves nothing beside the database; a lock file a crash left behind is
+// taken over and removed in turn.
+TEST(StoreOpen, TheWriterLockFileGoesWithTheWriter) {
+  TempDir dir;
+  const auto path = dir.file("tidy.sqlite");
+  {
+    auto store = SessionStore::open(path);
+    test::beginTestSession(*store);
+    EXPECT_TRUE(fs::exists(writerLockPath(path)));
+  }
+  EXPECT_FALSE(fs::exists(writerLockPath(path)));
+  EXPECT_FALSE(fs::exists(path.string() + "-wal"));
+  EXPECT_FALSE(fs::exists(path.string() + "-shm"));
+
+  test::writeBytes(writerLockPath(path), "");  // as a killed writer leaves it
+  {
+    auto store = SessionStore::open(path);
+    EXPECT_EQ(refusal([&] { (void)SessionStore::open(path); }).kind(), StoreErrorKind::kLocked);
+  }
+  EXPECT_FALSE(fs::exists(writerLockPath(path)));
+}
+
+// A refused writer must not remove the lock file its holder still needs.
+TEST(StoreOpen, ARefusedWriterLeavesTheHoldersLockInPlace) {
+  TempDir dir;
+  const auto path = dir.file("held.sqlite");
+  auto first = SessionStore::open(path);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(refusal([&] { (void)WriterLock(path); }).kind(), StoreErrorKind::kLocked);
+  }
+  EXPECT_TRUE(fs::exists(writerLockPath(path)));
+  EXPECT_EQ(refusal([&] { (void)SessionStore::open(path); }).kind(), StoreErrorKind::kLocked);
 }
 
 TEST(StoreOpen, AnotherProgramsWriteTransactionIsRefused) {
