@@ -2,18 +2,34 @@
 # Sets everything up on a fresh Debian 12 machine, builds, and runs every test: the whole suite on
 # the dev preset (the real CAN stack under qemu included: label vcan), then the core and device
 # tests again under AddressSanitizer + UBSan, then each libFuzzer target for a short while.
+# Ends with one line per stage and its time, also when a stage fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-installer/setup.sh
 jobs=$(nproc)
 
-echo "== dev build and the whole suite"
-installer/build.sh dev
-ctest --preset dev -j "$jobs"
+stage_lines=()
+started=$SECONDS
+report() {
+  local rc=$?
+  echo "== stages"
+  for line in "${stage_lines[@]}"; do echo "$line"; done
+  printf '%-52s %5d s%s\n' "total" $((SECONDS - started)) "$( ((rc == 0)) || echo "  (FAILED, exit $rc)")"
+}
+trap report EXIT
 
-echo "== asan build (ASan + UBSan) and the core and device tests"
-installer/build.sh asan
-ctest --preset asan -j "$jobs" -L 'core|device'
+# stage NAME COMMAND...: runs COMMAND and records its time, or its failure, under NAME.
+stage() {
+  local name=$1 t0=$SECONDS rc=0
+  shift
+  echo "== $name"
+  "$@" || rc=$?
+  stage_lines+=("$(printf '%-52s %5d s%s' "$name" $((SECONDS - t0)) "$( ((rc == 0)) || echo "  FAILED")")")
+  return "$rc"
+}
 
-echo "== libFuzzer targets, 10 s each (scripts/fuzz.sh N for longer runs)"
-scripts/fuzz.sh 10
+stage "set-up (Debian packages)" installer/setup.sh
+stage "dev build" installer/build.sh dev
+stage "dev suite" ctest --preset dev -j "$jobs"
+stage "asan build (ASan + UBSan)" installer/build.sh asan
+stage "asan suite: core and device" ctest --preset asan -j "$jobs" -L 'core|device'
+stage "libFuzzer targets, 10 s each" scripts/fuzz.sh 10
