@@ -23,12 +23,13 @@ add_library(hybridarm::core ALIAS hybridarm_core)
 target_include_directories(hybridarm_core PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_features(hybridarm_core PUBLIC cxx_std_20)
 target_link_libraries(hybridarm_core
-  PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json hybridarm_warnings)
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE hybridarm_warnings)
 
-# The real-time loop (core/rt), the controller (core/control), the supervisor (core/safety) and the
-# session store (core/store, SQLite) are targets of their own so the models stay pure.
-foreach(part rt control safety store)
+# The real-time loop (core/rt), the controller (core/control), the supervisor (core/safety), the
+# session store (core/store, SQLite) and the session service (core/session) are targets of their
+# own so the models stay pure.
+foreach(part rt safety control store session)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   qt6-base-dev libqt6svg6 qt6-svg-dev libqcustomplot-dev
-  libeigen3-dev nlohmann-json3-dev libsqlite3-dev zlib1g-dev
+  libeigen3-dev nlohmann-json3-dev libsqlite3-dev zlib1g-dev libmd-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy
   xvfb xauth

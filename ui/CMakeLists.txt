@@ -1,17 +1,26 @@
-# hybridarm_ui: Qt 6 Widgets and QCustomPlot. Talks to core through its public headers only: the
-# control facade (core/control), the session store (core/store) and the models. Never device/.
+# hybridarm_figures: the plots both executables draw (QCustomPlot on Qt 6 Widgets): the paper's
+# figures and the plot style. The CLI links this, not the GUI's panels, and creates its
+# QApplication only for the commands that render.
 set(CMAKE_AUTOMOC ON)
+add_library(hybridarm_figures STATIC figure_plot.cpp plot_style.cpp)
+target_include_directories(hybridarm_figures PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hybridarm_figures
+  PUBLIC hybridarm_core Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6
+  PRIVATE hybridarm_warnings)
+if(NOT HYBRIDARM_BUILD_UI)
+  return()
+endif()
 
+# hybridarm_ui: Qt 6 Widgets and QCustomPlot. Talks to core through its public headers only: the
+# session service (core/session) and its facade, the session store (core/store) and the models.
+# Never device/.
 add_library(hybridarm_ui STATIC
-  figure_plot.cpp
   paper_figures_panel.cpp
-  plot_style.cpp
-  config_json.cpp
+  controller_defaults.cpp
   live_trace_buffer.cpp
   facade_adapter.cpp
   session_database.cpp
   session_controller.cpp
-  device_connector.cpp
   emergency_stop_filter.cpp
   field_row.cpp
   mode_panel.cpp
@@ -27,7 +36,6 @@ add_library(hybridarm_ui STATIC
   review_plot.cpp
   review_panel.cpp
   main_window.cpp
-  device_connector.h
 )
 add_library(hybridarm::ui ALIAS hybridarm_ui)
 target_include_directories(hybridarm_ui PUBLIC ${PROJECT_SOURCE_DIR})
@@ -35,6 +43,5 @@ target_include_directories(hybridarm_ui PUBLIC ${PROJECT_SOURCE_DIR})
 # (SafetySupervisor::emit). Code that includes both uses Q_EMIT.
 target_compile_definitions(hybridarm_ui PUBLIC QT_NO_EMIT)
 target_link_libraries(hybridarm_ui
-  PUBLIC hybridarm_core hybridarm_control hybridarm_store Qt6::Widgets Qt6::PrintSupport
-         QCustomPlotQt6::QCustomPlotQt6
+  PUBLIC hybridarm_figures hybridarm_core hybridarm_control hybridarm_store hybridarm_session
   PRIVATE hybridarm_warnings)

@@ -11,7 +11,9 @@ FacadeAdapter::FacadeAdapter(QObject* parent, int drain_interval_ms, int status_
   connect(&status_timer_, &QTimer::timeout, this, &FacadeAdapter::publishStatus);
 }
 
-void FacadeAdapter::attach(core::ControlFacade* facade) {
+void FacadeAdapter::attach(core::TherapySession* session) {
+  session_ = session;
+  core::ControlFacade* facade = session != nullptr ? &session->facade() : nullptr;
   facade_.store(facade, std::memory_order_release);
   drained_ = 0;
   last_loop_time_ns_ = 0;
@@ -48,8 +50,8 @@ void FacadeAdapter::drain() {
     const core::TelemetrySample& newest = batch_[n - 1];
     last_loop_time_ns_ = newest.loop_time_ns;
     Q_EMIT telemetry(std::span<const core::TelemetrySample>(batch_.data(), n));
-    const auto state = static_cast<core::SupervisorState>(newest.outputs.state_code);
-    const auto fault = static_cast<core::FaultCode>(newest.outputs.fault_code);
+    const auto state = newest.outputs.supervisor_state;
+    const auto fault = newest.outputs.fault;
     if (state != state_ || fault != fault_) {
       state_ = state;
       fault_ = fault;
@@ -58,7 +60,7 @@ void FacadeAdapter::drain() {
     if (n < batch_.size()) break;
   }
   for (;;) {
-    const std::size_t n = f->drainEvents(events_);
+    const std::size_t n = session_->takeEvents(events_);
     for (std::size_t i = 0; i < n; ++i) Q_EMIT supervisorEvent(events_[i]);
     if (n < events_.size()) break;
   }

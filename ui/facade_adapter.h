@@ -1,9 +1,10 @@
 #pragma once
-/// The thin Qt adapter around core::ControlFacade: a QTimer on the GUI thread drains the loop's
-/// UI telemetry ring and the supervisor's event ring in batches and hands them on as signals;
-/// every few hundred milliseconds it publishes the facade's status with the measured control
-/// rate. It owns nothing of the loop: the session controller attaches the facade of the open
-/// device link and detaches it before the link goes.
+/// The thin Qt adapter around an open session (core::TherapySession): a QTimer on the GUI thread
+/// drains the loop's UI telemetry ring (through the session's ControlFacade) and the supervisor's
+/// events the session has recorded, in batches, and hands them on as signals; every few hundred
+/// milliseconds it publishes the facade's status with the measured control rate. It owns nothing
+/// of the session: the session controller attaches the open session and detaches it before the
+/// session goes.
 /// Thread: GUI thread, except emergencyStop(), which is a single atomic store into the loop's
 /// stop flag (through an atomic pointer) and may be called from any thread while a facade is
 /// attached. No throw from the signals' emitters but what the slots throw.
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "core/control/control_facade.h"
+#include "core/session/therapy_session.h"
 
 namespace hybridarm::ui {
 
@@ -31,8 +33,9 @@ class FacadeAdapter : public QObject {
   explicit FacadeAdapter(QObject* parent = nullptr, int drain_interval_ms = 20,
                          int status_interval_ms = 250);
 
-  /// Starts draining `facade` (nullptr: stops). The facade must outlive the attachment.
-  void attach(core::ControlFacade* facade);
+  /// Starts draining `session` (nullptr: stops); it must have a facade (not passive) and outlive
+  /// the attachment.
+  void attach(core::TherapySession* session);
   [[nodiscard]] core::ControlFacade* facade() const noexcept {
     return facade_.load(std::memory_order_acquire);
   }
@@ -67,6 +70,7 @@ class FacadeAdapter : public QObject {
   void drain();
   void publishStatus();
 
+  core::TherapySession* session_ = nullptr;
   std::atomic<core::ControlFacade*> facade_{nullptr};
   QTimer drain_timer_;
   QTimer status_timer_;

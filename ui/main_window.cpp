@@ -73,7 +73,7 @@ void MainWindow::connectPanels() {
   connect(params, &ParametersPanel::applyRequested, this,
           [this](const core::ControllerConfig& c) { controller_.apply(c); });
   connect(session_bar_, &SessionBar::simulatedPatientChanged, params,
-          [params](SimulatedPatient p) { params->setArmLoad(p == SimulatedPatient::kRelaxedArm); });
+          [params](core::SimulatedPatientKind p) { params->setArmLoad(p == core::SimulatedPatientKind::kRelaxedArm); });
   connect(session_bar_, &SessionBar::profileChooseRequested, this, &MainWindow::chooseProfile);
   connect(controls_, &TherapyControls::startClicked, this, [this] { startFromPanels(); });
   connect(controls_, &TherapyControls::resumeClicked, this, [this] { controller_.resume(); });
@@ -208,8 +208,10 @@ void MainWindow::restoreSettings() {
   tabs_->setCurrentIndex(s.value(QStringLiteral("window/tab"), 0).toInt());
   session_bar_->setTherapist(s.value(QStringLiteral("session/therapist")).toString());
   session_bar_->selectPatient(s.value(QStringLiteral("session/patient")).toString());
-  session_bar_->setSimulatedPatient(static_cast<SimulatedPatient>(
-      s.value(QStringLiteral("session/simulated_patient"), 0).toInt()));
+  // By name: the enum's order is no promise to a settings file.
+  const auto patient = core::parseSimulatedPatientName(
+      s.value(QStringLiteral("session/simulated_patient_name")).toString().toStdString());
+  session_bar_->setSimulatedPatient(patient.value_or(core::SimulatedPatientKind::kActive));
   therapy_->livePlot()->setWindowSeconds(s.value(QStringLiteral("plot/window_s"), 10.0).toDouble());
   therapy_->livePlot()->setAutoscale(s.value(QStringLiteral("plot/autoscale"), true).toBool());
 }
@@ -221,8 +223,9 @@ void MainWindow::saveSettings() const {
   s.setValue(QStringLiteral("window/tab"), tabs_->currentIndex());
   s.setValue(QStringLiteral("session/therapist"), session_bar_->therapist());
   s.setValue(QStringLiteral("session/patient"), session_bar_->patientCode());
-  s.setValue(QStringLiteral("session/simulated_patient"),
-             static_cast<int>(session_bar_->simulatedPatient()));
+  const std::string_view patient = core::simulatedPatientName(session_bar_->simulatedPatient());
+  s.setValue(QStringLiteral("session/simulated_patient_name"),
+             QString::fromUtf8(patient.data(), static_cast<qsizetype>(patient.size())));
   s.setValue(QStringLiteral("plot/window_s"), therapy_->livePlot()->windowSeconds());
   s.setValue(QStringLiteral("plot/autoscale"), therapy_->livePlot()->autoscale());
 }

@@ -6,7 +6,8 @@
 #include <QRadioButton>
 #include <QVBoxLayout>
 
-#include "ui/config_json.h"
+#include "core/control/controller_config_json.h"
+#include "ui/controller_defaults.h"
 
 namespace hybridarm::ui {
 

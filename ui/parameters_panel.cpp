@@ -17,7 +17,8 @@
 #include "core/control/pressure_allocation.h"
 #include "core/control/trajectory.h"
 #include "core/model/units.h"
-#include "ui/config_json.h"
+#include "core/control/controller_config_json.h"
+#include "ui/controller_defaults.h"
 #include "ui/field_row.h"
 
 namespace hybridarm::ui {
@@ -369,7 +370,7 @@ bool ParametersPanel::pending() const {
   // The load follows who is in the exoskeleton (the session bar), not an edit of the settings.
   core::ControllerConfig in_force = applied_;
   in_force.use_arm_load = arm_load_;
-  return !diffConfigs(in_force, config()).empty();
+  return !core::diffConfigs(in_force, config()).empty();
 }
 
 void ParametersPanel::requestApply() {

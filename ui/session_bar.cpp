@@ -29,20 +29,20 @@ SessionBar::SessionBar(SessionDatabase& database, QWidget* parent)
   therapist_->setToolTip(tr("Recorded with the session and with every change of settings"));
   therapist_->setMinimumWidth(150);
 
-  device_->addItem(tr("Simulated exoskeleton"), static_cast<int>(DeviceKind::kSimulated));
+  device_->addItem(tr("Simulated exoskeleton"), static_cast<int>(core::DeviceKind::kSimulated));
   device_->setItemData(0, tr("The built-in simulation of the joint and the patient"),
                        Qt::ToolTipRole);
-  device_->addItem(tr("Emulated CAN bus"), static_cast<int>(DeviceKind::kEmulatedCan));
+  device_->addItem(tr("Emulated CAN bus"), static_cast<int>(core::DeviceKind::kEmulatedCan));
   device_->setItemData(1,
                        tr("The complete CANopen path to emulated drive and valve nodes that run the "
                           "simulation: for training and for checking the bus without hardware"),
                        Qt::ToolTipRole);
-  device_->addItem(tr("Exoskeleton (CAN bus)"), static_cast<int>(DeviceKind::kCan));
+  device_->addItem(tr("Exoskeleton (CAN bus)"), static_cast<int>(core::DeviceKind::kCan));
   device_->setItemData(2, tr("The real exoskeleton on the device profile's CAN interface"),
                        Qt::ToolTipRole);
-  simulated_->addItem(tr("Active patient"), static_cast<int>(SimulatedPatient::kActive));
-  simulated_->addItem(tr("Relaxed arm"), static_cast<int>(SimulatedPatient::kRelaxedArm));
-  simulated_->addItem(tr("Exoskeleton alone"), static_cast<int>(SimulatedPatient::kNobody));
+  simulated_->addItem(tr("Active patient"), static_cast<int>(core::SimulatedPatientKind::kActive));
+  simulated_->addItem(tr("Relaxed arm"), static_cast<int>(core::SimulatedPatientKind::kRelaxedArm));
+  simulated_->addItem(tr("Exoskeleton alone"), static_cast<int>(core::SimulatedPatientKind::kNobody));
   simulated_->setToolTip(
       tr("Who is in the simulated exoskeleton: an active patient follows the trajectory"));
   profile_->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -71,7 +71,7 @@ SessionBar::SessionBar(SessionDatabase& database, QWidget* parent)
   connect(choose_profile_, &QPushButton::clicked, this, &SessionBar::profileChooseRequested);
   connect(device_, &QComboBox::currentIndexChanged, this, [this] {
     // Nobody sits in a simulation when the real exoskeleton is chosen.
-    simulated_->setEnabled(device_->isEnabled() && device() != DeviceKind::kCan);
+    simulated_->setEnabled(device_->isEnabled() && device() != core::DeviceKind::kCan);
   });
   connect(simulated_, &QComboBox::currentIndexChanged, this,
           [this] { Q_EMIT simulatedPatientChanged(simulatedPatient()); });
@@ -115,21 +115,21 @@ QString SessionBar::patientCode() const {
 
 QString SessionBar::therapist() const { return therapist_->text().trimmed(); }
 
-SimulatedPatient SessionBar::simulatedPatient() const {
-  return static_cast<SimulatedPatient>(simulated_->currentData().toInt());
+core::SimulatedPatientKind SessionBar::simulatedPatient() const {
+  return static_cast<core::SimulatedPatientKind>(simulated_->currentData().toInt());
 }
 
-DeviceKind SessionBar::device() const {
-  return static_cast<DeviceKind>(device_->currentData().toInt());
+core::DeviceKind SessionBar::device() const {
+  return static_cast<core::DeviceKind>(device_->currentData().toInt());
 }
 
-void SessionBar::setDevice(DeviceKind kind) {
+void SessionBar::setDevice(core::DeviceKind kind) {
   device_->setCurrentIndex(device_->findData(static_cast<int>(kind)));
 }
 
 void SessionBar::setTherapist(const QString& name) { therapist_->setText(name); }
 
-void SessionBar::setSimulatedPatient(SimulatedPatient patient) {
+void SessionBar::setSimulatedPatient(core::SimulatedPatientKind patient) {
   simulated_->setCurrentIndex(simulated_->findData(static_cast<int>(patient)));
 }
 
@@ -143,7 +143,7 @@ void SessionBar::setLocked(bool locked) {
                                                     simulated_, choose_profile_}) {
     w->setEnabled(!locked);
   }
-  if (!locked && device() == DeviceKind::kCan) simulated_->setEnabled(false);
+  if (!locked && device() == core::DeviceKind::kCan) simulated_->setEnabled(false);
 }
 
 bool SessionBar::createPatient() {

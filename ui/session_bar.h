@@ -9,7 +9,7 @@
 
 #include <cstdint>
 
-#include "ui/device_connector.h"
+#include "core/session/session_request.h"
 
 class QComboBox;
 class QLabel;
@@ -29,15 +29,15 @@ class SessionBar : public QWidget {
   [[nodiscard]] std::int64_t patientId() const;
   [[nodiscard]] QString patientCode() const;
   [[nodiscard]] QString therapist() const;
-  [[nodiscard]] SimulatedPatient simulatedPatient() const;
-  [[nodiscard]] DeviceKind device() const;
+  [[nodiscard]] core::SimulatedPatientKind simulatedPatient() const;
+  [[nodiscard]] core::DeviceKind device() const;
 
   void reloadPatients();
   /// Selects the patient with `code` if it exists.
   void selectPatient(const QString& code);
   void setTherapist(const QString& name);
-  void setSimulatedPatient(SimulatedPatient patient);
-  void setDevice(DeviceKind kind);
+  void setSimulatedPatient(core::SimulatedPatientKind patient);
+  void setDevice(core::DeviceKind kind);
   void setProfile(const QString& name, const QString& source);
   /// Locks the choices during a session.
   void setLocked(bool locked);
@@ -49,7 +49,7 @@ class SessionBar : public QWidget {
   [[nodiscard]] QComboBox* deviceBox() const noexcept { return device_; }
 
  signals:
-  void simulatedPatientChanged(hybridarm::ui::SimulatedPatient patient);
+  void simulatedPatientChanged(hybridarm::core::SimulatedPatientKind patient);
   void profileChooseRequested();
 
  private:

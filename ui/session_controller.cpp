@@ -1,15 +1,13 @@
 #include "ui/session_controller.h"
 
-#include <QJsonDocument>
-#include <QJsonObject>
-
 #include <exception>
 
+#include "core/control/controller_config_json.h"
 #include "core/safety/fault_code.h"
-#include "ui/config_json.h"
+#include "core/store/session_recording.h"
+#include "core/store/store_error.h"
 #include "ui/facade_adapter.h"
 #include "ui/session_database.h"
-#include "core/store/session_recording.h"
 
 namespace hybridarm::ui {
 namespace {
@@ -33,21 +31,38 @@ QString rejectionText(const core::SupervisorEvent& e) {
   }
 }
 
-const core::JointProfile& supervisedJoint(const core::DeviceProfile& p) {
-  const core::JointProfile* j = p.findJoint("J2");
-  return j != nullptr ? *j : p.joints.front();
-}
+std::string text(std::string_view v) { return std::string(v); }
 
 }  // namespace
 
-SessionController::SessionController(DeviceConnector& connector, SessionDatabase& database,
+core::SessionRequest sessionRequestFor(const SessionSetup& setup, const core::ControllerConfig& config,
+                                       const ProfileChoice& profile, core::SessionStore* store) {
+  core::SessionRequest r;
+  r.device = setup.device;
+  r.profile = profile.profile;
+  r.profile_text = profile.json;
+  r.profile_source = profile.source.toStdString();
+  r.controller = config;
+  r.patient.kind = setup.simulated_patient;
+  if (setup.simulated_patient == core::SimulatedPatientKind::kActive) {
+    r.patient.stiffness_nm_per_rad = 40.0;
+    r.patient.damping_nms_per_rad = 2.0;
+    r.patient.max_torque_nm = 15.0;
+  }
+  r.clock = core::ClockMode::kRealtime;
+  r.drive_at_start = false;
+  r.record = {store, setup.patient_id, setup.therapist.trimmed().toStdString()};
+  return r;
+}
+
+SessionController::SessionController(core::PlantFactory& plants, SessionDatabase& database,
                                      FacadeAdapter& adapter, ProfileChoice profile, QObject* parent)
     : QObject(parent),
-      connector_(connector),
+      plants_(plants),
       database_(database),
       adapter_(adapter),
       profile_(std::move(profile)),
-      joint_(supervisedJoint(profile_.profile)) {
+      joint_(profile_.profile.drivenJoint()) {
   stop_timeout_.setSingleShot(true);
   stop_timeout_.setInterval(3000);
   connect(&stop_timeout_, &QTimer::timeout, this, &SessionController::finishStop);
@@ -58,16 +73,14 @@ SessionController::SessionController(DeviceConnector& connector, SessionDatabase
 }
 
 SessionController::~SessionController() {
-  if (link_) {
-    link_->facade().stopLoop();
+  if (session_) {
     adapter_.attach(nullptr);
-    if (recording_)
-      recording_->finish(core::EndReason::kStopped, core::unixNowNs(), &link_->facade().blackBox());
+    session_->finish(core::EndReason::kStopped);
   }
 }
 
 std::int64_t SessionController::sessionId() const noexcept {
-  return recording_ ? recording_->sessionId() : 0;
+  return session_ ? session_->sessionId() : 0;
 }
 
 std::optional<QString> SessionController::refuse(const QString& why) {
@@ -77,23 +90,23 @@ std::optional<QString> SessionController::refuse(const QString& why) {
 
 std::optional<QString> SessionController::check(const core::ControllerConfig& config) const {
   const auto why =
-      link_ ? link_->facade().checkConfig(config) : core::checkControllerConfig(config, joint_);
+      session_ ? session_->facade().checkConfig(config) : core::checkControllerConfig(config, joint_);
   if (why) return QString::fromStdString(*why);
   return std::nullopt;
 }
 
 std::optional<QString> SessionController::setProfile(ProfileChoice profile) {
-  if (link_) return refuse(tr("The device profile cannot change during a session."));
+  if (session_) return refuse(tr("The device profile cannot change during a session."));
   if (profile.profile.joints.empty()) return refuse(tr("The device profile has no joints."));
   profile_ = std::move(profile);
-  joint_ = supervisedJoint(profile_.profile);
+  joint_ = profile_.profile.drivenJoint();
   Q_EMIT profileChanged(joint_);
   return std::nullopt;
 }
 
 std::optional<QString> SessionController::start(const SessionSetup& setup,
                                                 const core::ControllerConfig& requested) {
-  if (link_) return refuse(tr("A session is already running. Stop it before starting another."));
+  if (session_) return refuse(tr("A session is already running. Stop it before starting another."));
   if (!database_.available()) {
     return refuse(tr("Sessions cannot be recorded, so none can start: %1").arg(database_.error()));
   }
@@ -101,45 +114,25 @@ std::optional<QString> SessionController::start(const SessionSetup& setup,
   if (setup.therapist.trimmed().isEmpty())
     return refuse(tr("Enter the therapist's name before starting."));
   core::ControllerConfig config = requested;
-  config.use_arm_load = setup.simulated_patient == SimulatedPatient::kRelaxedArm;
+  config.use_arm_load = setup.simulated_patient == core::SimulatedPatientKind::kRelaxedArm;
   if (auto why = check(config)) return refuse(tr("These settings cannot be used: %1.").arg(*why));
 
-  std::unique_ptr<DeviceLink> link;
   try {
-    link = connector_.connect(profile_.profile, {setup.device, config, setup.simulated_patient, 1});
+    session_ = core::TherapySession::open(sessionRequestFor(setup, config, profile_, database_.store()),
+                                          plants_);
+  } catch (const core::StoreError& e) {
+    return refuse(tr("The session could not be recorded: %1").arg(QString::fromStdString(e.what())));
   } catch (const std::exception& e) {
     return refuse(
         tr("The exoskeleton could not be opened: %1").arg(QString::fromStdString(e.what())));
   }
-  core::ControlFacade& facade = link->facade();
-  core::SessionInfo info;
-  info.patient_id = setup.patient_id;
-  info.therapist = setup.therapist.trimmed().toStdString();
-  info.started_unix_ns = core::unixNowNs();
-  info.device_kind = link->kind();
-  info.device_name = link->name();
-  info.profile_name = profile_.profile.name;
-  info.profile_json = profile_.json;
-  info.parameters_json =
-      "{\"controller\":" + configJson(config) + ",\"device\":" + link->parametersJson() + "}";
-  info.mode = modeRecordName(config.mode);
-  info.rate_hz = 1.0 / facade.periodSeconds();
-  info.joint_names = link->jointNames();
+  adapter_.attach(session_.get());
   try {
-    recording_ = core::SessionRecording::begin(*database_.store(), info, facade.recorderRing());
-  } catch (const std::exception& e) {
-    return refuse(
-        tr("The session could not be recorded: %1").arg(QString::fromStdString(e.what())));
-  }
-  link_ = std::move(link);
-  adapter_.attach(&facade);
-  try {
-    facade.startLoop();
+    session_->startLoop();
   } catch (const std::exception& e) {
     adapter_.attach(nullptr);
-    recording_->finish(core::EndReason::kStopped, core::unixNowNs(), nullptr);
-    recording_.reset();
-    link_.reset();
+    session_->finish(core::EndReason::kStopped);
+    session_.reset();
     return refuse(tr("The control loop could not start: %1").arg(QString::fromStdString(e.what())));
   }
   setup_ = setup;
@@ -148,21 +141,21 @@ std::optional<QString> SessionController::start(const SessionSetup& setup,
   faulted_ = false;
   fault_ = core::FaultCode::kNone;
   stopping_ = false;
-  want_drive_ = facade.startTherapy();
+  want_drive_ = session_->facade().startTherapy();
   note(tr("Session started"), core::Actor::kTherapist);
   setPhase(SessionPhase::kStarting);
   database_.notifyChanged();
   Q_EMIT configApplied(applied_);
-  Q_EMIT sessionStarted(recording_->sessionId());
+  Q_EMIT sessionStarted(session_->sessionId());
   Q_EMIT notice(tr("Session started for patient %1.").arg(setup.patient_code), false);
   return std::nullopt;
 }
 
 std::optional<QString> SessionController::resume() {
-  if (!link_) return refuse(tr("No session is open: press Start."));
+  if (!session_) return refuse(tr("No session is open: press Start."));
   if (phase_ == SessionPhase::kFault) return refuse(tr("Reset the fault before resuming."));
   if (phase_ != SessionPhase::kPaused) return refuse(tr("The therapy is already running."));
-  if (!link_->facade().startTherapy()) return refuse(tr("The control loop is busy; try again."));
+  if (!session_->facade().startTherapy()) return refuse(tr("The control loop is busy; try again."));
   want_drive_ = true;
   note(tr("Therapy resumed"), core::Actor::kTherapist);
   setPhase(SessionPhase::kStarting);
@@ -170,13 +163,13 @@ std::optional<QString> SessionController::resume() {
 }
 
 void SessionController::stop() {
-  if (!link_ || stopping_) return;
+  if (!session_ || stopping_) return;
   stopping_ = true;
   want_drive_ = false;
   note(tr("Session stopped"), core::Actor::kTherapist);
   const auto state = adapter_.supervisorState();
   if (state == core::SupervisorState::kRunning || state == core::SupervisorState::kStopping) {
-    link_->facade().stopTherapy();
+    session_->facade().stopTherapy();
     setPhase(SessionPhase::kStopping);
     stop_timeout_.start();
     return;
@@ -190,18 +183,16 @@ void SessionController::scheduleFinish() {
 }
 
 void SessionController::finishStop() {
-  if (!link_) return;
+  if (!session_) return;
   stop_timeout_.stop();
-  core::ControlFacade& facade = link_->facade();
-  facade.stopLoop();
+  // The service stops the loop, records the last events and closes the record; the adapter then
+  // takes what the loop and the pump left for the views.
+  session_->finish(core::EndReason::kStopped);
   adapter_.drainNow();
   adapter_.attach(nullptr);
-  const std::int64_t id = recording_->sessionId();
-  const auto reason = faulted_ ? core::EndReason::kFault : core::EndReason::kStopped;
-  recording_->finish(reason, core::unixNowNs(), &facade.blackBox());
-  const QString error = QString::fromStdString(recording_->lastError());
-  recording_.reset();
-  link_.reset();
+  const std::int64_t id = session_->sessionId();
+  const QString error = QString::fromStdString(session_->lastRecordError());
+  session_.reset();
   stopping_ = false;
   setPhase(SessionPhase::kIdle);
   database_.notifyChanged();
@@ -214,19 +205,26 @@ void SessionController::finishStop() {
 
 std::optional<QString> SessionController::apply(const core::ControllerConfig& requested) {
   core::ControllerConfig config = requested;
-  if (link_) config.use_arm_load = arm_load_;
+  if (session_) config.use_arm_load = arm_load_;
   if (auto why = check(config)) return refuse(tr("These settings cannot be used: %1.").arg(*why));
-  if (!link_) {
+  if (!session_) {
     applied_ = config;
     Q_EMIT configApplied(applied_);
     return std::nullopt;
   }
-  if (auto why = link_->facade().applyConfig(config)) return refuse(QString::fromStdString(*why));
-  const auto changes = diffConfigs(applied_, config);
+  if (auto why = session_->facade().applyConfig(config)) return refuse(QString::fromStdString(*why));
+  const std::size_t changes = core::diffConfigs(applied_, config).size();
+  logSettingsChange(config);
+  applied_ = config;
+  Q_EMIT configApplied(applied_);
+  Q_EMIT notice(tr("Settings applied (%n change(s)).", nullptr, static_cast<int>(changes)), false);
+  return std::nullopt;
+}
+
+void SessionController::logSettingsChange(const core::ControllerConfig& config) {
   const std::int64_t t = adapter_.lastLoopTimeNs();
   std::vector<core::ParameterChange> logged;
-  logged.reserve(changes.size());
-  for (const ConfigChange& c : changes) {
+  for (const core::ConfigChange& c : core::diffConfigs(applied_, config)) {
     core::ParameterChange p;
     p.t_ns = t;
     p.name = c.name;
@@ -236,32 +234,27 @@ std::optional<QString> SessionController::apply(const core::ControllerConfig& re
     p.actor_name = setup_.therapist.toStdString();
     logged.push_back(std::move(p));
   }
-  recording_->logParameterChanges(logged);
+  session_->logParameterChanges(logged);
   if (config.mode != applied_.mode) {
     core::SessionEvent e;
     e.t_ns = t;
     e.kind = core::EventKind::kModeSwitch;
-    e.text = modeRecordName(config.mode);
+    e.text = text(core::modeRecordName(config.mode));
     e.actor = core::Actor::kTherapist;
     e.actor_name = setup_.therapist.toStdString();
-    recording_->logEvent(e);
+    session_->logEvent(e);
   }
-  applied_ = config;
-  Q_EMIT configApplied(applied_);
-  Q_EMIT notice(tr("Settings applied (%n change(s)).", nullptr, static_cast<int>(changes.size())),
-                false);
-  return std::nullopt;
 }
 
 void SessionController::resetFault() {
-  if (!link_) return;
-  link_->facade().resetFault();
+  if (!session_) return;
+  session_->facade().resetFault();
   note(tr("Fault reset requested"), core::Actor::kTherapist);
 }
 
 void SessionController::emergencyStop() noexcept {
   adapter_.emergencyStop();  // first: nothing below may delay it
-  if (!recording_) {
+  if (!session_) {
     Q_EMIT notice(tr("No session is running: nothing is driven, so there is nothing to stop."),
                   false);
     return;
@@ -273,32 +266,26 @@ void SessionController::emergencyStop() noexcept {
     e.text = "emergency stop pressed";
     e.actor = core::Actor::kTherapist;
     e.actor_name = setup_.therapist.toStdString();
-    recording_->logEvent(e);
+    session_->logEvent(e);
   } catch (...) {
     // The stop flag is set; a record that fails to allocate must not turn into a crash here.
   }
 }
 
 void SessionController::note(const QString& text, core::Actor actor) {
-  if (!recording_) return;
+  if (!session_) return;
   core::SessionEvent e;
   e.t_ns = adapter_.lastLoopTimeNs();
   e.kind = core::EventKind::kNote;
   e.text = text.toStdString();
   e.actor = actor;
   if (actor == core::Actor::kTherapist) e.actor_name = setup_.therapist.toStdString();
-  recording_->logEvent(e);
-}
-
-std::int64_t SessionController::eventTimeNs(std::uint64_t cycle) const {
-  if (!link_) return adapter_.lastLoopTimeNs();
-  return static_cast<std::int64_t>(static_cast<double>(cycle) * link_->facade().periodSeconds() *
-                                   1e9);
+  session_->logEvent(e);
 }
 
 void SessionController::onEvent(const core::SupervisorEvent& ev) {
-  if (!recording_) return;
-  recording_->supervisorEvent(ev, eventTimeNs(ev.cycle));
+  // The service has recorded the event already; the controller only tells the therapist.
+  if (!session_) return;
   if (ev.kind != core::SupervisorEventKind::kRequestRejected) return;
   const QString why = rejectionText(ev);
   if (!why.isEmpty() && ev.request == core::SupervisorRequest::kStart) Q_EMIT notice(why, true);
@@ -308,7 +295,7 @@ void SessionController::onEvent(const core::SupervisorEvent& ev) {
 }
 
 void SessionController::onStateChanged(core::SupervisorState state, core::FaultCode fault) {
-  if (!link_) return;
+  if (!session_) return;
   if (state == core::SupervisorState::kFault) {
     const bool fresh = phase_ != SessionPhase::kFault || fault != fault_;
     fault_ = fault;
@@ -348,10 +335,7 @@ void SessionController::onStateChanged(core::SupervisorState state, core::FaultC
   }
 }
 
-void SessionController::onStatusTick() {
-  if (link_ && recording_) recording_->pollBlackBox(link_->facade().blackBox());
-  Q_EMIT statusChanged(status());
-}
+void SessionController::onStatusTick() { Q_EMIT statusChanged(status()); }
 
 void SessionController::setPhase(SessionPhase phase) {
   if (phase == phase_) return;
@@ -365,14 +349,12 @@ SessionStatus SessionController::status() const {
   s.phase = phase_;
   s.database_ok = database_.available();
   s.database = database_.available() ? database_.displayPath() : database_.error();
-  if (link_) {
-    s.device = QString::fromStdString(link_->name());
+  if (session_) {
+    s.device = QString::fromStdString(session_->plantName());
     s.facade = adapter_.lastStatus();
     s.rate_hz = adapter_.controlRateHz();
-  }
-  if (recording_) {
-    s.recorder = recording_->recorderStatus();
-    s.record_error = QString::fromStdString(recording_->lastError());
+    s.recorder = session_->recorderStatus();
+    s.record_error = QString::fromStdString(session_->lastRecordError());
   }
   return s;
 }

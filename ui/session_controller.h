@@ -1,9 +1,12 @@
 #pragma once
-/// The therapy session's controller (no widgets): Start opens the device link, begins the record
-/// and starts the loop; Stop ramps the motor down, stops the loop and ends the record. Settings are
-/// checked, applied bumplessly and recorded with who changed them; supervisor events are logged;
-/// a fault is announced in plain language and cleared by an explicit reset. The views call it and
-/// listen to its signals; every refusal comes back as a sentence and as notice().
+/// The therapy session's controller (no widgets), the GUI's adapter over the session service
+/// (core/session/therapy_session.h, the same the CLI runs): Start turns the therapist's set-up and
+/// the panels' settings into a core::SessionRequest (sessionRequestFor() below), opens the session
+/// (device, limits, record) and starts its loop; Stop ramps the motor down and finishes the
+/// session. Settings are checked, applied bumplessly and recorded with who changed them; the
+/// service records the supervisor's events on its own thread; a fault is announced in plain
+/// language and cleared by an explicit reset. The views call it and listen to its signals; every
+/// refusal comes back as a sentence and as notice().
 /// Thread: GUI thread; emergencyStop() is one atomic store (FacadeAdapter::emergencyStop()).
 
 #include <QObject>
@@ -18,12 +21,9 @@
 #include "core/control/controller_config.h"
 #include "core/profile/device_profile.h"
 #include "core/safety/supervisor_status.h"
+#include "core/session/plant_factory.h"
+#include "core/session/therapy_session.h"
 #include "core/store/recorder.h"
-#include "ui/device_connector.h"
-
-namespace hybridarm::core {
-class SessionRecording;
-}
 
 namespace hybridarm::ui {
 
@@ -52,9 +52,19 @@ struct SessionSetup {
   std::int64_t patient_id = 0;
   QString patient_code;
   QString therapist;
-  SimulatedPatient simulated_patient = SimulatedPatient::kActive;
-  DeviceKind device = DeviceKind::kSimulated;
+  core::SimulatedPatientKind simulated_patient = core::SimulatedPatientKind::kActive;
+  core::DeviceKind device = core::DeviceKind::kSimulated;
 };
+
+/// The GUI's session as the service takes it: the device, the profile as loaded, the panels'
+/// settings, on the realtime clock, started by the Start button, recorded in `store` for the
+/// patient and therapist. The active simulated patient is a cooperative one: a soft PD (40 N m/rad,
+/// 2 N m s/rad, at most 15 N m) toward the session's own motion, so that a robot-in-charge session
+/// does not become a tug of war with a patient who insists on their own timing.
+[[nodiscard]] core::SessionRequest sessionRequestFor(const SessionSetup& setup,
+                                                     const core::ControllerConfig& config,
+                                                     const ProfileChoice& profile,
+                                                     core::SessionStore* store);
 
 /// What the status bar shows.
 struct SessionStatus {
@@ -72,7 +82,7 @@ class SessionController : public QObject {
   Q_OBJECT
 
  public:
-  SessionController(DeviceConnector& connector, SessionDatabase& database, FacadeAdapter& adapter,
+  SessionController(core::PlantFactory& plants, SessionDatabase& database, FacadeAdapter& adapter,
                     ProfileChoice profile, QObject* parent = nullptr);
   ~SessionController() override;
 
@@ -95,7 +105,7 @@ class SessionController : public QObject {
   std::optional<QString> setProfile(ProfileChoice profile);
 
   [[nodiscard]] SessionPhase phase() const noexcept { return phase_; }
-  [[nodiscard]] bool sessionOpen() const noexcept { return link_ != nullptr; }
+  [[nodiscard]] bool sessionOpen() const noexcept { return session_ != nullptr; }
   [[nodiscard]] std::int64_t sessionId() const noexcept;
   [[nodiscard]] const core::ControllerConfig& appliedConfig() const noexcept { return applied_; }
   [[nodiscard]] const ProfileChoice& profile() const noexcept { return profile_; }
@@ -126,16 +136,15 @@ class SessionController : public QObject {
   void finishStop();
   void setPhase(SessionPhase phase);
   void note(const QString& text, core::Actor actor);
-  [[nodiscard]] std::int64_t eventTimeNs(std::uint64_t cycle) const;
+  void logSettingsChange(const core::ControllerConfig& config);
 
-  DeviceConnector& connector_;
+  core::PlantFactory& plants_;
   SessionDatabase& database_;
   FacadeAdapter& adapter_;
   ProfileChoice profile_;
   core::JointProfile joint_;
   core::ControllerConfig applied_;
-  std::unique_ptr<DeviceLink> link_;
-  std::unique_ptr<core::SessionRecording> recording_;
+  std::unique_ptr<core::TherapySession> session_;
   SessionSetup setup_;
   bool arm_load_ = false;
   bool want_drive_ = false;

@@ -4,7 +4,8 @@
 #include <QDateTime>
 #include <QLocale>
 
-#include "ui/config_json.h"
+#include "core/control/controller_config_json.h"
+#include "ui/controller_defaults.h"
 
 namespace hybridarm::ui {
 namespace {
@@ -43,7 +44,7 @@ QString endText(const core::SessionSummary& s) {
 QString modeText(const std::string& record_name) {
   for (const auto m : {core::ControlMode::kPatientInCharge, core::ControlMode::kRobotInCharge,
                        core::ControlMode::kAssistResist}) {
-    if (modeRecordName(m) == record_name) return modeTitle(m);
+    if (core::modeRecordName(m) == record_name) return modeTitle(m);
   }
   return QString::fromStdString(record_name);
 }

@@ -32,8 +32,7 @@ int runBalanceCommand(const QStringList& args) {
     throw UsageError("--load: '" + load_name.toStdString() + "' is not one of patient, robot");
   }
   const LoadedProfile loaded = loadProfileOption(parser.value(QStringLiteral("profile")));
-  const auto* joint = loaded.profile.findJoint("J2");
-  if (joint == nullptr) throw UsageError("the profile has no joint named J2");
+  const core::JointProfile* joint = &loaded.profile.drivenJoint();
   const auto& g = joint->params.geometry;
   const auto& pn = joint->params.pneumatics;
   if (q0_deg < core::radToDeg(g.range_min_rad) || q0_deg > core::radToDeg(g.range_max_rad)) {

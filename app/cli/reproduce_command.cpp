@@ -1,8 +1,5 @@
 #include <QDir>
 #include <QFileInfo>
-#include <QJsonArray>
-#include <QJsonDocument>
-#include <QJsonObject>
 #include <cstdio>
 #include <fstream>
 
@@ -11,6 +8,8 @@
 #include "app/common/profile_option.h"
 #include "core/analysis/reproduction.h"
 #include "ui/figure_plot.h"
+
+#include <nlohmann/json.hpp>
 
 namespace hybridarm::app {
 namespace {
@@ -37,41 +36,30 @@ void printTable(const core::Reproduction& rep) {
   for (const auto& n : rep.notes) std::printf("note: %s\n", n.c_str());
 }
 
-QJsonObject toJson(const core::Reproduction& rep, const QDir& out) {
-  QJsonArray figures;
+nlohmann::json toJson(const core::Reproduction& rep, const QDir& out) {
+  nlohmann::json figures = nlohmann::json::array();
   for (const auto& f : rep.figures) {
-    QJsonArray series;
+    nlohmann::json series = nlohmann::json::array();
     for (const auto& s : f.series) {
       const auto [lo, hi] = core::seriesRange(s);
-      series.append(QJsonObject{{"symbol", QString::fromStdString(s.symbol)},
-                                {"unit", QString::fromStdString(s.unit)},
-                                {"label", QString::fromStdString(s.label)},
-                                {"alternative", s.alternative},
-                                {"min", lo},
-                                {"max", hi}});
+      series.push_back({{"symbol", s.symbol}, {"unit", s.unit}, {"label", s.label},
+                        {"alternative", s.alternative}, {"min", lo}, {"max", hi}});
     }
     const QString id = QString::fromStdString(f.id);
-    figures.append(QJsonObject{{"id", id},
-                               {"title", QString::fromStdString(f.title)},
-                               {"samples", static_cast<qint64>(f.t_s.size())},
-                               {"csv", out.filePath(id + ".csv")},
-                               {"png", out.filePath(id + ".png")},
-                               {"series", series}});
+    figures.push_back({{"id", f.id},
+                       {"title", f.title},
+                       {"samples", f.t_s.size()},
+                       {"csv", out.filePath(id + ".csv").toStdString()},
+                       {"png", out.filePath(id + ".png").toStdString()},
+                       {"series", series}});
   }
-  QJsonArray claims;
+  nlohmann::json claims = nlohmann::json::array();
   for (const auto& c : rep.claims) {
-    claims.append(QJsonObject{{"figure", QString::fromStdString(c.figure)},
-                              {"statement", QString::fromStdString(c.statement)},
-                              {"series", QString::fromStdString(c.series)},
-                              {"alternative", c.alternative},
-                              {"limit", c.limit},
-                              {"computed_peak", c.computed_peak},
-                              {"unit", QString::fromStdString(c.unit)},
-                              {"holds", c.holds()}});
+    claims.push_back({{"figure", c.figure}, {"statement", c.statement}, {"series", c.series},
+                      {"alternative", c.alternative}, {"limit", c.limit},
+                      {"computed_peak", c.computed_peak}, {"unit", c.unit}, {"holds", c.holds()}});
   }
-  QJsonArray notes;
-  for (const auto& n : rep.notes) notes.append(QString::fromStdString(n));
-  return {{"figures", figures}, {"claims", claims}, {"notes", notes}};
+  return {{"figures", figures}, {"claims", claims}, {"notes", rep.notes}};
 }
 
 }  // namespace
@@ -109,9 +97,9 @@ int runReproduceCommand(const QStringList& args) {
   QFile::remove(probe);
 
   const LoadedProfile loaded = loadProfileOption(parser.value(QStringLiteral("profile")));
-  const auto* joint = loaded.profile.findJoint("J2");
-  if (joint == nullptr) throw UsageError("the profile has no joint named J2, which the paper simulates");
-  const core::Reproduction rep = core::reproducePaper(*joint, loaded.profile.gravity_m_s2);
+  // The paper simulates its J2: the profile's driven joint.
+  const core::Reproduction rep =
+      core::reproducePaper(loaded.profile.drivenJoint(), loaded.profile.gravity_m_s2);
 
   for (const auto& f : rep.figures) {
     const QString id = QString::fromStdString(f.id);
@@ -130,7 +118,7 @@ int runReproduceCommand(const QStringList& args) {
     }
   }
   if (parser.isSet(QStringLiteral("json"))) {
-    std::fputs(QJsonDocument(toJson(rep, out)).toJson(QJsonDocument::Indented).constData(), stdout);
+    std::printf("%s\n", toJson(rep, out).dump(4).c_str());
   } else {
     printTable(rep);
     std::printf("wrote %zu CSV and %zu PNG files to %s\n", rep.figures.size(), rep.figures.size(),

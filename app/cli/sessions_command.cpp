@@ -178,7 +178,11 @@ int showSession(const QStringList& args) {
   std::printf("  device       %s (%s), profile %s, %.0f Hz, mode %s\n", s.device_kind.c_str(),
               s.device_name.c_str(), s.profile_name.c_str(), s.rate_hz, s.mode.c_str());
   std::printf("  software     HybridArm %s\n", s.software_version.c_str());
+  std::printf("  profile hash %s\n", d.profile_sha256.empty() ? "- (recorded before schema 2)"
+                                                             : ("sha256 " + d.profile_sha256).c_str());
   std::printf("  parameters   %s\n", d.parameters_json.c_str());
+  std::printf("  limits       %s\n", d.safety_limits_json.empty() ? "- (recorded before schema 2)"
+                                                               : d.safety_limits_json.c_str());
   const auto channels = review->channels(id);
   std::printf("channels (%zu)\n", channels.size());
   for (const auto& c : channels) {

@@ -64,8 +64,7 @@ int runSweepCommand(const QStringList& args) {
   }
 
   const LoadedProfile loaded = loadProfileOption(parser.value(QStringLiteral("profile")));
-  const auto* joint = loaded.profile.findJoint("J2");
-  if (joint == nullptr) throw UsageError("the profile has no joint named J2, which the paper simulates");
+  const core::JointProfile* joint = &loaded.profile.drivenJoint();
   std::vector<core::SweepRow> rows;
   try {
     rows = core::runSweep(*joint, loaded.profile.gravity_m_s2, req);

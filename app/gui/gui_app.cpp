@@ -14,7 +14,7 @@ std::filesystem::path defaultDatabasePath() {
 
 GuiApp::GuiApp(ui::ProfileChoice profile, const std::filesystem::path& database_path)
     : database_(database_path),
-      controller_(connector_, database_, adapter_, std::move(profile)),
+      controller_(plants_, database_, adapter_, std::move(profile)),
       emergency_keys_([this] { controller_.emergencyStop(); },
                       [this] { return controller_.sessionOpen(); }),
       window_(std::make_unique<ui::MainWindow>(controller_, adapter_, database_)) {

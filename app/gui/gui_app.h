@@ -1,6 +1,6 @@
 #pragma once
 /// The application's objects, built in one place and passed to each other by constructor: the
-/// simulated-exoskeleton connector, the session database, the facade adapter, the session
+/// plant factory of the session service (the same the CLI uses), the session database, the facade adapter, the session
 /// controller, the application-wide e-stop keys and the main window. main() builds one; the UI
 /// tests and benchmarks build the same thing around a temporary database. Declared in
 /// construction order, so they are destroyed in reverse: the window first, then the controller
@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "app/gui/plant_connector.h"
+#include "app/session/device_plant_factory.h"
 #include "ui/emergency_stop_filter.h"
 #include "ui/facade_adapter.h"
 #include "ui/main_window.h"
@@ -39,7 +39,7 @@ class GuiApp {
   std::optional<QString> startDemoSession(const QString& code, const QString& therapist);
 
  private:
-  PlantConnector connector_;
+  DevicePlantFactory plants_;
   ui::SessionDatabase database_;
   ui::FacadeAdapter adapter_;
   ui::SessionController controller_;

@@ -24,7 +24,7 @@ using hybridarm::app::kExitUsage;
 
 /// The command line, checked before any GUI platform is needed.
 struct GuiOptions {
-  hybridarm::ui::DeviceKind device = hybridarm::ui::DeviceKind::kSimulated;
+  hybridarm::core::DeviceKind device = hybridarm::core::DeviceKind::kSimulated;
   int quit_after_ms = -1;
   QString theme;
   QString profile_path;
@@ -90,8 +90,9 @@ void addOptions(QCommandLineParser& parser) {
 /// The options, or the exit code when the command line is wrong.
 std::optional<int> checkOptions(const QCommandLineParser& parser, GuiOptions& out) {
   const QString plant = parser.value(QStringLiteral("plant"));
-  if (!hybridarm::ui::parseDeviceKind(plant.toStdString(), out.device))
-    return usage("--plant", plant, "is not available; the choices are: sim, can-emulated, can");
+  const auto device = hybridarm::core::parseDeviceKind(plant.toStdString());
+  if (!device) return usage("--plant", plant, "is not available; the choices are: sim, can-emulated, can");
+  out.device = *device;
   if (parser.isSet(QStringLiteral("quit-after"))) {
     bool ok = false;
     out.quit_after_ms = parser.value(QStringLiteral("quit-after")).toInt(&ok);

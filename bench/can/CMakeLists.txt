@@ -4,5 +4,5 @@ hybridarm_add_bench(can_codec_bench can_codec_bench.cpp)
 target_link_libraries(can_codec_bench PRIVATE hybridarm_can_emulation)
 
 add_executable(can_session_latency can_session_latency.cpp)
-target_link_libraries(can_session_latency PRIVATE hybridarm_can_emulation hybridarm_session hybridarm_warnings)
+target_link_libraries(can_session_latency PRIVATE hybridarm_can_emulation hybridarm_app_session hybridarm_warnings)
 target_include_directories(can_session_latency PRIVATE ${PROJECT_SOURCE_DIR})

@@ -9,7 +9,11 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "app/session/run_session.h"
+#include "app/session/device_plant_factory.h"
+#include "app/session/run_request.h"
+#include "core/session/device_safety_rules.h"
+#include "core/session/event_pump.h"
+#include "core/session/therapy_session.h"
 #include "core/model/units.h"
 #include "core/rt/headless_run.h"
 #include "core/rt/latency_stats.h"
@@ -73,8 +77,12 @@ int main(int argc, char** argv) {
   r.omega_max_rad_s = 3.0;
   r.sweep_duration_s = duration > 2 ? duration - 2 : duration;
   r.realtime = true;
-  app::RunSession session = app::makeRunSession(profile, r);
-  auto can = device::can::makeEmulatedCanPlant(profile, std::move(session.plant));
+  r.plant = app::PlantKind::kEmulatedCan;
+  const core::SessionRequest sr =
+      app::sessionRequestFor(r, profile, std::string(core::defaultProfileText()), "built-in");
+  auto can = device::can::makeEmulatedCanPlant(profile, app::makeSimulation(sr));
+  const auto handler = core::makeTherapyHandler(
+      sr, core::sessionSafetyLimits(profile.drivenJoint(), sr.device, sr.safety), 0);
   TimedPlant plant(*can);
   core::HeadlessRunOptions o;
   o.duration_s = duration;
@@ -85,9 +93,13 @@ int main(int argc, char** argv) {
     if (s.read_status != core::ExchangeStatus::kOk || s.write_status != core::ExchangeStatus::kOk)
       ++not_ok;
   };
-  const auto sum = core::runHeadless(plant, session.handler(), o);
-  app::SessionEvents ev;
-  app::drainEvents(session, ev);
+  core::SessionEventPump pump(&handler->events(), &handler->blackBox(), nullptr,
+                              profile.control_period_s);
+  pump.start();
+  const auto sum = core::runHeadless(plant, *handler, o);
+  pump.stop();
+  const core::SessionEventSummary ev = pump.summary();
+  const std::string final_state(core::stateName(handler->supervisor().state()));
   const auto c = can->master().counters();
   std::printf("%.0f s at 1 kHz over the socketpair, emulated nodes on the simulation clock\n",
               duration);
@@ -102,7 +114,7 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(c.reads_late),
       static_cast<unsigned long long>(c.reads_missed),
       static_cast<unsigned long long>(c.reads_fault), static_cast<unsigned long long>(not_ok),
-      ev.final_state.c_str(), ev.first_fault.empty() ? "" : ", ", ev.first_fault.c_str());
+      final_state.c_str(), ev.first_fault.empty() ? "" : ", ", ev.first_fault.c_str());
   print("wake latency", sum.loop.wake_latency);
   print("cycle compute (incl. exchange)", sum.loop.compute);
   print("exchange write + read", plant.exchange.summary());

@@ -6,6 +6,7 @@ add_library(hybridarm_control STATIC
   pressure_allocation.cpp
   pressure_controller.cpp
   controller_config.cpp
+  controller_config_json.cpp
   hybrid_controller.cpp
   control_figures.cpp
   therapy_handler.cpp

@@ -14,6 +14,10 @@ void ControlFacade::startLoop() {
 
 void ControlFacade::stopLoop() noexcept { loop_.stop(); }
 
+HeadlessRunSummary ControlFacade::runHeadless(const HeadlessRunHooks& hooks) {
+  return runLoopHeadless(loop_, hooks);
+}
+
 bool ControlFacade::post(TherapyCommand c) { return loop_.postCommand(therapyCommand(c)); }
 
 bool ControlFacade::startTherapy() { return post(TherapyCommand::kStart); }
@@ -45,17 +49,13 @@ std::size_t ControlFacade::drainTelemetry(std::span<TelemetrySample> out) noexce
   return n;
 }
 
-std::size_t ControlFacade::drainEvents(std::span<SupervisorEvent> out) noexcept {
-  return handler_.events().popBatch(out);
-}
-
 FacadeStatus ControlFacade::status() const {
   FacadeStatus s;
   s.loop_running = loop_.running();
   s.loop = loop_.status();
   s.have_sample = have_sample_;
-  s.supervisor_state = static_cast<SupervisorState>(last_sample_.outputs.state_code);
-  s.fault = static_cast<FaultCode>(last_sample_.outputs.fault_code);
+  s.supervisor_state = last_sample_.outputs.supervisor_state;
+  s.fault = last_sample_.outputs.fault;
   s.active_limits = last_sample_.outputs.active_limits;
   s.emergency_stop_latched = last_sample_.emergency_stop;
   s.last_cycle = last_sample_.cycle;

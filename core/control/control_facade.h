@@ -1,6 +1,8 @@
 #pragma once
 /// The one door from the application (GUI, CLI) to a running therapy loop: commands in,
-/// telemetry, events and status out. It owns the ControlLoop around a plant and a TherapyHandler.
+/// telemetry and status out. It owns the ControlLoop around a plant and a TherapyHandler. The
+/// supervisor's events leave through the session that owns the facade (core/session: its event
+/// pump is the event ring's one consumer).
 /// Thread: every method from one non-real-time thread (the GUI thread), except emergencyStop(),
 /// which any thread may call (it sets the loop's atomic flag that the cycle reads first).
 /// Nothing here touches the real-time thread's state directly. Throws what ControlLoop throws
@@ -14,6 +16,7 @@
 
 #include "core/control/therapy_handler.h"
 #include "core/rt/control_loop.h"
+#include "core/rt/headless_run.h"
 
 namespace hybridarm::core {
 
@@ -41,6 +44,10 @@ class ControlFacade {
   void startLoop();
   /// Stops the loop thread (the handler's safe passive frame is the last command sent).
   void stopLoop() noexcept;
+  /// A headless session: runs the loop on its own clock for its max_cycles in the caller's thread
+  /// (core/rt/headless_run.h), the hooks draining the UI telemetry; then stops it. Not while the
+  /// loop's thread runs.
+  HeadlessRunSummary runHeadless(const HeadlessRunHooks& hooks);
   [[nodiscard]] bool loopRunning() const noexcept { return loop_.running(); }
 
   /// Arms the supervisor if needed and starts driving. False if the command queue is full.
@@ -61,8 +68,6 @@ class ControlFacade {
 
   /// Moves the newest telemetry into `out` (oldest first); returns how many.
   std::size_t drainTelemetry(std::span<TelemetrySample> out) noexcept;
-  /// Moves queued supervisor events into `out`; returns how many.
-  std::size_t drainEvents(std::span<SupervisorEvent> out) noexcept;
   [[nodiscard]] FacadeStatus status() const;
 
   /// The recorder's ring (core/store attaches its recorder thread to it).

@@ -31,7 +31,7 @@ void ControlFiguresAccumulator::add(const TelemetrySample& s) noexcept {
   const double qm = s.command.joints[joint_].motor_torque_nm;
   f_.peak_motor_torque_nm = std::max(f_.peak_motor_torque_nm, std::abs(qm));
   sum_qm2_ += qm * qm;
-  if (s.command.joints[joint_].enable && s.outputs.state_code == driven_code_) {
+  if (s.command.joints[joint_].enable && s.outputs.supervisor_state == SupervisorState::kRunning) {
     ++f_.driven_samples;
     if (out.phase == static_cast<std::uint32_t>(ControllerPhase::kFollowing)) {  // not ramp or approach
       ++f_.following_samples;

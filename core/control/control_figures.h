@@ -37,20 +37,18 @@ struct ControlFigures {
 
 class ControlFiguresAccumulator {
  public:
-  /// `driven_state_code`: the ControllerOutputs::state_code of a driven cycle; a sample counts
-  /// as driven when its command enables the drive and its state code equals it.
+  /// A sample counts as driven when its command enables the drive and the supervisor is Running.
   /// The free range [free_min_rad, free_max_rad]: where neither a virtual wall nor an end stop
   /// acts, so Qh there measures the exoskeleton's impedance alone.
-  ControlFiguresAccumulator(std::size_t joint, std::uint32_t driven_state_code, double free_min_rad = -1e9,
-                            double free_max_rad = 1e9)
-      : joint_(joint), driven_code_(driven_state_code), free_min_rad_(free_min_rad), free_max_rad_(free_max_rad) {}
+  explicit ControlFiguresAccumulator(std::size_t joint, double free_min_rad = -1e9,
+                                     double free_max_rad = 1e9)
+      : joint_(joint), free_min_rad_(free_min_rad), free_max_rad_(free_max_rad) {}
 
   void add(const TelemetrySample& s) noexcept;
   [[nodiscard]] ControlFigures figures() const noexcept;
 
  private:
   std::size_t joint_;
-  std::uint32_t driven_code_;
   double free_min_rad_;
   double free_max_rad_;
   ControlFigures f_;

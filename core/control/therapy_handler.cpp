@@ -106,8 +106,8 @@ void TherapyHandler::onCycle(const CycleInput& in, CommandFrame& out, Controller
   supervisor_.apply(in, out);
   if (!supervisor_.controllerMayDrive()) driving_ = false;
   const SupervisorStatus& status = supervisor_.status();
-  outputs.state_code = static_cast<std::uint32_t>(status.state);
-  outputs.fault_code = static_cast<std::uint32_t>(status.fault);
+  outputs.supervisor_state = status.state;
+  outputs.fault = status.fault;
   outputs.active_limits = status.active_limits;
   if (driving_) outputs.joints[j].qm_nm = out.joints[j].motor_torque_nm;  // as limited
   publish(in, out, outputs);

@@ -391,6 +391,9 @@ DeviceProfile parseProfile(std::string_view json_text, std::string_view source) 
   p.name = r.string("name", false);
   p.description = r.optionalString("description");
   p.gravity_m_s2 = r.number("gravity_m_s2", {0.0, 20.0}, "m/s^2");
+  if (r.has("control_period_ms")) {
+    p.control_period_s = 1e-3 * r.number("control_period_ms", {0.5, 10.0}, "ms");
+  }
   const json& joints = r.require("joints", "an array of 1 to 4 joints");
   if (!joints.is_array() || joints.empty() || joints.size() > 4) {
     r.fail("joints", "must be an array of 1 to 4 joints, got " + ObjectReader::typeName(joints) +

@@ -43,11 +43,17 @@ struct DeviceProfile {
   std::string name;
   std::string description;
   double gravity_m_s2 = 9.81;
+  /// The control loop's period on every device, simulated or real [s]: "control_period_ms" in the
+  /// file (0.5 .. 10 ms; 1 ms when absent).
+  double control_period_s = 1e-3;
   std::vector<JointProfile> joints;  ///< 1..4 joints; the paper parameterises J2 only
   std::optional<CanProfile> can;     ///< the "can" section (optional; needed by --plant can)
 
   /// The joint called `name`, or nullptr.
   [[nodiscard]] const JointProfile* findJoint(std::string_view name) const;
+  /// The joint a session drives and supervises: the first of `joints` (parseProfile() requires
+  /// at least one). Its name names the recorded channels ("J2.q").
+  [[nodiscard]] const JointProfile& drivenJoint() const { return joints.front(); }
 };
 
 /// Parses and validates a profile. `source` names it in error messages (a path or "<built-in>").

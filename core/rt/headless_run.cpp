@@ -16,12 +16,12 @@ namespace {
 // for a while on a loaded machine.
 constexpr std::chrono::milliseconds kDrainInterval{20};
 
-bool cancelled(const HeadlessRunOptions& options) {
+bool cancelled(const HeadlessRunHooks& options) {
   return options.cancel != nullptr && options.cancel->load(std::memory_order_acquire);
 }
 
 void drain(SpscRing<TelemetrySample>& ring, std::span<TelemetrySample> buffer,
-           TelemetryFigures& figures, const HeadlessRunOptions& options) {
+           TelemetryFigures& figures, const HeadlessRunHooks& options) {
   for (std::size_t n = ring.popBatch(buffer); n > 0; n = ring.popBatch(buffer)) {
     for (std::size_t i = 0; i < n; ++i) {
       figures.add(buffer[i]);
@@ -65,20 +65,27 @@ HeadlessRunSummary runHeadless(Plant& plant, CycleHandler& handler,
   }
   ControlLoopOptions loop_options = options.loop;
   loop_options.clock = options.realtime ? ClockMode::kRealtime : ClockMode::kSimulated;
-  const auto total =
+  loop_options.max_cycles =
       static_cast<std::uint64_t>(std::llround(options.duration_s * loop_options.rate_hz));
-  loop_options.max_cycles = total;
-
-  HeadlessRunSummary summary;
-  summary.realtime = options.realtime;
-  if (total == 0) return summary;
-
+  if (loop_options.max_cycles == 0) {
+    HeadlessRunSummary summary;
+    summary.realtime = options.realtime;
+    return summary;
+  }
   ControlLoop loop(plant, handler, loop_options);
+  return runLoopHeadless(loop, options);
+}
+
+HeadlessRunSummary runLoopHeadless(ControlLoop& loop, const HeadlessRunHooks& options) {
+  const std::uint64_t total = loop.options().max_cycles;
+  if (total == 0) throw std::invalid_argument("runLoopHeadless: the loop's max_cycles is 0");
+  HeadlessRunSummary summary;
+  summary.realtime = loop.options().clock == ClockMode::kRealtime;
   SpscRing<TelemetrySample>& ring = loop.telemetry(TelemetryChannel::kUi);
   std::vector<TelemetrySample> buffer(std::min<std::size_t>(ring.capacity(), 256));
 
   if (options.before_start) options.before_start(loop);
-  if (options.realtime) {
+  if (summary.realtime) {
     loop.start();
     while (loop.running() && !cancelled(options)) {
       drain(ring, buffer, summary.telemetry, options);
@@ -87,12 +94,13 @@ HeadlessRunSummary runHeadless(Plant& plant, CycleHandler& handler,
   } else {
     const std::uint64_t chunk = ring.capacity() / 2;
     SpscRing<TelemetrySample>& recorder = loop.telemetry(TelemetryChannel::kRecorder);
-    for (std::uint64_t done = 0; done < total && !cancelled(options);) {
+    for (std::uint64_t done = loop.cycles(); done < total && !cancelled(options);) {
       const std::uint64_t n = std::min(chunk, total - done);
       while (options.wait_for_recorder && recorder.sizeApprox() + n > recorder.capacity() &&
              !cancelled(options)) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
+      if (options.between_chunks) options.between_chunks();
       loop.runCycles(n);
       done += n;
       drain(ring, buffer, summary.telemetry, options);

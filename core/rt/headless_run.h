@@ -22,10 +22,8 @@
 
 namespace hybridarm::core {
 
-struct HeadlessRunOptions {
-  double duration_s = 10.0;
-  bool realtime = false;    ///< true: wall-clock 1 kHz thread; false: simulated clock
-  ControlLoopOptions loop;  ///< rate, priority, memory lock; clock and max_cycles are set here
+/// What a headless run does besides running: the caller's callbacks and waits.
+struct HeadlessRunHooks {
   const std::atomic<bool>* cancel = nullptr;  ///< when it reads true, the run ends early
   /// Called in the caller's thread for every UI telemetry sample, in order (e.g. run figures).
   std::function<void(const TelemetrySample&)> on_sample;
@@ -38,6 +36,15 @@ struct HeadlessRunOptions {
   /// recorder (200 000 cycles/s), and nothing is gained by running ahead of it and dropping.
   /// The real-time loop never waits: there a slow recorder drops and says so.
   bool wait_for_recorder = false;
+  /// Simulated clock only: called before each chunk of cycles (e.g. to let the thread that takes
+  /// the supervisor's events catch up, for the same reason).
+  std::function<void()> between_chunks;
+};
+
+struct HeadlessRunOptions : HeadlessRunHooks {
+  double duration_s = 10.0;
+  bool realtime = false;    ///< true: wall-clock 1 kHz thread; false: simulated clock
+  ControlLoopOptions loop;  ///< rate, priority, memory lock; clock and max_cycles are set here
 };
 
 /// Extremes reached by one joint over the run, from the telemetry samples.
@@ -73,5 +80,10 @@ struct HeadlessRunSummary {
 
 HeadlessRunSummary runHeadless(Plant& plant, CycleHandler& handler,
                                const HeadlessRunOptions& options);
+
+/// The same on a loop built by the caller: its clock and rate as constructed, for its
+/// options().max_cycles cycles (which must be > 0). Throws std::invalid_argument for
+/// max_cycles 0, and what start() and runCycles() throw.
+HeadlessRunSummary runLoopHeadless(ControlLoop& loop, const HeadlessRunHooks& hooks);
 
 }  // namespace hybridarm::core

@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "core/plant/plant.h"
+#include "core/rt/supervisor_codes.h"
 
 namespace hybridarm::core {
 
@@ -27,9 +28,10 @@ struct JointControllerOutputs {
 
 struct ControllerOutputs {
   std::array<JointControllerOutputs, kMaxJoints> joints{};
-  std::uint32_t state_code = 0;     ///< handler-defined (the supervisor's state); 0 for passive
-  std::uint32_t fault_code = 0;     ///< handler-defined (the latched fault); 0 for none
-  std::uint32_t active_limits = 0;  ///< handler-defined bits (the limits that acted this cycle)
+  /// The supervisor's state; kDisabled for a handler without one (passive: the drives are off).
+  SupervisorState supervisor_state = SupervisorState::kDisabled;
+  FaultCode fault = FaultCode::kNone;  ///< the latched fault; kNone for none
+  std::uint32_t active_limits = 0;  ///< bits of SafetyLimit (supervisor_status.h) that acted this cycle
 };
 
 struct TelemetrySample {

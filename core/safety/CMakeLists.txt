@@ -3,6 +3,7 @@
 add_library(hybridarm_safety STATIC
   fault_code.cpp
   safety_limits.cpp
+  safety_limits_json.cpp
   supervisor_status.cpp
   joint_velocity_estimator.cpp
   motor_thermal_budget.cpp

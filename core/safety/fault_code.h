@@ -1,41 +1,14 @@
 #pragma once
-/// The typed faults of the safety supervisor: each latches the Fault state until an explicit reset
-/// (docs/safety.md gives the detection, the time, the reaction and what "cleared" means for each).
-/// The enumerators are in priority order: when several conditions hold in the same cycle, the
-/// lowest value is the one latched and reported. Pure functions; real-time safe, no throw.
+/// The supervisor's faults (FaultCode, core/rt/supervisor_codes.h): their condition bits, names
+/// and the clinician's texts. Pure functions; real-time safe, no throw.
 
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
+#include "core/rt/supervisor_codes.h"
+
 namespace hybridarm::core {
-
-enum class FaultCode : std::uint8_t {
-  kNone = 0,
-  kEmergencyStop,      ///< the e-stop flag read first in the cycle
-  kDriveFault,         ///< the motor drive reports DriveState::kFault (detail: its error code)
-  kDriveNotFollowing,  ///< drive torque above the peak limit, or enabled although disabled
-  kDeviceLink,         ///< Plant::read() or write() returned ExchangeStatus::kFault
-  kDeviceWatchdog,     ///< missed or late exchanges, N in a row
-  kCycleTiming,        ///< overruns in a row, one long gap, or a deadline that did not advance
-  kSensorInvalid,      ///< NaN/inf in the frame, or the supervised joint missing from it
-  kSensorOutOfRange,   ///< a reading outside what the sensor and the mechanics allow
-  kSensorJump,         ///< a change between two frames faster than physically possible
-  kSensorStale,        ///< the frame's sequence did not advance on successful reads
-  kSensorFrozen,       ///< angle and both pressures bit-identical while the motor is commanded
-  kOverPressure,       ///< a measured bundle pressure above its maximum plus the fault margin
-  kJointHardLimit,     ///< the joint beyond a hard limit while the device drives it
-  kJointOverspeed,     ///< the supervisor's velocity estimate above the fault threshold
-  kControllerOutput,   ///< the controller's command non-finite or with an invalid mode
-  kPneumaticHold,      ///< a bundle's valves keep working while the joint is still (detail: 1 a, 2 b)
-};
-
-inline constexpr std::size_t kFaultCodeCount = 17;
-
-/// The bit of `code` in a condition mask (SupervisorStatus::conditions); 0 for kNone.
-[[nodiscard]] constexpr std::uint32_t faultBit(FaultCode code) noexcept {
-  return code == FaultCode::kNone ? 0U : (1U << static_cast<unsigned>(code));
-}
 
 /// The highest-priority fault in a condition mask, kNone for an empty mask.
 [[nodiscard]] FaultCode firstFault(std::uint32_t conditions) noexcept;

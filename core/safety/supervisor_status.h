@@ -14,14 +14,6 @@
 
 namespace hybridarm::core {
 
-enum class SupervisorState : std::uint8_t {
-  kDisabled,  ///< drive off; after the hold time the bundles vent slowly
-  kReady,     ///< armed: drive off, valves closed (pressures held); may start
-  kRunning,   ///< the controller drives; the supervisor limits its command
-  kStopping,  ///< motor torque ramps to zero, valves closed; then Ready
-  kFault,     ///< latched safe state until an accepted reset
-};
-
 enum class SupervisorRequest : std::uint8_t {
   kNone,
   kArm,     ///< Disabled -> Ready, when the sensors have been plausible

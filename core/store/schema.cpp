@@ -118,7 +118,16 @@ CREATE TABLE black_box_column (
 );
 )sql";
 
-constexpr std::array kMigrations{Migration{1, kSchemaV1}};
+// #15: the record says which limits were in force and which profile text it ran with. NULL for
+// sessions recorded before.
+constexpr const char* kSchemaV2 = R"sql(
+ALTER TABLE session ADD COLUMN profile_sha256 TEXT
+  CHECK (profile_sha256 IS NULL OR (length(profile_sha256) = 64 AND profile_sha256 NOT GLOB '*[^0-9a-f]*'));
+ALTER TABLE session ADD COLUMN safety_limits_json TEXT
+  CHECK (safety_limits_json IS NULL OR json_valid(safety_limits_json));
+)sql";
+
+constexpr std::array kMigrations{Migration{1, kSchemaV1}, Migration{2, kSchemaV2}};
 static_assert(kMigrations.back().version == kSchemaVersion);
 
 }  // namespace

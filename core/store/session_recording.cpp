@@ -87,49 +87,71 @@ SessionRecording::~SessionRecording() {
   if (!finished_) finish(EndReason::kStopped, unixNowNs(), nullptr);
 }
 
-void SessionRecording::failed(const std::exception& e) {
+std::string SessionRecording::lastError() const {
+  std::lock_guard lock(mutex_);
+  return last_error_;
+}
+
+std::uint64_t SessionRecording::writeFailures() const {
+  std::lock_guard lock(mutex_);
+  return failures_;
+}
+
+void SessionRecording::failedLocked(const std::exception& e) {
   ++failures_;
   last_error_ = e.what();
 }
 
 void SessionRecording::logEvent(const SessionEvent& event) {
+  std::lock_guard lock(mutex_);
+  logEventLocked(event);
+}
+
+void SessionRecording::logEventLocked(const SessionEvent& event) {
   try {
     store_.logEvent(session_id_, event);
   } catch (const std::exception& e) {
-    failed(e);
+    failedLocked(e);
   }
 }
 
 void SessionRecording::logParameterChanges(std::span<const ParameterChange> changes) {
+  std::lock_guard lock(mutex_);
   for (const ParameterChange& p : changes) {
     try {
       store_.logParameterChange(session_id_, p);
     } catch (const std::exception& e) {
-      failed(e);
+      failedLocked(e);
     }
   }
 }
 
 void SessionRecording::faultLatched(const SessionEvent& event) {
+  std::lock_guard lock(mutex_);
   // A second fault before the first box froze is logged at once: the box belongs to the first.
   if (pending_fault_) {
-    logEvent(event);
+    logEventLocked(event);
     return;
   }
   pending_fault_ = event;
 }
 
-void SessionRecording::logPendingFault(const std::vector<TelemetrySample>& samples) {
+void SessionRecording::logPendingFaultLocked(const std::vector<TelemetrySample>& samples) {
   if (!pending_fault_) return;
   try {
     store_.logFault(session_id_, *pending_fault_, samples);
   } catch (const std::exception& e) {
-    failed(e);
+    failedLocked(e);
   }
   pending_fault_.reset();
 }
 
 void SessionRecording::pollBlackBox(BlackBox& box) {
+  std::lock_guard lock(mutex_);
+  pollBlackBoxLocked(box);
+}
+
+void SessionRecording::pollBlackBoxLocked(BlackBox& box) {
   if (!pending_fault_ || !box.frozen()) return;
   std::vector<TelemetrySample> samples;
   if (box.copyOut(box_copy_)) {
@@ -137,20 +159,20 @@ void SessionRecording::pollBlackBox(BlackBox& box) {
     for (const auto& r : box_copy_) samples.push_back(r.telemetry);
   }
   box.release();
-  logPendingFault(samples);
+  logPendingFaultLocked(samples);
 }
 
-void SessionRecording::finish(EndReason reason, std::int64_t ended_unix_ns,
-                              BlackBox* box) {
+void SessionRecording::finish(EndReason reason, std::int64_t ended_unix_ns, BlackBox* box) {
+  std::lock_guard lock(mutex_);
   if (finished_) return;
   finished_ = true;
   recorder_->stop();
-  if (box != nullptr) pollBlackBox(*box);
-  logPendingFault({});
+  if (box != nullptr) pollBlackBoxLocked(*box);
+  logPendingFaultLocked({});
   try {
     store_.endSession(session_id_, reason, ended_unix_ns);
   } catch (const std::exception& e) {
-    failed(e);
+    failedLocked(e);
   }
 }
 

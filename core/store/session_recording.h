@@ -3,12 +3,15 @@
 /// loop's recorder ring, logs events, parameter changes and faults (with the black box once it
 /// has frozen), and ends the session. A failed write never stops the therapy: the store's
 /// sentence is kept in lastError() for the UI and the CLI, and the session carries on.
-/// Shared by the GUI's session controller and `hybridarm-cli run --db`.
-/// Thread: the owner's (GUI or CLI main thread; the Recorder runs its own thread). begin()
-/// throws StoreError; nothing else throws beyond std::bad_alloc.
+/// Used by core/session's TherapySession for the GUI and `hybridarm-cli run --db` alike.
+/// Thread: any non-real-time threads (the session's owner logs events and parameter changes, its
+/// event pump supervisor events and the black box); calls are serialised by a mutex of its own,
+/// never shared with the control loop. The Recorder runs its own thread. begin() throws
+/// StoreError; nothing else throws beyond std::bad_alloc.
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
@@ -34,8 +37,8 @@ class SessionRecording {
 
   [[nodiscard]] std::int64_t sessionId() const noexcept { return session_id_; }
   [[nodiscard]] RecorderStatus recorderStatus() const { return recorder_->status(); }
-  [[nodiscard]] const std::string& lastError() const noexcept { return last_error_; }
-  [[nodiscard]] std::uint64_t writeFailures() const noexcept { return failures_; }
+  [[nodiscard]] std::string lastError() const;
+  [[nodiscard]] std::uint64_t writeFailures() const;
 
   void logEvent(const SessionEvent& event);
   void logParameterChanges(std::span<const ParameterChange> changes);
@@ -53,8 +56,13 @@ class SessionRecording {
  private:
   SessionRecording(SessionStore& store, std::int64_t session_id,
                    SpscRing<TelemetrySample>& ring);
-  void failed(const std::exception& e);
-  void logPendingFault(const std::vector<TelemetrySample>& samples);
+  // The *Locked functions expect mutex_ held.
+  void failedLocked(const std::exception& e);
+  void logEventLocked(const SessionEvent& event);
+  void pollBlackBoxLocked(BlackBox& box);
+  void logPendingFaultLocked(const std::vector<TelemetrySample>& samples);
+
+  mutable std::mutex mutex_;
 
   SessionStore& store_;
   std::int64_t session_id_;

@@ -102,7 +102,8 @@ std::vector<SessionSummary> SessionReview::listSessions(const SessionFilter& fil
 SessionDetails SessionReview::session(std::int64_t session_id) {
   auto& st = db_.cached(
       std::string("SELECT ") + kSummaryColumns +
-      ", s.profile_json, s.parameters_json FROM session s JOIN patient p ON p.id = s.patient_id "
+      ", s.profile_json, s.parameters_json, s.profile_sha256, s.safety_limits_json "
+      "FROM session s JOIN patient p ON p.id = s.patient_id "
       "WHERE s.id = ?1");
   st.bind(1, session_id);
   if (!st.step()) noSession(db_, session_id);
@@ -110,6 +111,8 @@ SessionDetails SessionReview::session(std::int64_t session_id) {
   d.summary = readSummary(st);
   d.profile_json = st.columnText(17);
   d.parameters_json = st.columnText(18);
+  d.profile_sha256 = st.columnText(19);
+  d.safety_limits_json = st.columnText(20);
   st.reset();
   d.joint_names = jointNamesOf(readSessionChannels(db_, session_id));
   return d;

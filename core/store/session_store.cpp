@@ -121,6 +121,12 @@ std::int64_t SessionStore::beginSession(const SessionInfo& info) {
   std::lock_guard lock(mutex_);
   requireJson(db_, info.profile_json, "profile_json");
   requireJson(db_, info.parameters_json, "parameters_json");
+  if (!info.safety_limits_json.empty())
+    requireJson(db_, info.safety_limits_json, "safety_limits_json");
+  if (!info.profile_sha256.empty() &&
+      (info.profile_sha256.size() != 64 ||
+       info.profile_sha256.find_first_not_of("0123456789abcdef") != std::string::npos))
+    invalid("profile_sha256 must be 64 lower-case hex digits");
   sqlite::Transaction tx(db_);
   {
     auto& st = db_.cached("SELECT 1 FROM patient WHERE id = ?1");
@@ -134,8 +140,9 @@ std::int64_t SessionStore::beginSession(const SessionInfo& info) {
   auto& st = db_.cached(
       "INSERT INTO session (patient_id, therapist, started_unix_ns, device_kind, device_name, "
       "profile_name, "
-      "profile_json, parameters_json, mode, rate_hz, software_version) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+      "profile_json, parameters_json, mode, rate_hz, software_version, profile_sha256, "
+      "safety_limits_json) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
   st.bind(1, info.patient_id)
       .bind(2, std::string_view(info.therapist))
       .bind(3, info.started_unix_ns);
@@ -144,7 +151,10 @@ std::int64_t SessionStore::beginSession(const SessionInfo& info) {
   st.bind(8, std::string_view(info.parameters_json))
       .bind(9, std::string_view(info.mode))
       .bind(10, info.rate_hz);
-  st.bind(11, kSoftwareVersion).run();
+  st.bind(11, kSoftwareVersion)
+      .bindTextOrNull(12, info.profile_sha256)
+      .bindTextOrNull(13, info.safety_limits_json)
+      .run();
   const std::int64_t id = db_.lastInsertRowid();
   auto& ch = db_.cached(
       "INSERT INTO session_channel (session_id, channel_index, name, unit, dtype, description) "

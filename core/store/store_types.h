@@ -56,7 +56,9 @@ struct SessionInfo {
   std::string device_name;               ///< Plant::name(), e.g. "sim" or "can0"
   std::string profile_name;              ///< DeviceProfile::name
   std::string profile_json = "{}";       ///< the device profile as loaded (JSON text)
+  std::string profile_sha256;            ///< SHA-256 of profile_json, 64 hex digits ("" = none)
   std::string parameters_json = "{}";    ///< every controller/supervisor/plant parameter (JSON)
+  std::string safety_limits_json;        ///< the supervisor's limits in force (JSON, "" = none)
   std::string mode;                      ///< therapy mode at the start, e.g. "patient_in_charge"
   double rate_hz = 1000.0;               ///< control rate [Hz]
   std::vector<std::string> joint_names;  ///< recorded joints in the plant's order, e.g. {"J2"}
@@ -112,7 +114,9 @@ struct SessionSummary {
 struct SessionDetails {
   SessionSummary summary;
   std::string profile_json;
+  std::string profile_sha256;      ///< "" for sessions recorded before schema 2
   std::string parameters_json;
+  std::string safety_limits_json;  ///< "" for sessions recorded before schema 2
   std::vector<std::string> joint_names;
 };
 

@@ -2,7 +2,7 @@
 # control facade over a real loop thread.
 hybridarm_add_test(NAME therapy_acceptance_test LABELS "integration;device"
   SOURCES therapy_acceptance_test.cpp
-  LIBS hybridarm_session)
+  LIBS hybridarm_app_session)
 hybridarm_add_test(NAME control_facade_test LABELS "integration;device"
   SOURCES control_facade_test.cpp
-  LIBS hybridarm_session)
+  LIBS hybridarm_app_session)

@@ -8,7 +8,9 @@
 #include <thread>
 #include <vector>
 
-#include "app/session/run_session.h"
+#include "app/session/device_plant_factory.h"
+#include "app/session/run_request.h"
+#include "core/session/therapy_session.h"
 #include "core/model/units.h"
 
 namespace hybridarm {
@@ -21,22 +23,21 @@ class ControlFacadeTest : public ::testing::Test {
   void SetUp() override {
     app::RunRequest r;
     r.mode = app::RunMode::kRobot;
-    r.duration_s = 60.0;
     r.velocity_limit_rad_s = 6.5;  // the robot's sweep peaks at 40 deg * 6 rad/s = 4.2 rad/s
     r.start_on_session_start = false;  // startTherapy() starts it
-    session_ = app::makeRunSession(profile_, r);
-    core::ControlLoopOptions options;
+    core::SessionRequest request =
+        app::sessionRequestFor(r, profile_, std::string(core::defaultProfileText()), "built-in");
     // The loop runs on its own thread, but on the simulation clock: this test is about the
     // facade's commands, telemetry and status, and must not depend on the VM's wake-up latency
     // (under ASan on a loaded machine the wall-clock loop overruns and the supervisor, rightly,
-    // faults on cycle timing).
-    options.clock = core::ClockMode::kSimulated;
-    options.request_rt_priority = false;
-    options.lock_memory = false;
-    facade_ = std::make_unique<core::ControlFacade>(*session_.plant, *session_.therapy, options);
+    // faults on cycle timing). Until stopped: no duration.
+    request.clock = core::ClockMode::kSimulated;
+    request.duration_s = 0.0;
+    session_ = core::TherapySession::open(std::move(request), plants_);
+    facade_ = &session_->facade();
   }
   void TearDown() override {
-    if (facade_) facade_->stopLoop();
+    if (session_) session_->finish(core::EndReason::kStopped);
   }
 
   /// Drains telemetry until `done` holds or the deadline passes; true if it held.
@@ -54,8 +55,9 @@ class ControlFacadeTest : public ::testing::Test {
   }
 
   core::DeviceProfile profile_ = core::defaultProfile();
-  app::RunSession session_;
-  std::unique_ptr<core::ControlFacade> facade_;
+  app::DevicePlantFactory plants_;
+  std::unique_ptr<core::TherapySession> session_;
+  core::ControlFacade* facade_ = nullptr;
   std::uint64_t samples_ = 0;
 };
 
@@ -76,11 +78,17 @@ TEST_F(ControlFacadeTest, StartRunEmergencyStopResetStop) {
   ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.supervisor_state != core::SupervisorState::kFault; }));
   EXPECT_FALSE(facade_->status().emergency_stop_latched);
   EXPECT_GT(samples_, 0u);
-  std::vector<core::SupervisorEvent> events(64);
-  const std::size_t n = facade_->drainEvents(events);
+  // The session's event pump has taken the supervisor's events from the loop on its own thread.
   bool fault_seen = false;
-  for (std::size_t i = 0; i < n; ++i) fault_seen |= events[i].kind == core::SupervisorEventKind::kFaultLatched;
+  std::vector<core::SupervisorEvent> events(64);
+  const auto end = std::chrono::steady_clock::now() + 5000ms;
+  while (!fault_seen && std::chrono::steady_clock::now() < end) {
+    const std::size_t n = session_->takeEvents(events);
+    for (std::size_t i = 0; i < n; ++i) fault_seen |= events[i].kind == core::SupervisorEventKind::kFaultLatched;
+    if (!fault_seen) std::this_thread::sleep_for(5ms);  // polling interval, not an assertion
+  }
   EXPECT_TRUE(fault_seen);
+  EXPECT_EQ(session_->eventSummary().faults, 1u);
 }
 
 TEST_F(ControlFacadeTest, RefusesAnInvalidConfigurationWithTheReason) {

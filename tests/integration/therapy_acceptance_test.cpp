@@ -4,10 +4,11 @@
 
 #include <cstdio>
 
-#include "app/session/run_session.h"
+#include "app/session/device_plant_factory.h"
+#include "app/session/run_request.h"
 #include "core/control/control_figures.h"
 #include "core/model/units.h"
-#include "core/rt/headless_run.h"
+#include "core/session/therapy_session.h"
 
 namespace hybridarm {
 namespace {
@@ -20,33 +21,31 @@ struct RunResult {
   /// The paper's sweep, plant time t = 1..6 s (RunRequest::sweep_start_s, sweep_duration_s): the
   /// simulated patient's motion, without the second before it and the fade-out after it.
   core::ControlFigures sweep;
-  app::SessionEvents events;
+  core::SessionEventSummary events;
 };
 
 RunResult runSession(const RunRequest& request) {
   const core::DeviceProfile profile = core::defaultProfile();
-  app::RunSession session = app::makeRunSession(profile, request);
+  app::DevicePlantFactory plants;
+  const auto session = core::TherapySession::open(
+      app::sessionRequestFor(request, profile, std::string(core::defaultProfileText()), "built-in"),
+      plants);
   // Inside the supervisor's soft limits neither a virtual wall nor an end stop acts.
-  const auto& range = session.limits.range;
-  core::ControlFiguresAccumulator whole(0, app::kDrivenStateCode, range.soft_min_rad, range.soft_max_rad);
-  core::ControlFiguresAccumulator sweep(0, app::kDrivenStateCode, range.soft_min_rad, range.soft_max_rad);
+  const auto& range = session->limits().range;
+  core::ControlFiguresAccumulator whole(0, range.soft_min_rad, range.soft_max_rad);
+  core::ControlFiguresAccumulator sweep(0, range.soft_min_rad, range.soft_max_rad);
   const double sweep_from_s = request.sweep_start_s;
   const double sweep_to_s = request.sweep_start_s + request.sweep_duration_s;
   RunResult result;
-  core::HeadlessRunOptions options;
-  options.duration_s = request.duration_s;
-  options.loop.rate_hz = 1.0 / session.plant->periodSeconds();
-  options.on_sample = [&](const core::TelemetrySample& s) {
+  const auto summary = session->run([&](const core::TelemetrySample& s) {
     whole.add(s);
     const double t_s = static_cast<double>(s.plant_time_ns) * 1e-9;
     if (t_s >= sweep_from_s && t_s < sweep_to_s) sweep.add(s);
-    if ((s.cycle & 255U) == 0) app::drainEvents(session, result.events);
-  };
-  const auto summary = core::runHeadless(*session.plant, session.handler(), options);
-  app::drainEvents(session, result.events);
+  });
   EXPECT_EQ(summary.loop.telemetry_dropped[0], 0u);
   result.figures = whole.figures();
   result.sweep = sweep.figures();
+  result.events = session->eventSummary();
   return result;
 }
 

@@ -18,7 +18,7 @@ function(hybridarm_add_qt_test)
 endfunction()
 
 hybridarm_add_test(NAME ui_model_test LABELS "unit;ui"
-  SOURCES live_trace_buffer_test.cpp config_json_test.cpp
+  SOURCES live_trace_buffer_test.cpp controller_defaults_test.cpp
   LIBS hybridarm_ui)
 
 hybridarm_add_qt_test(NAME ui_parameters_panel_test SOURCES parameters_panel_test.cpp LIBS hybridarm_ui)

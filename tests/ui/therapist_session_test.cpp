@@ -219,7 +219,7 @@ void TherapistSessionTest::aSimulatedSessionEndToEnd() {
   // A second Start while running is refused.
   QVERIFY(!controls->startButton()->isEnabled());
   SessionSetup setup{bar->patientId(), bar->patientCode(), bar->therapist(),
-                     SimulatedPatient::kActive};
+                     core::SimulatedPatientKind::kActive};
   const auto refused = c.start(setup, params->config());
   QVERIFY(refused.has_value());
   QVERIFY2(refused->contains(QStringLiteral("already running")), qPrintable(*refused));
@@ -312,7 +312,7 @@ void TherapistSessionTest::aSimulatedSessionEndToEnd() {
              p.actor_name == "Dr. Test";
     });
   };
-  QVERIFY(has_change("controller.stiffness_nm_per_rad", "250"));
+  QVERIFY(has_change("controller.stiffness_nm_per_rad", "250.0"));
   QVERIFY(has_change("controller.mode", "\"robot_in_charge\""));
   const auto& events = stored.events;
   const auto count = [&](core::EventKind kind, std::optional<std::int64_t> code = std::nullopt) {
@@ -369,7 +369,7 @@ void TherapistSessionTest::theStopFlagActsWhileTheGuiThreadIsBusy() {
   MainWindow& w = gui_->window();
   SessionController& c = gui_->controller();
   w.tabs()->setCurrentIndex(0);
-  w.sessionBar()->setSimulatedPatient(SimulatedPatient::kRelaxedArm);
+  w.sessionBar()->setSimulatedPatient(core::SimulatedPatientKind::kRelaxedArm);
   QTest::mouseClick(w.therapyControls()->startButton(), Qt::LeftButton);
   QVERIFY2(c.sessionOpen(), qPrintable(w.therapyControls()->noticeText()));
   std::int64_t first_stop_ns = -1;

@@ -56,7 +56,7 @@ TelemetrySample SyntheticTelemetry::sample(std::uint64_t cycle) const noexcept {
   s.sensors.truth_valid = options_.truth;
   s.command.sequence = cycle;
   s.command.joint_count = joints;
-  s.outputs.state_code = 2;
+  s.outputs.supervisor_state = SupervisorState::kRunning;
   for (std::size_t j = 0; j < joints; ++j) {
     const double phase = 0.7 * static_cast<double>(j);
     const double w = kTwoPi * 0.25;
@@ -135,8 +135,9 @@ TelemetrySample randomSample(std::mt19937_64& rng, std::size_t joints) noexcept 
   s.sensors.truth_valid = flag();
   s.command.sequence = rng();
   s.command.joint_count = static_cast<std::size_t>(rng());
-  s.outputs.state_code = static_cast<std::uint32_t>(rng());
-  s.outputs.fault_code = static_cast<std::uint32_t>(rng());
+  // Any byte: the codec must keep whatever a damaged or future handler puts into the field.
+  s.outputs.supervisor_state = static_cast<SupervisorState>(rng() & 0xFFU);
+  s.outputs.fault = static_cast<FaultCode>(rng() & 0xFFU);
   s.outputs.active_limits = static_cast<std::uint32_t>(rng());
   for (std::size_t j = 0; j < std::min(joints, kMaxJoints); ++j) {
     JointSensors& js = s.sensors.joints[j];

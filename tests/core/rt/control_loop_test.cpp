@@ -55,7 +55,7 @@ class RecordingHandler final : public CycleHandler {
       outputs.joints[j].qm_nm = out.joints[j].motor_torque_nm;
       outputs.joints[j].target_q_rad = 0.5;
     }
-    outputs.state_code = 7;
+    outputs.supervisor_state = core::SupervisorState::kStopping;
   }
   void onStop() noexcept override { stops_.fetch_add(1); }
 
@@ -149,7 +149,7 @@ TEST(ControlLoopSimTest, TelemetrySequenceIsCompleteOnBothChannels) {
       EXPECT_EQ(s.command.sequence, k);
       EXPECT_DOUBLE_EQ(s.command.joints[0].motor_torque_nm, RecordingHandler::torqueFor(k, 0.0));
       EXPECT_DOUBLE_EQ(s.outputs.joints[0].qm_nm, s.command.joints[0].motor_torque_nm);
-      EXPECT_EQ(s.outputs.state_code, 7U);
+      EXPECT_EQ(s.outputs.supervisor_state, core::SupervisorState::kStopping);
       EXPECT_EQ(s.wake_latency_ns, 0);
       EXPECT_FALSE(s.overrun);
       EXPECT_FALSE(s.emergency_stop);

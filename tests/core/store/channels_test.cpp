@@ -20,7 +20,8 @@ TEST(Channels, TelemetrySampleHasNotGrownSinceTheTableWasWritten) {
   // A new field in TelemetrySample (core/rt/telemetry_sample.h) must become a channel: add it to
   // core/store/channels.cpp, docs/storage.md and sampleDifference() in store_test_support.h, then
   // update this size. (#5: researchers read every sample, so no field may be left out.)
-  EXPECT_EQ(sizeof(TelemetrySample), 1104U);
+  // 1096 since #15: the state and fault codes became one-byte enums.
+  EXPECT_EQ(sizeof(TelemetrySample), 1096U);
 }
 
 TEST(Channels, EveryFieldOfEveryJointRoundTripsThroughItsWord) {

@@ -81,6 +81,8 @@ TEST_F(SessionStoreTest, ASessionKeepsItsSetupAndVersion) {
   EXPECT_EQ(d.summary.rate_hz, 1000.0);
   EXPECT_EQ(d.profile_json, R"({"name":"paper-j2"})");
   EXPECT_EQ(d.parameters_json, R"({"controller":{"stiffness_nm_per_rad":2.5}})");
+  EXPECT_EQ(d.profile_sha256, std::string(64, 'a'));
+  EXPECT_EQ(d.safety_limits_json, R"({"velocity":{"limit_rad_s":3.14}})");
   EXPECT_EQ(d.joint_names, (std::vector<std::string>{"J2"}));
   EXPECT_EQ(review->channels(id).size(), makeSessionChannels(d.joint_names).size());
 }
@@ -98,6 +100,15 @@ TEST_F(SessionStoreTest, BeginSessionRefusesWhatItCannotStore) {
   EXPECT_EQ(kindOf([&] { store_->beginSession(info); }), StoreErrorKind::kInvalidArgument);
   info = test::sessionInfoFor(patient, {"J1", "J2", "J3", "J4", "J5"});
   EXPECT_EQ(kindOf([&] { store_->beginSession(info); }), StoreErrorKind::kInvalidArgument);
+  // #15: the limits must be JSON, the profile's hash 64 lower-case hex digits.
+  info = test::sessionInfoFor(patient);
+  info.safety_limits_json = "{limits";
+  EXPECT_EQ(kindOf([&] { store_->beginSession(info); }), StoreErrorKind::kInvalidArgument);
+  for (const std::string& bad : {std::string(63, 'a'), std::string(64, 'A'), std::string(64, 'g')}) {
+    info = test::sessionInfoFor(patient);
+    info.profile_sha256 = bad;
+    EXPECT_EQ(kindOf([&] { store_->beginSession(info); }), StoreErrorKind::kInvalidArgument) << bad;
+  }
   EXPECT_TRUE(SessionReview::open(path_)->listSessions().empty());
 }
 

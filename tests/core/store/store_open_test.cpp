@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <vector>
 #include <cstring>
 
 #include "core/store/database_open.h"
@@ -314,16 +315,15 @@ TEST(Schema, ForwardMigrationsRunInOrderAndKeepData) {
   const auto path = dir.file("migrate.sqlite");
   makeStoreWithPatients(path, 3);
   sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE);
-  const std::array steps{
-      Migration{1, schemaMigrations()[0].sql},
-      Migration{2, "ALTER TABLE patient ADD COLUMN ward TEXT; CREATE TABLE extra (x);"},
-      Migration{3, "CREATE INDEX patient_by_ward ON patient(ward);"}};
+  std::vector<Migration> steps(schemaMigrations().begin(), schemaMigrations().end());
+  steps.push_back({kSchemaVersion + 1, "ALTER TABLE patient ADD COLUMN ward TEXT; CREATE TABLE extra (x);"});
+  steps.push_back({kSchemaVersion + 2, "CREATE INDEX patient_by_ward ON patient(ward);"});
   {
     sqlite::Transaction tx(db);
     applyMigrations(db, steps);
     tx.commit();
   }
-  EXPECT_EQ(db.queryInt("PRAGMA user_version"), 3);
+  EXPECT_EQ(db.queryInt("PRAGMA user_version"), kSchemaVersion + 2);
   EXPECT_EQ(db.queryInt("SELECT count(*) FROM patient"), 3);
   EXPECT_EQ(db.queryInt("SELECT count(*) FROM sqlite_schema WHERE name = 'patient_by_ward'"), 1);
 }
@@ -333,9 +333,9 @@ TEST(Schema, AFailingMigrationLeavesTheDatabaseAsItWas) {
   const auto path = dir.file("rollback.sqlite");
   makeStoreWithPatients(path, 1);
   sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE);
-  const std::array steps{Migration{1, schemaMigrations()[0].sql},
-                         Migration{2, "CREATE TABLE ok (x);"},
-                         Migration{3, "CREATE TABLE broken (;"}};
+  std::vector<Migration> steps(schemaMigrations().begin(), schemaMigrations().end());
+  steps.push_back({kSchemaVersion + 1, "CREATE TABLE ok (x);"});
+  steps.push_back({kSchemaVersion + 2, "CREATE TABLE broken (;"});
   try {
     sqlite::Transaction tx(db);
     applyMigrations(db, steps);
@@ -343,12 +343,49 @@ TEST(Schema, AFailingMigrationLeavesTheDatabaseAsItWas) {
     ADD_FAILURE() << "a broken migration was accepted";
   } catch (const StoreError&) {
   }
-  EXPECT_EQ(db.queryInt("PRAGMA user_version"), 1);
+  EXPECT_EQ(db.queryInt("PRAGMA user_version"), kSchemaVersion);
   EXPECT_EQ(db.queryInt("SELECT count(*) FROM sqlite_schema WHERE name = 'ok'"), 0);
-  const std::array gap{Migration{1, schemaMigrations()[0].sql},
-                       Migration{3, "CREATE TABLE t3 (x);"}};
+  std::vector<Migration> gap(schemaMigrations().begin(), schemaMigrations().end());
+  gap.push_back({kSchemaVersion + 2, "CREATE TABLE t3 (x);"});
   sqlite::Transaction tx(db);
   EXPECT_THROW(applyMigrations(db, gap), StoreError);
+}
+
+// #15: a file of schema 1 gains the columns of the limits in force and the profile's hash; its
+// sessions keep what they had, with NULL for what was not recorded then.
+TEST(Schema, SchemaOneMigratesToTheRecordOfLimitsAndProfileHash) {
+  TempDir dir;
+  const auto path = dir.file("v1.sqlite");
+  {
+    sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    db.exec(("PRAGMA application_id = " + std::to_string(kApplicationId)).c_str());
+    db.exec("PRAGMA journal_mode = WAL");
+    sqlite::Transaction tx(db);
+    applyMigrations(db, schemaMigrations().first(1));
+    db.exec(
+        "INSERT INTO patient (code, affected_side) VALUES ('P-1', 'left');"
+        "INSERT INTO session (patient_id, therapist, started_unix_ns, ended_unix_ns, device_kind,"
+        " device_name, profile_name, profile_json, parameters_json, mode, rate_hz,"
+        " software_version, end_reason) VALUES (1, 'T', 1, 2, 'sim', 'sim', 'p', '{}', '{}',"
+        " 'robot', 1000, '0.1.0', 'completed')");
+    tx.commit();
+  }
+  {
+    auto store = SessionStore::open(path);
+    test::beginTestSession(*store);
+  }
+  auto review = SessionReview::open(path);
+  const auto sessions = review->listSessions();
+  ASSERT_EQ(sessions.size(), 2U);
+  EXPECT_EQ(sessions[0].therapist, "T");
+  const SessionDetails fresh = review->session(sessions[1].id);
+  EXPECT_EQ(fresh.profile_sha256, std::string(64, 'a'));
+  EXPECT_EQ(fresh.safety_limits_json, R"({"velocity":{"limit_rad_s":3.14}})");
+  sqlite::Database db(path.string(), SQLITE_OPEN_READONLY);
+  EXPECT_EQ(db.queryInt("PRAGMA user_version"), kSchemaVersion);
+  EXPECT_EQ(db.queryInt("SELECT count(*) FROM session WHERE id = 1 AND profile_sha256 IS NULL "
+                        "AND safety_limits_json IS NULL"),
+            1);
 }
 
 TEST(Schema, OurFilesCarryTheApplicationIdAndVersion) {

@@ -66,7 +66,9 @@ inline core::SessionInfo sessionInfoFor(std::int64_t patient_id,
   info.device_name = "sim";
   info.profile_name = "paper-j2";
   info.profile_json = R"({"name":"paper-j2"})";
+  info.profile_sha256 = std::string(64, 'a');
   info.parameters_json = R"({"controller":{"stiffness_nm_per_rad":2.5}})";
+  info.safety_limits_json = R"({"velocity":{"limit_rad_s":3.14}})";
   info.mode = "patient_in_charge";
   info.rate_hz = 1000.0;
   info.joint_names = std::move(joints);
@@ -114,8 +116,8 @@ inline std::string sampleDifference(const core::TelemetrySample& a,
   HYBRIDARM_CMP(sensors.truth_valid)
   HYBRIDARM_CMP(command.sequence)
   HYBRIDARM_CMP(command.joint_count)
-  HYBRIDARM_CMP(outputs.state_code)
-  HYBRIDARM_CMP(outputs.fault_code)
+  HYBRIDARM_CMP(outputs.supervisor_state)
+  HYBRIDARM_CMP(outputs.fault)
   HYBRIDARM_CMP(outputs.active_limits)
   for (std::size_t j = 0; j < core::kMaxJoints; ++j) {
     HYBRIDARM_CMPD(sensors.joints[j].q_rad)

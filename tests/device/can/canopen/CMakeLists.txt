@@ -5,10 +5,10 @@ hybridarm_add_test(NAME device_can_canopen_unit_test LABELS "unit;device"
   LIBS hybridarm_can_emulation)
 hybridarm_add_test(NAME device_can_canopen_integration_test LABELS "integration;device"
   SOURCES startup_test.cpp closed_loop_test.cpp fault_injection_test.cpp
-  LIBS hybridarm_can_emulation hybridarm_session)
+  LIBS hybridarm_can_emulation hybridarm_app_session)
 # Guest program of device_can_vcan_test (tests/device/can/vcan): master and emulated nodes on vcan0.
 add_executable(hybridarm_vcan_session_check vcan_session_check.cpp)
-target_link_libraries(hybridarm_vcan_session_check PRIVATE hybridarm_can_emulation hybridarm_session hybridarm_warnings)
+target_link_libraries(hybridarm_vcan_session_check PRIVATE hybridarm_can_emulation hybridarm_app_session hybridarm_warnings)
 target_include_directories(hybridarm_vcan_session_check PRIVATE ${PROJECT_SOURCE_DIR})
 # Its own binary: the replaced operator new must not count gtest.
 hybridarm_add_test(NAME device_can_realtime_test LABELS "unit;device"

@@ -11,11 +11,14 @@
 #include <cmath>
 #include <cstdio>
 
-#include "app/session/run_session.h"
+#include "app/session/device_plant_factory.h"
+#include "app/session/run_request.h"
 #include "core/control/control_figures.h"
 #include "core/model/units.h"
 #include "core/rt/headless_run.h"
-#include "core/safety/safety_limits.h"
+#include "core/session/device_safety_rules.h"
+#include "core/session/event_pump.h"
+#include "core/session/therapy_session.h"
 #include "device/can/emulation/emulated_can_plant.h"
 
 namespace hybridarm {
@@ -26,37 +29,45 @@ using app::RunRequest;
 
 struct Result {
   core::ControlFigures figures;
-  app::SessionEvents events;
+  core::SessionEventSummary events;
   std::uint64_t not_ok = 0;
 };
 
+// The session's own pieces (its simulation, limits, handler and event pump), wired here by hand
+// so that the CAN master's counters can be read.
 Result run(const RunRequest& request, bool over_can) {
   const core::DeviceProfile profile = core::defaultProfile();
-  app::RunSession session = app::makeRunSession(profile, request);
+  const core::SessionRequest sr = app::sessionRequestFor(
+      request, profile, std::string(core::defaultProfileText()), "built-in");
   std::unique_ptr<core::Plant> plant;
   device::can::EmulatedCanPlant* can_plant = nullptr;
   if (over_can) {
-    auto p = device::can::makeEmulatedCanPlant(profile, std::move(session.plant));
+    auto p = device::can::makeEmulatedCanPlant(profile, app::makeSimulation(sr));
     can_plant = p.get();
     plant = std::move(p);
   } else {
-    plant = std::move(session.plant);
+    plant = app::makeSimulation(sr);
   }
-  const core::SafetyLimits limits = core::defaultSafetyLimits(profile.joints.front());
-  core::ControlFiguresAccumulator acc(0, app::kDrivenStateCode, limits.range.soft_min_rad,
-                                      limits.range.soft_max_rad);
+  // Both devices get the same limits: the comparison is about the bus, not the rule.
+  const core::SafetyLimits limits =
+      core::sessionSafetyLimits(profile.drivenJoint(), core::DeviceKind::kSimulated, sr.safety);
+  const auto handler = core::makeTherapyHandler(sr, limits, 0);
+  core::SessionEventPump pump(&handler->events(), &handler->blackBox(), nullptr,
+                              profile.control_period_s);
+  core::ControlFiguresAccumulator acc(0, limits.range.soft_min_rad, limits.range.soft_max_rad);
   Result r;
   core::HeadlessRunOptions options;
   options.duration_s = request.duration_s;
   options.loop.rate_hz = 1.0 / plant->periodSeconds();
+  options.between_chunks = [&] { pump.flush(); };
   options.on_sample = [&](const core::TelemetrySample& s) {
     acc.add(s);
     if (s.read_status != core::ExchangeStatus::kOk || s.write_status != core::ExchangeStatus::kOk)
       ++r.not_ok;
-    if ((s.cycle & 255U) == 0) app::drainEvents(session, r.events);
   };
-  const auto summary = core::runHeadless(*plant, session.handler(), options);
-  app::drainEvents(session, r.events);
+  const auto summary = core::runHeadless(*plant, *handler, options);
+  pump.flush();
+  r.events = pump.summary();
   EXPECT_EQ(summary.loop.telemetry_dropped[0], 0u);
   if (can_plant != nullptr) {
     const auto c = can_plant->master().counters();

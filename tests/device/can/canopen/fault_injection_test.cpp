@@ -6,7 +6,10 @@
 #include <cstdio>
 #include <functional>
 
-#include "app/session/run_session.h"
+#include "app/session/device_plant_factory.h"
+#include "app/session/run_request.h"
+#include "core/session/device_safety_rules.h"
+#include "core/session/therapy_session.h"
 #include "core/rt/control_loop.h"
 #include "core/safety/fault_code.h"
 #include "device/can/emulation/emulated_can_plant.h"
@@ -45,11 +48,16 @@ class CanFaultRig {
     r.duration_s = 7.0;
     r.velocity_limit_rad_s = 6.5;
     if (still) r.qm_rad = 0.0;
-    session_ = app::makeRunSession(profile_, r);
-    plant_ = device::can::makeEmulatedCanPlant(profile_, std::move(session_.plant));
+    // A session's own pieces, wired by hand so that faults can be injected into the nodes.
+    const core::SessionRequest sr = app::sessionRequestFor(
+        r, profile_, std::string(core::defaultProfileText()), "built-in");
+    plant_ = device::can::makeEmulatedCanPlant(profile_, app::makeSimulation(sr));
+    therapy_ = core::makeTherapyHandler(
+        sr, core::sessionSafetyLimits(profile_.drivenJoint(), core::DeviceKind::kEmulatedCan, sr.safety),
+        0);
     core::ControlLoopOptions o;
     o.rate_hz = 1000.0;
-    loop_ = std::make_unique<core::ControlLoop>(*plant_, session_.handler(), o);
+    loop_ = std::make_unique<core::ControlLoop>(*plant_, *therapy_, o);
   }
   ~CanFaultRig() { loop_->stop(); }
 
@@ -59,7 +67,7 @@ class CanFaultRig {
   /// Runs to the injection, injects, runs `after` cycles more, one cycle at a time.
   Outcome run(const std::function<void(CanFaultRig&)>& inject, std::uint64_t after = 3000) {
     Outcome o;
-    const auto& sup = session_.therapy->supervisor();
+    const auto& sup = therapy_->supervisor();
     std::int64_t latched_cycle = -1;
     for (std::uint64_t c = 0; c < kInjectAt + after; ++c) {
       if (c == kInjectAt) {
@@ -102,8 +110,8 @@ class CanFaultRig {
 
  private:
   core::DeviceProfile profile_ = core::defaultProfile();
-  app::RunSession session_;
   std::unique_ptr<EmulatedCanPlant> plant_;
+  std::unique_ptr<core::TherapyHandler> therapy_;
   std::unique_ptr<core::ControlLoop> loop_;
 };
 

@@ -16,7 +16,11 @@
 #include <string>
 #include <thread>
 
-#include "app/session/run_session.h"
+#include "app/session/device_plant_factory.h"
+#include "app/session/run_request.h"
+#include "core/session/device_safety_rules.h"
+#include "core/session/event_pump.h"
+#include "core/session/therapy_session.h"
 #include "core/control/control_figures.h"
 #include "core/model/units.h"
 #include "core/rt/headless_run.h"
@@ -80,10 +84,14 @@ int main(int argc, char** argv) {
   request.sweep_duration_s = 1.5;
   request.sweep_fade_in_s = 0.3;
   request.realtime = true;
-  app::RunSession session = app::makeRunSession(profile, request);
+  // A session's own pieces (simulation, limits, handler, event pump), wired by hand onto vcan0.
+  request.plant = app::PlantKind::kCan;
+  const core::SessionRequest sr = app::sessionRequestFor(
+      request, profile, std::string(core::defaultProfileText()), "built-in");
+  const auto sim = app::makeSimulation(sr);
   device::can::SteadyBusClock clock;
-  const auto config = device::can::makeCanBusConfig(profile, session.plant->periodSeconds());
-  device::can::EmulatedExoskeleton nodes(config, *session.plant, *nodes_ch, clock);
+  const auto config = device::can::makeCanBusConfig(profile, sim->periodSeconds());
+  device::can::EmulatedExoskeleton nodes(config, *sim, *nodes_ch, clock);
   std::atomic<bool> stop{false};
   // The emulated nodes stand in for hardware that answers within microseconds: their thread asks
   // for SCHED_FIFO just below the control loop's 40, or a loaded machine's normal scheduler delays
@@ -98,8 +106,7 @@ int main(int argc, char** argv) {
   });
   int rc = 0;
   try {
-    device::can::CanPlant plant(profile, session.plant->periodSeconds(), *master_ch, clock,
-                                nullptr);
+    device::can::CanPlant plant(profile, sim->periodSeconds(), *master_ch, clock, nullptr);
     const auto report = plant.start();
     std::printf("     node thread: %s\n",
                 node_sched_errno == 0 ? "SCHED_FIFO 39" : "SCHED_FIFO refused, normal priority");
@@ -117,10 +124,13 @@ int main(int argc, char** argv) {
     check(has("CST mode"), "drive in cyclic synchronous torque mode (0x6060 = 10)");
     check(has("first SYNC answered"), "the first SYNC answered by every TPDO");
 
-    const core::SafetyLimits limits = core::defaultSafetyLimits(profile.joints.front());
-    core::ControlFiguresAccumulator acc(0, app::kDrivenStateCode, limits.range.soft_min_rad,
-                                        limits.range.soft_max_rad);
-    app::SessionEvents events;
+    // The bus is real, so the real device's rule applies: every default limit.
+    const core::SafetyLimits limits =
+        core::sessionSafetyLimits(profile.drivenJoint(), core::DeviceKind::kCan, sr.safety);
+    const auto handler = core::makeTherapyHandler(sr, limits, 0);
+    core::SessionEventPump pump(&handler->events(), &handler->blackBox(), nullptr,
+                                profile.control_period_s);
+    core::ControlFiguresAccumulator acc(0, limits.range.soft_min_rad, limits.range.soft_max_rad);
     core::HeadlessRunOptions options;
     options.duration_s = request.duration_s;
     options.realtime = true;
@@ -130,8 +140,11 @@ int main(int argc, char** argv) {
       acc.add(s);
       if (s.read_status != core::ExchangeStatus::kOk) ++not_ok;
     };
-    const auto summary = core::runHeadless(plant, session.handler(), options);
-    app::drainEvents(session, events);
+    pump.start();
+    const auto summary = core::runHeadless(plant, *handler, options);
+    pump.stop();
+    const core::SessionEventSummary events = pump.summary();
+    const std::string final_state(core::stateName(handler->supervisor().state()));
     const auto f = acc.figures();
     const auto c = plant.counters();
     std::printf(
@@ -152,7 +165,7 @@ int main(int argc, char** argv) {
         "first fault: %s\n",
         core::radToDeg(f.rms_tracking_error_rad), core::radToDeg(f.peak_tracking_error_rad),
         static_cast<unsigned long long>(f.following_samples), f.peak_motor_torque_nm,
-        events.final_state.c_str(),
+        final_state.c_str(),
         events.first_fault.empty() ? "none" : events.first_fault.c_str());
     check(summary.loop.cycles >= 1900, "about 2000 cycles ran");
     check(c.malformed_frames == 0 && c.unexpected_frames == 0,

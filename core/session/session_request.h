@@ -1,0 +1,106 @@
+#pragma once
+/// What one therapy session is, as the GUI and the CLI both ask for it: the device, the profile,
+/// the controller's settings (or none: the passive drives of the paper's (14)), who is in a
+/// simulated exoskeleton, the clock, and whether and for whom it is recorded. TherapySession
+/// (therapy_session.h) builds everything else from it. Plain values; units SI (rad, N m, s),
+/// pressures kPa. Thread: values, no sharing. No throw beyond std::bad_alloc.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "core/control/controller_config.h"
+#include "core/control/trajectory.h"
+#include "core/profile/device_profile.h"
+#include "core/rt/loop_status.h"
+
+namespace hybridarm::core {
+
+class SessionStore;
+
+/// Which exoskeleton a session drives.
+enum class DeviceKind : std::uint8_t {
+  kSimulated,    ///< the built-in simulated plant ("sim")
+  kEmulatedCan,  ///< the CANopen path to emulated nodes backed by the simulation ("can-emulated")
+  kCan,          ///< the real exoskeleton on the profile's SocketCAN interface ("can")
+};
+
+/// "sim", "can-emulated", "can": the command-line, settings and record spelling.
+[[nodiscard]] std::string_view deviceKindName(DeviceKind kind) noexcept;
+[[nodiscard]] std::optional<DeviceKind> parseDeviceKind(std::string_view text) noexcept;
+/// The device runs on the simulation (sim, can-emulated): a simulated patient is in it.
+[[nodiscard]] constexpr bool isSimulated(DeviceKind kind) noexcept {
+  return kind != DeviceKind::kCan;
+}
+
+/// Who is in the simulated exoskeleton.
+enum class SimulatedPatientKind : std::uint8_t {
+  kNobody,      ///< the exoskeleton alone
+  kRelaxedArm,  ///< a relaxed arm: the exoskeleton carries its weight (exoskeleton_with_arm load)
+  kActive,      ///< an active patient whose muscles track a motion of their own
+};
+
+/// "nobody", "relaxed_arm", "active".
+[[nodiscard]] std::string_view simulatedPatientName(SimulatedPatientKind kind) noexcept;
+[[nodiscard]] std::optional<SimulatedPatientKind> parseSimulatedPatientName(
+    std::string_view text) noexcept;
+
+/// The simulated patient (device/sim/human_model.h). The muscle parameters and the motion act for
+/// kActive only.
+struct SimulatedPatient {
+  SimulatedPatientKind kind = SimulatedPatientKind::kActive;
+  double stiffness_nm_per_rad = 300.0;  ///< the muscles' PD toward the motion
+  double damping_nms_per_rad = 9.0;
+  double max_torque_nm = 30.0;          ///< saturation of the muscle torque
+  double reaction_delay_s = 0.0;
+  /// What the patient tries to do; nullopt: the session's trajectory when it moves (harmonic,
+  /// sweep), else a gentle harmonic around its start (+-25 deg at 0.25 Hz, faded in and out).
+  std::optional<TrajectorySpec> motion;
+  double motion_start_s = 1.0;  ///< plant time at which the motion starts
+};
+
+/// Where the simulated joint starts. Unset: at the controller's starting point (the hold angle,
+/// or the trajectory's centre), with the bundle pressures that balance the load there, as a
+/// therapist leaves the device before pressing Start.
+struct SimulationStart {
+  std::optional<double> q_rad;
+  std::optional<double> pa_kpa;  ///< with pb_kpa: both, or neither
+  std::optional<double> pb_kpa;
+};
+
+/// Safety values a session sets for itself (docs/safety.md, "Limits of a session").
+struct SafetyOverrides {
+  /// The supervisor's joint-velocity limit [rad/s]; the fault threshold follows at 1.5 times it.
+  std::optional<double> velocity_limit_rad_s;
+};
+
+/// For whom the session is recorded; no store: not recorded.
+struct SessionRecordRequest {
+  SessionStore* store = nullptr;  ///< not owned; outlives the session
+  std::int64_t patient_id = 0;
+  std::string therapist;
+};
+
+struct SessionRequest {
+  DeviceKind device = DeviceKind::kSimulated;
+  DeviceProfile profile;
+  std::string profile_text;    ///< the profile as loaded: what the record keeps and hashes
+  std::string profile_source;  ///< a path, or "built-in paper-j2"
+  /// nullopt: the passive drives of (14) (drives off, the sim's bundles at `start`'s pressures).
+  std::optional<ControllerConfig> controller;
+  SimulatedPatient patient;  ///< simulated devices only
+  SimulationStart start;     ///< simulated devices only
+  std::uint64_t sensor_seed = 1;
+  SafetyOverrides safety;
+  ClockMode clock = ClockMode::kRealtime;
+  /// > 0: the loop stops after this much loop time (a headless run); 0: until finish().
+  double duration_s = 0.0;
+  /// Drive from the first cycle (headless runs); false: wait for ControlFacade::startTherapy().
+  bool drive_at_start = false;
+  /// CAN devices: every frame the master sends and receives goes into this candump log ("": none).
+  std::string can_log_path;
+  SessionRecordRequest record;
+};
+
+}  // namespace hybridarm::core
