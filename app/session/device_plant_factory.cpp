@@ -2,7 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <stdexcept>
@@ -254,7 +256,12 @@ std::unique_ptr<device::SimulatedPlant> makeSimulation(const SessionRequest& r) 
   device::SimConfig sim;
   sim.joint_names = {r.profile.drivenJoint().params.name};
   sim.sensors.seed = r.sensor_seed;
+  // The profile's period, integrated at the default's RK4 sub-step (0.5 ms) or finer: the stiffest
+  // parts of the model (the end stops) are stable only up to it (docs/simulation.md).
+  const double substep_s = device::IntegratorParams{}.period_s / device::IntegratorParams{}.substeps;
   sim.integrator.period_s = r.profile.control_period_s;
+  sim.integrator.substeps =
+      std::max(1, static_cast<int>(std::ceil(r.profile.control_period_s / substep_s - 1e-9)));
   auto plant = std::make_unique<device::SimulatedPlant>(r.profile, sim);
   setUpSimulation(*plant, r);
   return plant;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "core/control/controller_config_json.h"
@@ -39,6 +40,12 @@ void checkTrajectoryAgainstLimits(const ControllerConfig& c, const SafetyLimits&
         std::to_string(limits.velocity.limit_rad_s) +
         " rad/s; lower the amplitude or the frequency, or raise the velocity limit");
   }
+}
+
+std::string formatMs(double seconds) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g ms", seconds * 1e3);
+  return buf;
 }
 
 ControlLoopOptions loopOptions(const SessionRequest& r, double period_s) {
@@ -92,6 +99,11 @@ std::unique_ptr<TherapySession> TherapySession::open(SessionRequest request,
 void TherapySession::build(PlantFactory& factory) {
   plant_ = factory.open(request_);
   Plant& plant = plant_->plant();
+  if (std::abs(plant.periodSeconds() - period_s_) > 1e-12) {
+    throw std::invalid_argument("the device " + std::string(plant.name()) + " runs at " +
+                                formatMs(plant.periodSeconds()) + ", the profile's control period is " +
+                                formatMs(period_s_));
+  }
   joints_ = plant_->jointNames();
   driven_index_ = plant_->drivenJointIndex();
   const ControlLoopOptions options = loopOptions(request_, period_s_);

@@ -185,9 +185,9 @@ std::vector<ParameterChange> SessionReview::parameterChanges(std::int64_t sessio
   return out;
 }
 
-std::vector<BlackBox> SessionReview::blackBoxes(std::int64_t session_id) {
+std::vector<RecordedBlackBox> SessionReview::blackBoxes(std::int64_t session_id) {
   const std::vector<SessionChannel> chans = readSessionChannels(db_, session_id);
-  std::vector<BlackBox> out;
+  std::vector<RecordedBlackBox> out;
   std::vector<std::pair<std::int64_t, std::size_t>> boxes;
   {
     auto& st = db_.cached(
@@ -195,7 +195,7 @@ std::vector<BlackBox> SessionReview::blackBoxes(std::int64_t session_id) {
     st.bind(1, session_id);
     while (st.step()) {
       boxes.emplace_back(st.columnInt(0), static_cast<std::size_t>(st.columnInt(2)));
-      out.push_back(BlackBox{st.columnInt(1), std::vector<TelemetrySample>(
+      out.push_back(RecordedBlackBox{st.columnInt(1), std::vector<TelemetrySample>(
                                                   static_cast<std::size_t>(st.columnInt(2)))});
     }
   }

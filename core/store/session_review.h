@@ -54,7 +54,8 @@ struct DecimatedSeries {
   std::vector<std::uint64_t> count;
 };
 
-struct BlackBox {
+/// A fault's black box as the record keeps it (core/safety/black_box.h is the live one).
+struct RecordedBlackBox {
   std::int64_t event_id = 0;
   std::vector<TelemetrySample> samples;
 };
@@ -97,7 +98,7 @@ class SessionReview {
   [[nodiscard]] std::vector<SessionEvent> events(std::int64_t session_id, TimeRange range = {});
   [[nodiscard]] std::vector<ParameterChange> parameterChanges(std::int64_t session_id,
                                                               TimeRange range = {});
-  [[nodiscard]] std::vector<BlackBox> blackBoxes(std::int64_t session_id);
+  [[nodiscard]] std::vector<RecordedBlackBox> blackBoxes(std::int64_t session_id);
 
  private:
   explicit SessionReview(sqlite::Database db);

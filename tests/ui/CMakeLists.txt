@@ -25,3 +25,9 @@ hybridarm_add_qt_test(NAME ui_parameters_panel_test SOURCES parameters_panel_tes
 
 hybridarm_add_qt_test(NAME ui_therapist_session_test SOURCES therapist_session_test.cpp stored_session.cpp
   LIBS hybridarm_gui)
+
+# #15: the same session through the GUI's adapter and the CLI's executable, the same record.
+hybridarm_add_qt_test(NAME ui_session_adapters_test SOURCES session_adapters_test.cpp
+  LIBS hybridarm_gui hybridarm_test_support nlohmann_json::nlohmann_json)
+target_compile_definitions(ui_session_adapters_test PRIVATE HYBRIDARM_CLI="$<TARGET_FILE:hybridarm-cli>")
+add_dependencies(ui_session_adapters_test hybridarm-cli)

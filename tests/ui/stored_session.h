@@ -1,8 +1,5 @@
 #pragma once
-/// What the database holds about a session, read through its own read-only connection. A separate
-/// translation unit: core/store/session_review.h and core/safety/black_box.h both declare a
-/// core::BlackBox today, so the store's review header and the control facade cannot meet in one
-/// file.
+/// What the database holds about a session, read through its own read-only connection.
 
 #include <cstddef>
 #include <cstdint>

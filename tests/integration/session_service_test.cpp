@@ -1,0 +1,295 @@
+// The session service (#15): what TherapySession takes from the profile and the device's rule,
+// what its record says, and that every way a session ends closes the record. On the simulated
+// exoskeleton, on the simulation clock unless a test needs the loop's own thread.
+#include "core/session/therapy_session.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include "app/session/device_plant_factory.h"
+#include "app/session/run_request.h"
+#include "core/model/units.h"
+#include "core/safety/safety_limits_json.h"
+#include "core/session/device_safety_rules.h"
+#include "core/session/session_record.h"
+#include "core/store/session_review.h"
+#include "core/store/session_store.h"
+#include "tests/core/store/store_test_support.h"
+
+namespace hybridarm {
+namespace {
+
+using core::DeviceKind;
+using core::SessionRequest;
+using core::TherapySession;
+
+/// A robot-in-charge session on the simulation clock, recorded in `store` when given.
+SessionRequest robotRequest(core::SessionStore* store = nullptr, std::int64_t patient = 0) {
+  app::RunRequest r;
+  r.mode = app::RunMode::kRobot;
+  r.duration_s = 0.5;
+  r.qm_rad = core::degToRad(10.0);  // 10 deg x 6 rad/s stays below the default pi rad/s
+  SessionRequest s = app::sessionRequestFor(r, core::defaultProfile(),
+                                            std::string(core::defaultProfileText()), "built-in");
+  s.record = {store, patient, "Dr. Test"};
+  return s;
+}
+
+/// Hands out the simulation for any device kind, at a period of its choosing: lets the service's
+/// own checks be seen for the real device's kind, which this machine cannot open.
+class SimulationAsAnyDevice final : public core::PlantFactory {
+ public:
+  explicit SimulationAsAnyDevice(double period_s = 0.0) : period_s_(period_s) {}
+  std::unique_ptr<core::SessionPlant> open(const SessionRequest& request) override {
+    ++opened;
+    SessionRequest sim = request;
+    if (period_s_ > 0.0) sim.profile.control_period_s = period_s_;
+    sim.device = DeviceKind::kSimulated;
+    keep_.push_back(std::make_unique<SessionRequest>(sim));
+    return app::DevicePlantFactory().open(*keep_.back());
+  }
+  int opened = 0;
+
+ private:
+  double period_s_;
+  std::vector<std::unique_ptr<SessionRequest>> keep_;
+};
+
+class FailingFactory final : public core::PlantFactory {
+ public:
+  std::unique_ptr<core::SessionPlant> open(const SessionRequest&) override {
+    throw std::runtime_error("the interface can0 cannot be opened: no such device");
+  }
+};
+
+struct Recorded {
+  test::TempDir dir;
+  std::unique_ptr<core::SessionStore> store;
+  std::int64_t patient = 0;
+  Recorded() : store(core::SessionStore::open(dir.file("s.sqlite"))) {
+    core::PatientInfo p;
+    p.code = "P-1";
+    patient = store->createPatient(p);
+  }
+  [[nodiscard]] std::unique_ptr<core::SessionReview> review() const {
+    return core::SessionReview::open(dir.file("s.sqlite"));
+  }
+};
+
+TEST(SessionLimits, TheRealDeviceGetsExactlyTheProfilesDefaults) {
+  const core::JointProfile& joint = core::defaultProfile().drivenJoint();
+  EXPECT_EQ(core::safetyLimitsJsonText(core::sessionSafetyLimits(joint, DeviceKind::kCan, {})),
+            core::safetyLimitsJsonText(core::defaultSafetyLimits(joint)));
+  EXPECT_EQ(core::safetyRuleFor(DeviceKind::kCan).name, "device-defaults");
+}
+
+// The simulated joint cannot be hurt by a late cycle: both simulated devices, GUI or CLI, widen
+// the cycle-timing watchdog by the same named rule, and nothing else.
+TEST(SessionLimits, TheSimulatedDevicesWidenOnlyTheCycleTimingWatchdog) {
+  const core::JointProfile& joint = core::defaultProfile().drivenJoint();
+  for (const DeviceKind kind : {DeviceKind::kSimulated, DeviceKind::kEmulatedCan}) {
+    core::SafetyLimits l = core::sessionSafetyLimits(joint, kind, {});
+    EXPECT_EQ(core::safetyRuleFor(kind).name, "simulated-joint-timing");
+    EXPECT_EQ(l.watchdog.max_overrun_cycles, 25U);
+    EXPECT_EQ(l.watchdog.max_skipped_deadlines, 250U);
+    const core::SafetyLimits d = core::defaultSafetyLimits(joint);
+    EXPECT_EQ(l.watchdog.max_bad_exchanges, d.watchdog.max_bad_exchanges);
+    l.watchdog = d.watchdog;
+    EXPECT_EQ(core::safetyLimitsJsonText(l), core::safetyLimitsJsonText(d));
+  }
+}
+
+TEST(SessionLimits, AVelocityOverrideMovesTheFaultAndTheBrakeWithIt) {
+  const core::JointProfile& joint = core::defaultProfile().drivenJoint();
+  core::SafetyOverrides o;
+  o.velocity_limit_rad_s = 6.5;
+  const core::SafetyLimits l = core::sessionSafetyLimits(joint, DeviceKind::kCan, o);
+  EXPECT_EQ(l.velocity.limit_rad_s, 6.5);
+  EXPECT_EQ(l.velocity.fault_rad_s, 9.75);
+  // The brake reaches the joint torque limit at the fault threshold: 14 N m / 3.25 rad/s.
+  EXPECT_NEAR(l.velocity.brake_damping_nms_per_rad, l.torque.joint_torque_nm / 3.25, 1e-12);
+  o.velocity_limit_rad_s = -1.0;
+  EXPECT_THROW((void)core::sessionSafetyLimits(joint, DeviceKind::kCan, o), std::invalid_argument);
+}
+
+TEST(SessionRecord, TheLimitsRoundTripThroughTheirJson) {
+  core::SafetyLimits l = core::defaultSafetyLimits(core::defaultProfile().drivenJoint());
+  l.range.wall_onset_rad = 0.0625;
+  l.watchdog.max_overrun_cycles = 7;
+  l.safe_state.emergency_stop = core::EmergencyStopReaction::kCutMotor;
+  const std::string text = core::safetyLimitsJsonText(l);
+  EXPECT_EQ(core::safetyLimitsJsonText(core::safetyLimitsFromJson(text)), text);
+  EXPECT_NE(text.find(R"("emergency_stop":"cut_motor")"), std::string::npos) << text;
+  EXPECT_THROW((void)core::safetyLimitsFromJson(R"({"range":{}})"), std::invalid_argument);
+}
+
+// A known digest: SHA-256("abc") (FIPS 180-2, appendix B.1).
+TEST(SessionRecord, TheProfileHashIsSha256OfItsText) {
+  EXPECT_EQ(core::profileSha256("abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+// The control period is the profile's, for every device: the factory is given the profile, and
+// the session refuses a plant that runs at another period instead of stretching its time.
+TEST(SessionService, AllDevicesRunAtTheProfilesPeriodAndAnotherPeriodIsRefused) {
+  SessionRequest r = robotRequest();
+  r.profile.control_period_s = 2e-3;
+  SimulationAsAnyDevice plants;
+  const auto s = TherapySession::open(r, plants);
+  EXPECT_EQ(s->periodSeconds(), 2e-3);
+  const auto summary = s->run({});
+  EXPECT_EQ(summary.loop.cycles, 250U);  // 0.5 s at 500 Hz
+  EXPECT_NEAR(summary.loop_time_s, 0.5, 1e-12);
+
+  r.device = DeviceKind::kCan;
+  SimulationAsAnyDevice wrong(1e-3);
+  try {
+    (void)TherapySession::open(r, wrong);
+    ADD_FAILURE() << "a plant at 1 ms was accepted for a profile of 2 ms";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("2 ms"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SessionService, ABadRequestIsRefusedBeforeAnyPlantIsOpened) {
+  SimulationAsAnyDevice plants;
+  SessionRequest fast = robotRequest();
+  fast.controller->trajectory.qm_rad = core::degToRad(40.0);  // 40 deg x 6 rad/s = 4.2 rad/s
+  try {
+    (void)TherapySession::open(fast, plants);
+    ADD_FAILURE() << "a sweep above the velocity limit was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("exceeds the supervisor's joint-velocity limit"),
+              std::string::npos)
+        << e.what();
+  }
+  SessionRequest stiff = robotRequest();
+  stiff.controller->stiffness_nm_per_rad = 900.0;
+  EXPECT_THROW((void)TherapySession::open(stiff, plants), std::invalid_argument);
+  EXPECT_EQ(plants.opened, 0);
+}
+
+TEST(SessionService, ADeviceThatCannotOpenLeavesNoSessionInTheRecord) {
+  Recorded db;
+  FailingFactory plants;
+  EXPECT_THROW((void)TherapySession::open(robotRequest(db.store.get(), db.patient), plants),
+               std::runtime_error);
+  EXPECT_TRUE(db.review()->listSessions().empty());
+}
+
+TEST(SessionService, TheRecordSaysWhatRanWithWhichLimitsAndProfile) {
+  Recorded db;
+  app::DevicePlantFactory plants;
+  const auto s = TherapySession::open(robotRequest(db.store.get(), db.patient), plants);
+  s->run({});
+  const auto review = db.review();
+  const core::SessionDetails d = review->session(s->sessionId());
+  EXPECT_EQ(d.summary.end_reason, core::EndReason::kCompleted);
+  EXPECT_EQ(d.summary.mode, "robot_in_charge");
+  EXPECT_EQ(d.summary.samples_written, 500);
+  EXPECT_EQ(d.profile_sha256, core::profileSha256(core::defaultProfileText()));
+  EXPECT_EQ(d.safety_limits_json, core::safetyLimitsJsonText(s->limits()));
+  const nlohmann::json p = nlohmann::json::parse(d.parameters_json);
+  EXPECT_EQ(p["safety"]["rule"], "simulated-joint-timing");
+  EXPECT_EQ(p["run"]["clock"], "simulated");
+  EXPECT_EQ(p["controller"]["controller.stiffness_nm_per_rad"], 300.0);
+  EXPECT_EQ(p["device"]["simulated_patient"]["kind"], "relaxed_arm");
+  EXPECT_EQ(d.joint_names, std::vector<std::string>{"J2"});
+}
+
+// #15: JSON is built by a library, not by concatenation: a quote or a backslash in the profile's
+// strings and in its file's name is recorded and reads back as it was.
+TEST(SessionService, QuotesAndBackslashesInTheProfileRecordAndReadBack) {
+  Recorded db;
+  std::string text(core::defaultProfileText());
+  const std::string odd = R"(can"0\1)";
+  nlohmann::json profile = nlohmann::json::parse(text);
+  profile["can"]["interface"] = odd;
+  profile["name"] = R"(paper "j2" \ odd)";
+  text = profile.dump(2);
+  const std::string source = (db.dir.path() / R"(a "quoted" \ profile.json)").string();
+  std::ofstream(source) << text;
+  SessionRequest r = robotRequest(db.store.get(), db.patient);
+  r.profile = core::loadProfileFile(source);
+  r.profile_text = text;
+  r.profile_source = source;
+  app::DevicePlantFactory plants;
+  const auto s = TherapySession::open(r, plants);
+  s->run({});
+  const core::SessionDetails d = db.review()->session(s->sessionId());
+  EXPECT_EQ(d.summary.profile_name, R"(paper "j2" \ odd)");
+  EXPECT_EQ(nlohmann::json::parse(d.profile_json)["can"]["interface"], odd);
+  const nlohmann::json p = nlohmann::json::parse(d.parameters_json);
+  EXPECT_EQ(p["profile"]["source"], source);
+  EXPECT_EQ(p["profile"]["name"], R"(paper "j2" \ odd)");
+  EXPECT_EQ(d.profile_sha256, core::profileSha256(text));
+}
+
+TEST(SessionService, DestroyingAnOpenSessionClosesItsRecordAsStopped) {
+  Recorded db;
+  std::int64_t id = 0;
+  {
+    SimulationAsAnyDevice plants;
+    SessionRequest r = robotRequest(db.store.get(), db.patient);
+    r.duration_s = 0.0;
+    r.clock = core::ClockMode::kSimulated;
+    const auto s = TherapySession::open(r, plants);
+    id = s->sessionId();
+    s->startLoop();
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (s->facade().status().loop.cycles < 1000 && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));  // polling, not an assertion
+    }
+  }
+  const auto summary = db.review()->session(id).summary;
+  EXPECT_EQ(summary.end_reason, core::EndReason::kStopped);
+  EXPECT_GE(summary.samples_written, 1000);
+}
+
+// The e-stop latches a fault: the session ends as a fault, and its black box is in the record,
+// written by the event pump while the loop ran on.
+TEST(SessionService, AFaultEndsTheSessionAsAFaultWithItsBlackBox) {
+  Recorded db;
+  app::DevicePlantFactory plants;
+  SessionRequest r = robotRequest(db.store.get(), db.patient);
+  r.duration_s = 2.0;
+  const auto s = TherapySession::open(r, plants);
+  s->run([&](const core::TelemetrySample& sample) {
+    if (sample.cycle == 500) s->facade().emergencyStop();
+  });
+  EXPECT_EQ(s->finalState(), core::SupervisorState::kFault);
+  EXPECT_EQ(s->eventSummary().faults, 1U);
+  EXPECT_EQ(s->eventSummary().first_fault.rfind("emergency_stop", 0), 0U);
+  const auto review = db.review();
+  EXPECT_EQ(review->session(s->sessionId()).summary.end_reason, core::EndReason::kFault);
+  const auto boxes = review->blackBoxes(s->sessionId());
+  ASSERT_EQ(boxes.size(), 1U);
+  EXPECT_GT(boxes.front().samples.size(), 500U);
+}
+
+TEST(SessionService, APassiveSessionRunsTheDrivesOffAndHasNoFacade) {
+  app::RunRequest r;
+  r.mode = app::RunMode::kPassive;
+  r.duration_s = 0.2;
+  app::DevicePlantFactory plants;
+  const auto s = TherapySession::open(
+      app::sessionRequestFor(r, core::defaultProfile(), std::string(core::defaultProfileText()), ""),
+      plants);
+  EXPECT_TRUE(s->passive());
+  EXPECT_THROW((void)s->facade(), std::logic_error);
+  std::uint64_t enabled = 0;
+  const auto summary = s->run([&](const core::TelemetrySample& sample) {
+    enabled += sample.command.joints[0].enable ? 1 : 0;
+  });
+  EXPECT_EQ(summary.loop.cycles, 200U);
+  EXPECT_EQ(enabled, 0U);
+}
+
+}  // namespace
+}  // namespace hybridarm
