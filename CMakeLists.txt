@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(HYBRIDARM_WERROR "Treat warnings in our own code as errors" OFF)
 option(HYBRIDARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HYBRIDARM_TSAN "Build with ThreadSanitizer (the threaded tests: label threads)" OFF)
 option(HYBRIDARM_BUILD_UI "Build the GUI (ui/, the hybridarm executable and its tests)" ON)
 option(HYBRIDARM_BUILD_CLI "Build hybridarm-cli (Qt Core; Qt Widgets only to render figures)" ON)
 option(HYBRIDARM_BUILD_TESTS "Build the tests" ON)

@@ -6,6 +6,13 @@ target_compile_options(hybridarm_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
 if(HYBRIDARM_WERROR)
   target_compile_options(hybridarm_warnings INTERFACE -Werror)
 endif()
+if(HYBRIDARM_SANITIZE AND HYBRIDARM_TSAN)
+  message(FATAL_ERROR "HYBRIDARM_SANITIZE (ASan + UBSan) and HYBRIDARM_TSAN cannot be combined")
+endif()
+if(HYBRIDARM_TSAN)
+  target_compile_options(hybridarm_warnings INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(hybridarm_warnings INTERFACE -fsanitize=thread)
+endif()
 if(HYBRIDARM_SANITIZE)
   target_compile_options(hybridarm_warnings INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -11,6 +11,11 @@ function(hybridarm_add_test)
   add_test(NAME ${T_NAME} COMMAND ${T_NAME} --gtest_color=no)
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
                        TIMEOUT 300)
+  # Label "threads": the tests whose code runs threads of its own; the tsan preset builds and runs
+  # these only (target hybridarm_thread_tests).
+  if("threads" IN_LIST T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY HYBRIDARM_THREAD_TEST_TARGETS ${T_NAME})
+  endif()
 endfunction()
 
 add_subdirectory(core)
@@ -24,3 +29,6 @@ endif()
 if(HYBRIDARM_BUILD_UI)
   add_subdirectory(ui)
 endif()
+
+get_property(thread_tests GLOBAL PROPERTY HYBRIDARM_THREAD_TEST_TARGETS)
+add_custom_target(hybridarm_thread_tests DEPENDS ${thread_tests})

@@ -120,12 +120,6 @@ struct SupervisorStatus {
 
 static_assert(std::is_trivially_copyable_v<SupervisorStatus>);
 
-/// For ControllerOutputs::state_code: state | phase << 8 | fault << 16.
-[[nodiscard]] constexpr std::uint32_t stateCode(const SupervisorStatus& s) noexcept {
-  return static_cast<std::uint32_t>(s.state) | (static_cast<std::uint32_t>(s.phase) << 8U) |
-         (static_cast<std::uint32_t>(s.fault) << 16U);
-}
-
 [[nodiscard]] std::string_view stateName(SupervisorState state) noexcept;
 [[nodiscard]] std::string_view requestName(SupervisorRequest request) noexcept;
 [[nodiscard]] std::string_view phaseName(SafeStatePhase phase) noexcept;

@@ -3,10 +3,10 @@
 hybridarm_add_test(NAME therapy_acceptance_test LABELS "integration;device"
   SOURCES therapy_acceptance_test.cpp
   LIBS hybridarm_app_session)
-hybridarm_add_test(NAME control_facade_test LABELS "integration;device"
+hybridarm_add_test(NAME control_facade_test LABELS "integration;device;threads"
   SOURCES control_facade_test.cpp
   LIBS hybridarm_app_session)
 # The session service (#15): limits by the device's rule, the profile's period, the record.
-hybridarm_add_test(NAME session_service_test LABELS "integration;core"
+hybridarm_add_test(NAME session_service_test LABELS "integration;core;threads"
   SOURCES session_service_test.cpp
   LIBS hybridarm_app_session nlohmann_json::nlohmann_json)

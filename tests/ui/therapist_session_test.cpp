@@ -384,18 +384,21 @@ void TherapistSessionTest::theStopFlagActsWhileTheGuiThreadIsBusy() {
     QVERIFY(driveToRunning());
     gui_->adapter().drainNow();
     const std::int64_t busy_from_ns = gui_->adapter().lastLoopTimeNs();
-    QElapsedTimer busy;
-    busy.start();
-    std::thread presser([this] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // Another thread presses once the GUI thread is blocked: it waits for that, not for a time.
+    std::atomic<bool> blocked{false};
+    std::thread presser([this, &blocked] {
+      while (!blocked.load()) std::this_thread::yield();
       gui_->adapter().emergencyStop();
     });
+    QElapsedTimer busy;
+    busy.start();
+    blocked = true;
     while (busy.elapsed() < 400) {
     }
     presser.join();
     gui_->adapter().drainNow();
     if (first_stop_ns < 0) continue;
-    // The loop saw the flag about 50 ms into the 400 ms the GUI thread was blocked.
+    // The loop saw the flag while the GUI thread was blocked for 400 ms.
     QVERIFY2(first_stop_ns - busy_from_ns < 300'000'000,
              qPrintable(QString::number(first_stop_ns - busy_from_ns)));
   }

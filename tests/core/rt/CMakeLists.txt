@@ -1,4 +1,4 @@
-hybridarm_add_test(NAME core_rt_test LABELS "unit;core"
+hybridarm_add_test(NAME core_rt_test LABELS "unit;core;threads"
   SOURCES spsc_ring_test.cpp latency_stats_test.cpp control_loop_test.cpp
           control_loop_realtime_test.cpp headless_run_test.cpp
   LIBS hybridarm_rt)

@@ -1,4 +1,4 @@
-hybridarm_add_test(NAME core_safety_test LABELS "unit;core"
+hybridarm_add_test(NAME core_safety_test LABELS "unit;core;threads"
   SOURCES safety_limits_test.cpp safety_components_test.cpp supervisor_state_test.cpp
           supervisor_rules_test.cpp supervisor_limits_test.cpp black_box_test.cpp
   LIBS hybridarm_safety)

@@ -189,16 +189,11 @@ TEST(FaultCodes, FirstFaultIsTheHighestPriority) {
   EXPECT_FALSE(cutsMotorAtOnce(FaultCode::kSensorInvalid));
 }
 
-TEST(SupervisorStatus, NamesAndStateCode) {
+TEST(SupervisorStatus, Names) {
   EXPECT_EQ(stateName(SupervisorState::kFault), "fault");
   EXPECT_EQ(requestName(SupervisorRequest::kReset), "reset");
   EXPECT_EQ(phaseName(SafeStatePhase::kVent), "vent");
   EXPECT_EQ(limitName(SafetyLimit::kUnsupervisedJoint), "unsupervised_joint");
-  SupervisorStatus s;
-  s.state = SupervisorState::kFault;
-  s.phase = SafeStatePhase::kHold;
-  s.fault = FaultCode::kSensorJump;
-  EXPECT_EQ(stateCode(s), 4U | (3U << 8U) | (9U << 16U));
 }
 
 }  // namespace

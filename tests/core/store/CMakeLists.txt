@@ -18,7 +18,7 @@ if(NOT HYBRIDARM_PYTHON3)
   message(STATUS "store tests: no python3 with numpy; the docs' reader snippet test will be skipped")
 endif()
 
-hybridarm_add_test(NAME core_store_test LABELS "unit;core"
+hybridarm_add_test(NAME core_store_test LABELS "unit;core;threads"
   SOURCES sample_codec_test.cpp deflate_writer_test.cpp chunk_encoder_test.cpp wal_checkpointer_test.cpp
           wal_write_buffer_test.cpp
           channels_test.cpp store_open_test.cpp session_store_test.cpp
