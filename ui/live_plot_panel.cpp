@@ -310,7 +310,8 @@ void LivePlotPanel::updateRanges(double from_s, double to_s) {
   // One column per two pixels: half the points of one per pixel, indistinguishable at a 1-px pen.
   const int columns = std::max(1, rects_[3]->width() / 2);
   std::array<LiveTraceBuffer::Range, 4> seen{};
-  for (auto& r : seen) r = {INFINITY, -INFINITY};
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (auto& r : seen) r = {kInf, -kInf};
   buffer_.columnsFor(from_s, to_s, static_cast<std::size_t>(columns), columns_);
   QVector<QCPGraphData> points;
   for (std::size_t t = 0; t < kTraceCount; ++t) {

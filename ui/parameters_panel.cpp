@@ -64,16 +64,30 @@ void ParametersPanel::build() {
   resist_ = group(tr("Resistive load"), f_res);
   trajectory_ = group(tr("Trajectory"), f_tra);
   pneumatics_ = group(tr("Pneumatic muscles"), f_pne);
+  buildImpedanceFields(*f_imp, *f_res);
+  buildTrajectoryFields(*f_tra);
+  buildPneumaticFields(*f_pne);
 
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  for (QGroupBox* box : {impedance_, resist_, trajectory_, pneumatics_}) layout->addWidget(box);
+  layout->addLayout(buildButtons());
+  layout->addStretch();
+  connectFields();
+}
+
+void ParametersPanel::buildImpedanceFields(QFormLayout& impedance, QFormLayout& resist) {
   kd_ = new FieldRow(0.0, core::kMaxStiffness, 1, 5.0, tr("N·m/rad"), this);
   bd_ = new FieldRow(0.0, core::kMaxDamping, 2, 0.5, tr("N·m·s/rad"), this);
-  f_imp->addRow(tr("Stiffness Kd"), kd_);
-  f_imp->addRow(tr("Damping Bd"), bd_);
+  impedance.addRow(tr("Stiffness Kd"), kd_);
+  impedance.addRow(tr("Damping Bd"), bd_);
   viscous_ = new FieldRow(0.0, 20.0, 2, 0.5, tr("N·m·s/rad"), this);
   constant_ = new FieldRow(0.0, 10.0, 2, 0.25, tr("N·m"), this);
-  f_res->addRow(tr("Viscous resistance"), viscous_);
-  f_res->addRow(tr("Constant resistance"), constant_);
+  resist.addRow(tr("Viscous resistance"), viscous_);
+  resist.addRow(tr("Constant resistance"), constant_);
+}
 
+void ParametersPanel::buildTrajectoryFields(QFormLayout& form) {
   motion_box_ = new QComboBox(this);
   motion_box_->addItem(tr("Harmonic (fixed frequency)"),
                        static_cast<int>(core::TrajectoryKind::kHarmonic));
@@ -90,15 +104,17 @@ void ParametersPanel::build() {
   repetitions_->setRange(1, 1000);
   repetitions_->setSuffix(tr(" repetitions"));
   duration_ = new FieldRow(0.1, 3600.0, 1, 5.0, tr("s"), this);
-  f_tra->addRow(tr("Motion"), motion_box_);
-  f_tra->addRow(tr("Centre q0"), q0_);
-  f_tra->addRow(tr("Amplitude"), amplitude_);
-  f_tra->addRow(tr("Frequency"), frequency_);
-  f_tra->addRow(tr("Final frequency"), final_frequency_);
-  f_tra->addRow(tr("Length"), length_box_);
-  f_tra->addRow(QString(), repetitions_);
-  f_tra->addRow(tr("Duration"), duration_);
+  form.addRow(tr("Motion"), motion_box_);
+  form.addRow(tr("Centre q0"), q0_);
+  form.addRow(tr("Amplitude"), amplitude_);
+  form.addRow(tr("Frequency"), frequency_);
+  form.addRow(tr("Final frequency"), final_frequency_);
+  form.addRow(tr("Length"), length_box_);
+  form.addRow(QString(), repetitions_);
+  form.addRow(tr("Duration"), duration_);
+}
 
+void ParametersPanel::buildPneumaticFields(QFormLayout& form) {
   pneumatic_box_ = new QComboBox(this);
   pneumatic_box_->addItem(tr("Take the slow part of the torque"),
                           static_cast<int>(core::PneumaticMode::kLowFrequency));
@@ -110,13 +126,15 @@ void ParametersPanel::build() {
   balance_label_ = new QLabel(this);
   pa_ = new FieldRow(0.0, 600.0, 0, 10.0, tr("kPa"), this);
   pb_ = new FieldRow(0.0, 600.0, 0, 10.0, tr("kPa"), this);
-  f_pne->addRow(tr("Muscles"), pneumatic_box_);
-  f_pne->addRow(tr("Co-contraction"), cocontraction_);
-  f_pne->addRow(tr("Balance at q0"), balance_q0_);
-  f_pne->addRow(QString(), balance_label_);
-  f_pne->addRow(tr("Bundle a, pa"), pa_);
-  f_pne->addRow(tr("Bundle b, pb"), pb_);
+  form.addRow(tr("Muscles"), pneumatic_box_);
+  form.addRow(tr("Co-contraction"), cocontraction_);
+  form.addRow(tr("Balance at q0"), balance_q0_);
+  form.addRow(QString(), balance_label_);
+  form.addRow(tr("Bundle a, pa"), pa_);
+  form.addRow(tr("Bundle b, pb"), pb_);
+}
 
+QHBoxLayout* ParametersPanel::buildButtons() {
   state_ = new QLabel(this);
   state_->setWordWrap(true);
   apply_ = new QPushButton(tr("Apply"), this);
@@ -128,13 +146,10 @@ void ParametersPanel::build() {
   buttons->addWidget(state_, 1);
   buttons->addWidget(revert_);
   buttons->addWidget(apply_);
+  return buttons;
+}
 
-  auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(0, 0, 0, 0);
-  for (QGroupBox* box : {impedance_, resist_, trajectory_, pneumatics_}) layout->addWidget(box);
-  layout->addLayout(buttons);
-  layout->addStretch();
-
+void ParametersPanel::connectFields() {
   for (FieldRow* f : {kd_, bd_, viscous_, constant_, q0_, amplitude_, frequency_, final_frequency_,
                       duration_, cocontraction_, balance_q0_, pa_, pb_}) {
     connect(f, &FieldRow::edited, this, &ParametersPanel::storeFields);

@@ -24,6 +24,9 @@ class QLabel;
 class QPushButton;
 class QSpinBox;
 
+class QFormLayout;
+class QHBoxLayout;
+
 namespace hybridarm::ui {
 
 class FieldRow;
@@ -70,6 +73,11 @@ class ParametersPanel : public QWidget {
 
  private:
   void build();
+  void buildImpedanceFields(QFormLayout& impedance, QFormLayout& resist);
+  void buildTrajectoryFields(QFormLayout& form);
+  void buildPneumaticFields(QFormLayout& form);
+  QHBoxLayout* buildButtons();
+  void connectFields();
   void loadFields(const core::ControllerConfig& c);
   void storeFields();
   void updateVisibility();

@@ -29,6 +29,22 @@ SessionBar::SessionBar(SessionDatabase& database, QWidget* parent)
   therapist_->setToolTip(tr("Recorded with the session and with every change of settings"));
   therapist_->setMinimumWidth(150);
 
+  fillDeviceChoices();
+  layOut();
+
+  connect(new_patient_, &QPushButton::clicked, this, &SessionBar::createPatient);
+  connect(choose_profile_, &QPushButton::clicked, this, &SessionBar::profileChooseRequested);
+  connect(device_, &QComboBox::currentIndexChanged, this, [this] {
+    // Nobody sits in a simulation when the real exoskeleton is chosen.
+    simulated_->setEnabled(device_->isEnabled() && device() != core::DeviceKind::kCan);
+  });
+  connect(simulated_, &QComboBox::currentIndexChanged, this,
+          [this] { Q_EMIT simulatedPatientChanged(simulatedPatient()); });
+  connect(&database_, &SessionDatabase::changed, this, &SessionBar::reloadPatients);
+  reloadPatients();
+}
+
+void SessionBar::fillDeviceChoices() {
   device_->addItem(tr("Simulated exoskeleton"), static_cast<int>(core::DeviceKind::kSimulated));
   device_->setItemData(0, tr("The built-in simulation of the joint and the patient"),
                        Qt::ToolTipRole);
@@ -47,7 +63,9 @@ SessionBar::SessionBar(SessionDatabase& database, QWidget* parent)
       tr("Who is in the simulated exoskeleton: an active patient follows the trajectory"));
   profile_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   choose_profile_->setToolTip(tr("Load another device profile (JSON)"));
+}
 
+void SessionBar::layOut() {
   auto* grid = new QGridLayout(this);
   grid->setContentsMargins(0, 0, 0, 0);
   grid->setHorizontalSpacing(8);
@@ -66,17 +84,6 @@ SessionBar::SessionBar(SessionDatabase& database, QWidget* parent)
   add(tr("&In the simulation"), simulated_, 1);
   add(tr("Profile"), profile_, 1);
   grid->addWidget(choose_profile_, 0, col++);
-
-  connect(new_patient_, &QPushButton::clicked, this, &SessionBar::createPatient);
-  connect(choose_profile_, &QPushButton::clicked, this, &SessionBar::profileChooseRequested);
-  connect(device_, &QComboBox::currentIndexChanged, this, [this] {
-    // Nobody sits in a simulation when the real exoskeleton is chosen.
-    simulated_->setEnabled(device_->isEnabled() && device() != core::DeviceKind::kCan);
-  });
-  connect(simulated_, &QComboBox::currentIndexChanged, this,
-          [this] { Q_EMIT simulatedPatientChanged(simulatedPatient()); });
-  connect(&database_, &SessionDatabase::changed, this, &SessionBar::reloadPatients);
-  reloadPatients();
 }
 
 void SessionBar::reloadPatients() {

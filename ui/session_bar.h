@@ -53,6 +53,8 @@ class SessionBar : public QWidget {
   void profileChooseRequested();
 
  private:
+  void fillDeviceChoices();
+  void layOut();
   SessionDatabase& database_;
   QComboBox* patient_;
   QPushButton* new_patient_;

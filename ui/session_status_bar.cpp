@@ -43,26 +43,7 @@ void SessionStatusBar::showStatus(const SessionStatus& s) {
   } else {
     device_->setText(tr("Device: not connected"));
   }
-  const auto& loop = s.facade.loop;
-  if (open && s.facade.loop_running) {
-    rate_->setText(
-        tr("%1 Hz · p99 latency %2 µs")
-            .arg(QLocale().toString(s.rate_hz, 'f', 0), microseconds(loop.wake_latency.p99_ns)));
-    rate_->setToolTip(
-        tr("Control cycles per second; wake-up latency p50 %1 µs, p99 %2 µs, max %3 µs")
-            .arg(microseconds(loop.wake_latency.p50_ns), microseconds(loop.wake_latency.p99_ns),
-                 microseconds(loop.wake_latency.max_ns)));
-    loop_->setText(tr("overruns %1 · %2")
-                       .arg(loop.overruns)
-                       .arg(loop.rt_priority_granted ? tr("real-time priority")
-                                                     : tr("no real-time priority")));
-    loop_->setToolTip(QString::fromStdString(loop.rt_priority_report.message));
-    loop_->setStyleSheet(loop.overruns > 0 ? QStringLiteral("color: #d1453b;") : QString());
-  } else {
-    rate_->setText(tr("loop stopped"));
-    rate_->setToolTip({});
-    loop_->clear();
-  }
+  showLoop(s, open);
   if (open && s.facade.have_sample) {
     supervisor_->setText(
         tr("Supervisor: %1")
@@ -74,30 +55,56 @@ void SessionStatusBar::showStatus(const SessionStatus& s) {
     supervisor_->setText(tr("Supervisor: —"));
     supervisor_->setStyleSheet({});
   }
-  if (s.recorder) {
-    const auto& r = *s.recorder;
-    recording_->setText(
-        tr("Recording: %1 written, %2 dropped")
-            .arg(QLocale().toString(static_cast<qulonglong>(r.samples_written)))
-            .arg(QLocale().toString(static_cast<qulonglong>(r.samples_dropped + r.samples_lost))));
-    const bool bad =
-        r.samples_dropped + r.samples_lost > 0 || r.incomplete || !s.record_error.isEmpty();
-    recording_->setStyleSheet(bad ? QStringLiteral("color: #d1453b; font-weight: bold;")
-                                  : QString());
-    recording_->setToolTip(
-        bad ? QString::fromStdString(r.incomplete_reason.empty() ? r.last_error
-                                                                 : r.incomplete_reason) +
-                  (s.record_error.isEmpty() ? QString() : QStringLiteral("\n") + s.record_error)
-            : tr("Every sample is being written to the database"));
-  } else {
-    recording_->setText(tr("Recording: off"));
-    recording_->setStyleSheet({});
-    recording_->setToolTip(tr("A session is recorded from Start to Stop"));
-  }
+  showRecording(s);
   database_->setText(s.database_ok ? tr("Database: %1").arg(s.database)
                                    : tr("Database unavailable: %1").arg(s.database));
   database_->setToolTip(s.database);
   database_->setStyleSheet(s.database_ok ? QString() : QStringLiteral("color: #d1453b;"));
+}
+
+void SessionStatusBar::showLoop(const SessionStatus& s, bool open) {
+  const auto& loop = s.facade.loop;
+  if (!open || !s.facade.loop_running) {
+    rate_->setText(tr("loop stopped"));
+    rate_->setToolTip({});
+    loop_->clear();
+    return;
+  }
+  rate_->setText(
+      tr("%1 Hz · p99 latency %2 µs")
+          .arg(QLocale().toString(s.rate_hz, 'f', 0), microseconds(loop.wake_latency.p99_ns)));
+  rate_->setToolTip(
+      tr("Control cycles per second; wake-up latency p50 %1 µs, p99 %2 µs, max %3 µs")
+          .arg(microseconds(loop.wake_latency.p50_ns), microseconds(loop.wake_latency.p99_ns),
+               microseconds(loop.wake_latency.max_ns)));
+  loop_->setText(tr("overruns %1 · %2")
+                     .arg(loop.overruns)
+                     .arg(loop.rt_priority_granted ? tr("real-time priority")
+                                                   : tr("no real-time priority")));
+  loop_->setToolTip(QString::fromStdString(loop.rt_priority_report.message));
+  loop_->setStyleSheet(loop.overruns > 0 ? QStringLiteral("color: #d1453b;") : QString());
+}
+
+void SessionStatusBar::showRecording(const SessionStatus& s) {
+  if (!s.recorder) {
+    recording_->setText(tr("Recording: off"));
+    recording_->setStyleSheet({});
+    recording_->setToolTip(tr("A session is recorded from Start to Stop"));
+    return;
+  }
+  const auto& r = *s.recorder;
+  recording_->setText(
+      tr("Recording: %1 written, %2 dropped")
+          .arg(QLocale().toString(static_cast<qulonglong>(r.samples_written)))
+          .arg(QLocale().toString(static_cast<qulonglong>(r.samples_dropped) +
+                                  static_cast<qulonglong>(r.samples_lost))));
+  const bool bad =
+      r.samples_dropped + r.samples_lost > 0 || r.incomplete || !s.record_error.isEmpty();
+  recording_->setStyleSheet(bad ? QStringLiteral("color: #d1453b; font-weight: bold;") : QString());
+  recording_->setToolTip(
+      bad ? QString::fromStdString(r.incomplete_reason.empty() ? r.last_error : r.incomplete_reason) +
+                (s.record_error.isEmpty() ? QString() : QStringLiteral("\n") + s.record_error)
+          : tr("Every sample is being written to the database"));
 }
 
 QString SessionStatusBar::deviceText() const { return device_->text(); }

@@ -27,6 +27,8 @@ class SessionStatusBar : public QStatusBar {
   [[nodiscard]] QString databaseText() const;
 
  private:
+  void showLoop(const SessionStatus& s, bool open);
+  void showRecording(const SessionStatus& s);
   QLabel* device_;
   QLabel* rate_;
   QLabel* loop_;

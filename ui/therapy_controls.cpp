@@ -41,51 +41,8 @@ TherapyControls::TherapyControls(QWidget* parent)
       reset_(new QPushButton(tr("Reset fault"), banner_)),
       phase_(new QLabel(this)),
       notice_(new QLabel(this)) {
-  for (QPushButton* b : {start_, stop_}) {
-    b->setMinimumHeight(44);
-    b->setMinimumWidth(110);
-    QFont f = b->font();
-    f.setPointSizeF(f.pointSizeF() * 1.15);
-    f.setBold(true);
-    b->setFont(f);
-  }
-  start_->setToolTip(tr("Start a recorded session (F5)"));
-  stop_->setToolTip(
-      tr("End the session: the motor ramps down, then the recording closes (Shift+F5)"));
-
-  estop_->setObjectName(QStringLiteral("emergencyStop"));
-  estop_->setText(tr("EMERGENCY STOP\nSpace / Esc"));
-  estop_->setToolTip(
-      tr("Stops the exoskeleton at once. Space or Esc anywhere in the application does the same."));
-  estop_->setMinimumSize(220, 88);
-  estop_->setFocusPolicy(Qt::NoFocus);
-  estop_->setStyleSheet(
-      QStringLiteral("QPushButton#emergencyStop { background: #c62828; color: white; font-weight: "
-                     "bold; font-size: 17px;"
-                     " border: 3px solid #7f0000; border-radius: 10px; padding: 6px 14px; }"
-                     "QPushButton#emergencyStop:hover { background: #d32f2f; }"
-                     "QPushButton#emergencyStop:pressed { background: #8e0000; }"));
-
-  banner_->setObjectName(QStringLiteral("faultBanner"));
-  banner_->setStyleSheet(QStringLiteral(
-      "QFrame#faultBanner { background: #fff4e5; border: 2px solid #e65100; border-radius: 8px; }"
-      "QFrame#faultBanner QLabel { color: #3e2100; background: transparent; }"));
-  QFont title_font = fault_title_->font();
-  title_font.setBold(true);
-  title_font.setPointSizeF(title_font.pointSizeF() * 1.1);
-  fault_title_->setFont(title_font);
-  fault_text_->setWordWrap(true);
-  fault_text_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  reset_->setMinimumHeight(36);
-  reset_->setToolTip(tr("Acknowledge the fault once its cause is dealt with; then Resume or Stop"));
-  auto* banner_layout = new QHBoxLayout(banner_);
-  auto* banner_text = new QVBoxLayout;
-  banner_text->addWidget(fault_title_);
-  banner_text->addWidget(fault_text_);
-  banner_layout->addLayout(banner_text, 1);
-  banner_layout->addWidget(reset_, 0, Qt::AlignVCenter);
-  banner_->hide();
-
+  styleButtons();
+  buildFaultBanner();
   QFont phase_font = phase_->font();
   phase_font.setBold(true);
   phase_->setFont(phase_font);
@@ -120,6 +77,55 @@ TherapyControls::TherapyControls(QWidget* parent)
   connect(estop_, &QPushButton::pressed, this, &TherapyControls::emergencyStopPressed);
   connect(reset_, &QPushButton::clicked, this, &TherapyControls::resetClicked);
   setPhase(SessionPhase::kIdle);
+}
+
+void TherapyControls::styleButtons() {
+  for (QPushButton* b : {start_, stop_}) {
+    b->setMinimumHeight(44);
+    b->setMinimumWidth(110);
+    QFont f = b->font();
+    f.setPointSizeF(f.pointSizeF() * 1.15);
+    f.setBold(true);
+    b->setFont(f);
+  }
+  start_->setToolTip(tr("Start a recorded session (F5)"));
+  stop_->setToolTip(
+      tr("End the session: the motor ramps down, then the recording closes (Shift+F5)"));
+
+  estop_->setObjectName(QStringLiteral("emergencyStop"));
+  estop_->setText(tr("EMERGENCY STOP\nSpace / Esc"));
+  estop_->setToolTip(
+      tr("Stops the exoskeleton at once. Space or Esc anywhere in the application does the same."));
+  estop_->setMinimumSize(220, 88);
+  estop_->setFocusPolicy(Qt::NoFocus);
+  estop_->setStyleSheet(
+      QStringLiteral("QPushButton#emergencyStop { background: #c62828; color: white; font-weight: "
+                     "bold; font-size: 17px;"
+                     " border: 3px solid #7f0000; border-radius: 10px; padding: 6px 14px; }"
+                     "QPushButton#emergencyStop:hover { background: #d32f2f; }"
+                     "QPushButton#emergencyStop:pressed { background: #8e0000; }"));
+}
+
+void TherapyControls::buildFaultBanner() {
+  banner_->setObjectName(QStringLiteral("faultBanner"));
+  banner_->setStyleSheet(QStringLiteral(
+      "QFrame#faultBanner { background: #fff4e5; border: 2px solid #e65100; border-radius: 8px; }"
+      "QFrame#faultBanner QLabel { color: #3e2100; background: transparent; }"));
+  QFont title_font = fault_title_->font();
+  title_font.setBold(true);
+  title_font.setPointSizeF(title_font.pointSizeF() * 1.1);
+  fault_title_->setFont(title_font);
+  fault_text_->setWordWrap(true);
+  fault_text_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  reset_->setMinimumHeight(36);
+  reset_->setToolTip(tr("Acknowledge the fault once its cause is dealt with; then Resume or Stop"));
+  auto* banner_layout = new QHBoxLayout(banner_);
+  auto* banner_text = new QVBoxLayout;
+  banner_text->addWidget(fault_title_);
+  banner_text->addWidget(fault_text_);
+  banner_layout->addLayout(banner_text, 1);
+  banner_layout->addWidget(reset_, 0, Qt::AlignVCenter);
+  banner_->hide();
 }
 
 void TherapyControls::setPhase(SessionPhase phase) {

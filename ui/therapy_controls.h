@@ -42,6 +42,9 @@ class TherapyControls : public QWidget {
   void resetClicked();
 
  private:
+  void styleButtons();
+  void buildFaultBanner();
+
   QPushButton* start_;
   QPushButton* stop_;
   QPushButton* estop_;

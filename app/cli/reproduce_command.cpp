@@ -62,6 +62,9 @@ nlohmann::json toJson(const core::Reproduction& rep, const QDir& out) {
   return {{"figures", figures}, {"claims", claims}, {"notes", rep.notes}};
 }
 
+QDir writableOutputDirectory(const QString& out_path);
+bool writeFigures(const core::Reproduction& rep, const QDir& out);
+
 }  // namespace
 
 int runReproduceCommand(const QStringList& args) {
@@ -77,8 +80,25 @@ int runReproduceCommand(const QStringList& args) {
                     QStringLiteral("FILE")});
   if (!parseOrHelp(parser, args)) return kExitOk;
   if (!parser.isSet(QStringLiteral("out"))) throw UsageError("--out DIR is required");
+  const QDir out = writableOutputDirectory(parser.value(QStringLiteral("out")));
+  const LoadedProfile loaded = loadProfileOption(parser.value(QStringLiteral("profile")));
+  // The paper simulates its J2: the profile's driven joint.
+  const core::Reproduction rep =
+      core::reproducePaper(loaded.profile.drivenJoint(), loaded.profile.gravity_m_s2);
+  if (!writeFigures(rep, out)) return kExitFailure;
+  if (parser.isSet(QStringLiteral("json"))) {
+    std::printf("%s\n", toJson(rep, out).dump(4).c_str());
+  } else {
+    printTable(rep);
+    std::printf("wrote %zu CSV and %zu PNG files to %s\n", rep.figures.size(), rep.figures.size(),
+                qPrintable(out.absolutePath()));
+  }
+  return kExitOk;
+}
 
-  const QString out_path = parser.value(QStringLiteral("out"));
+namespace {
+
+QDir writableOutputDirectory(const QString& out_path) {
   const QFileInfo out_info(out_path);
   if (out_info.exists() && !out_info.isDir()) {
     throw UsageError("--out: '" + out_path.toStdString() + "' exists and is not a directory");
@@ -95,12 +115,11 @@ int runReproduceCommand(const QStringList& args) {
     }
   }
   QFile::remove(probe);
+  return out;
+}
 
-  const LoadedProfile loaded = loadProfileOption(parser.value(QStringLiteral("profile")));
-  // The paper simulates its J2: the profile's driven joint.
-  const core::Reproduction rep =
-      core::reproducePaper(loaded.profile.drivenJoint(), loaded.profile.gravity_m_s2);
-
+/// figN.csv and figN.png for every figure; false (the reason on stderr) when one cannot be written.
+bool writeFigures(const core::Reproduction& rep, const QDir& out) {
   for (const auto& f : rep.figures) {
     const QString id = QString::fromStdString(f.id);
     const QString csv_path = out.filePath(id + ".csv");
@@ -109,22 +128,17 @@ int runReproduceCommand(const QStringList& args) {
     csv.close();
     if (!csv) {
       std::fprintf(stderr, "hybridarm-cli reproduce: cannot write %s\n", qPrintable(csv_path));
-      return kExitFailure;
+      return false;
     }
     QString error;
     if (!ui::renderFigurePng(f, out.filePath(id + ".png"), ui::kFigureWidthPx, ui::kFigureHeightPx, &error)) {
       std::fprintf(stderr, "hybridarm-cli reproduce: %s\n", qPrintable(error));
-      return kExitFailure;
+      return false;
     }
   }
-  if (parser.isSet(QStringLiteral("json"))) {
-    std::printf("%s\n", toJson(rep, out).dump(4).c_str());
-  } else {
-    printTable(rep);
-    std::printf("wrote %zu CSV and %zu PNG files to %s\n", rep.figures.size(), rep.figures.size(),
-                qPrintable(out.absolutePath()));
-  }
-  return kExitOk;
+  return true;
 }
+
+}  // namespace
 
 }  // namespace hybridarm::app

@@ -16,10 +16,7 @@ double toDisplay(core::SweepParam p, double si) {
 
 const char* verdict(bool holds) { return holds ? "holds" : "exceeded"; }
 
-}  // namespace
-
-int runSweepCommand(const QStringList& args) {
-  QCommandLineParser parser;
+void addSweepOptions(QCommandLineParser& parser) {
   parser.setApplicationDescription(QStringLiteral(
       "Varies one parameter of the paper's patient-in-charge (4.1) or robot-in-charge (4.2) run and "
       "reports, per value, peak Qh, Qe and Qm and whether each limit holds.\n"
@@ -35,8 +32,9 @@ int runSweepCommand(const QStringList& args) {
   parser.addOption({QStringLiteral("out"), QStringLiteral("Also write the table as CSV."), QStringLiteral("FILE")});
   parser.addOption({QStringLiteral("profile"), QStringLiteral("Device profile (default: built-in paper-j2)."),
                     QStringLiteral("FILE")});
-  if (!parseOrHelp(parser, args)) return kExitOk;
+}
 
+core::SweepRequest sweepRequestFrom(const QCommandLineParser& parser) {
   if (!parser.isSet(QStringLiteral("param"))) throw UsageError("--param NAME is required");
   const QString name = parser.value(QStringLiteral("param"));
   const auto param = core::parseSweepParam(name.toStdString());
@@ -55,26 +53,13 @@ int runSweepCommand(const QStringList& args) {
   req.steps = requireInteger(parser, QStringLiteral("steps"));
   req.mode = mode == QLatin1String("robot") ? core::TherapyMode::kRobotInCharge
                                             : core::TherapyMode::kPatientInCharge;
+  return req;
+}
 
-  std::ofstream csv;
-  if (parser.isSet(QStringLiteral("out"))) {
-    const QString path = parser.value(QStringLiteral("out"));
-    csv.open(path.toStdString());
-    if (!csv) throw UsageError("--out: cannot open '" + path.toStdString() + "' for writing");
-  }
-
-  const LoadedProfile loaded = loadProfileOption(parser.value(QStringLiteral("profile")));
-  const core::JointProfile* joint = &loaded.profile.drivenJoint();
-  std::vector<core::SweepRow> rows;
-  try {
-    rows = core::runSweep(*joint, loaded.profile.gravity_m_s2, req);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
-
-  const auto& dt = joint->params.drive_train;
-  const std::string unit(core::sweepParamDisplayUnit(*param));
-  const std::string column = name.toStdString() + (unit.empty() ? "" : " [" + unit + "]");
+/// The table on stdout and, when `csv` is open, as CSV.
+void printSweep(const core::SweepRequest& req, const std::string& column, const QString& mode,
+                const core::DriveTrainParams& dt, const std::vector<core::SweepRow>& rows,
+                std::ofstream& csv) {
   std::printf("sweep of %s, %s in charge; limits: motor nominal %.3f N m, gearhead output %.1f N m, "
               "interaction %.1f N m\n",
               column.c_str(), qPrintable(mode), dt.motor_nominal_torque_nm, dt.gearhead_max_output_torque_nm,
@@ -87,7 +72,7 @@ int runSweepCommand(const QStringList& args) {
     csv.precision(10);
   }
   for (const auto& r : rows) {
-    const double v = toDisplay(*param, r.value_si);
+    const double v = toDisplay(req.param, r.value_si);
     std::printf("%14.4g %12.4f %12.4f %12.4f %14.4f  %-9s %-9s %-9s\n", v, r.peak_qh_nm, r.peak_qe_nm,
                 r.peak_qm_nm, r.peak_gearhead_nm, verdict(r.motor_nominal_holds), verdict(r.gearhead_holds),
                 verdict(r.interaction_holds));
@@ -99,6 +84,33 @@ int runSweepCommand(const QStringList& args) {
   }
   std::printf("(Qh (14) and Qe (15) are the same expression Qr - Qp: Qh as the patient feels it with passive "
               "drives, Qe as the electric drive's command when active.)\n");
+}
+
+}  // namespace
+
+int runSweepCommand(const QStringList& args) {
+  QCommandLineParser parser;
+  addSweepOptions(parser);
+  if (!parseOrHelp(parser, args)) return kExitOk;
+  const core::SweepRequest req = sweepRequestFrom(parser);
+  std::ofstream csv;
+  if (parser.isSet(QStringLiteral("out"))) {
+    const QString path = parser.value(QStringLiteral("out"));
+    csv.open(path.toStdString());
+    if (!csv) throw UsageError("--out: cannot open '" + path.toStdString() + "' for writing");
+  }
+  const LoadedProfile loaded = loadProfileOption(parser.value(QStringLiteral("profile")));
+  const core::JointProfile& joint = loaded.profile.drivenJoint();
+  std::vector<core::SweepRow> rows;
+  try {
+    rows = core::runSweep(joint, loaded.profile.gravity_m_s2, req);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  const std::string unit(core::sweepParamDisplayUnit(req.param));
+  const std::string column =
+      parser.value(QStringLiteral("param")).toStdString() + (unit.empty() ? "" : " [" + unit + "]");
+  printSweep(req, column, parser.value(QStringLiteral("mode")), joint.params.drive_train, rows, csv);
   if (csv.is_open()) {
     csv.close();
     if (!csv) {

@@ -123,7 +123,7 @@ std::optional<int> checkArguments(const QCommandLineParser& parser, GuiOptions& 
 /// Options that QGuiApplication and QApplication take out of argv themselves (Qt's documentation
 /// of their constructors).
 bool isQtGuiOption(const QString& name) {
-  static const QStringList kQtOptions{
+  static const QStringList qt_options{
       QStringLiteral("platform"),     QStringLiteral("platformpluginpath"),
       QStringLiteral("platformtheme"), QStringLiteral("plugin"),
       QStringLiteral("qwindowgeometry"), QStringLiteral("qwindowicon"),
@@ -133,7 +133,7 @@ bool isQtGuiOption(const QString& name) {
       QStringLiteral("stylesheet"),   QStringLiteral("widgetcount"),
       QStringLiteral("nograb"),       QStringLiteral("dograb"),
       QStringLiteral("sync"),         QStringLiteral("qmljsdebugger")};
-  return kQtOptions.contains(name);
+  return qt_options.contains(name);
 }
 
 /// Reads argv before any application object exists, so that --help, --version and a wrong

@@ -156,131 +156,133 @@ double seriesPeakAbs(const Series& s) {
   return peak;
 }
 
-Reproduction reproducePaper(const JointProfile& joint, double gravity_m_s2,
-                            const ReproductionOptions& options) {
-  if (!(options.sample_rate_hz > 0.0)) throw std::invalid_argument("sample rate must be positive");
+namespace {
+
+/// The paper's four runs (section 4) and their labelled alternatives (the other bundle pressurised).
+struct PaperRuns {
+  SimulationCase study, patient, patient_alt, robot, robot_alt;
+  std::vector<RunSample> run_study, run_patient, run_patient_alt, run_robot, run_robot_alt;
+};
+
+PaperRuns runPaperCases(const JointProfile& joint, double gravity_m_s2,
+                        const ReproductionOptions& options) {
   const double period = 1.0 / options.sample_rate_hz;
-  const auto& dt = joint.params.drive_train;
-  Reproduction rep;
-
+  PaperRuns r;
   // 4.1 patient in charge.
-  SimulationCase study = paperPatientInChargeCase(joint, options.study_gear_ratio);
-  study.pa_kpa = options.patient_pa_kpa;
-  study.pb_kpa = options.patient_pb_kpa;
-  SimulationCase patient = paperPatientInChargeCase(joint, options.patient_gear_ratio);
-  patient.pa_kpa = options.patient_pa_kpa;
-  patient.pb_kpa = options.patient_pb_kpa;
-  SimulationCase patient_alt = patient;
-  std::swap(patient_alt.pa_kpa, patient_alt.pb_kpa);
-  const auto run_study = simulateImposedMotion(joint.params, gravity_m_s2, study, period);
-  const auto run_patient = simulateImposedMotion(joint.params, gravity_m_s2, patient, period);
-  const auto run_patient_alt = simulateImposedMotion(joint.params, gravity_m_s2, patient_alt, period);
-
+  r.study = paperPatientInChargeCase(joint, options.study_gear_ratio);
+  r.study.pa_kpa = options.patient_pa_kpa;
+  r.study.pb_kpa = options.patient_pb_kpa;
+  r.patient = paperPatientInChargeCase(joint, options.patient_gear_ratio);
+  r.patient.pa_kpa = options.patient_pa_kpa;
+  r.patient.pb_kpa = options.patient_pb_kpa;
+  r.patient_alt = r.patient;
+  std::swap(r.patient_alt.pa_kpa, r.patient_alt.pb_kpa);
   // 4.2 robot in charge.
-  SimulationCase robot = paperRobotInChargeCase(joint);
-  robot.pa_kpa = options.robot_pa_kpa;
-  robot.pb_kpa = options.robot_pb_kpa;
-  SimulationCase robot_alt = robot;
-  std::swap(robot_alt.pa_kpa, robot_alt.pb_kpa);
-  const auto run_robot = simulateImposedMotion(joint.params, gravity_m_s2, robot, period);
-  const auto run_robot_alt = simulateImposedMotion(joint.params, gravity_m_s2, robot_alt, period);
-
-  const auto qp = [](const RunSample& s) { return s.torques.pneumatic.torque_nm; };
-  const auto qr = [](const RunSample& s) { return s.torques.resistance.total_nm; };
-  const auto net = [](const RunSample& s) { return s.torques.net_nm; };
-  const auto qm = [](const RunSample& s) { return s.torques.motor_nm; };
-  const std::string alt_patient = "alternative " + pressuresText(patient_alt.pa_kpa, patient_alt.pb_kpa);
-  const std::string alt_robot = "alternative " + pressuresText(robot_alt.pa_kpa, robot_alt.pb_kpa);
-  const auto n_text = [](double n) {
-    std::ostringstream s;
-    s << "n = " << n;
-    return s.str();
+  r.robot = paperRobotInChargeCase(joint);
+  r.robot.pa_kpa = options.robot_pa_kpa;
+  r.robot.pb_kpa = options.robot_pb_kpa;
+  r.robot_alt = r.robot;
+  std::swap(r.robot_alt.pa_kpa, r.robot_alt.pb_kpa);
+  const auto run = [&](const SimulationCase& c) {
+    return simulateImposedMotion(joint.params, gravity_m_s2, c, period);
   };
+  r.run_study = run(r.study);
+  r.run_patient = run(r.patient);
+  r.run_patient_alt = run(r.patient_alt);
+  r.run_robot = run(r.robot);
+  r.run_robot_alt = run(r.robot_alt);
+  return r;
+}
 
-  {
-    Figure f = makeFigure("fig5a", "Fig. 5a  Resistance torques (9), patient in charge, " + n_text(study.gear_ratio),
-                          "torque [N m]", run_study);
-    addResistanceParts(f, run_study);
-    rep.figures.push_back(std::move(f));
-  }
-  {
-    Figure f = makeFigure("fig5b", "Fig. 5b  Resistance torques (9), patient in charge, " + n_text(patient.gear_ratio),
-                          "torque [N m]", run_patient);
-    addResistanceParts(f, run_patient);
-    rep.figures.push_back(std::move(f));
-  }
-  {
-    Figure f = makeFigure("fig6", "Fig. 6  Total resistance Qr and pneumatic torque Qp, patient in charge, " +
-                                      pressuresText(patient.pa_kpa, patient.pb_kpa),
-                          "torque [N m]", run_patient);
-    f.series.push_back(makeSeries(run_patient, "Qr", "Qr total resistance (9)", qr));
-    f.series.push_back(makeSeries(run_patient, "Qp", "Qp pneumatic (3), " + pressuresText(patient.pa_kpa, patient.pb_kpa), qp));
-    if (options.with_alternatives) {
-      f.series.push_back(makeSeries(run_patient_alt, "Qp_alt", "Qp " + alt_patient, qp, true));
-    }
-    rep.figures.push_back(std::move(f));
-  }
-  {
-    Figure f = makeFigure("fig7", "Fig. 7  Interaction torque Qh (14), patient in charge", "torque [N m]", run_patient);
-    f.references = {{kInteractionClaimNm, "paper's claim: |Qh| <= 1.6 N m"}, {-kInteractionClaimNm, ""}};
-    f.series.push_back(makeSeries(run_patient, "Qh", "Qh interaction (14), " + pressuresText(patient.pa_kpa, patient.pb_kpa), net));
-    if (options.with_alternatives) {
-      f.series.push_back(makeSeries(run_patient_alt, "Qh_alt", "Qh " + alt_patient, net, true));
-    }
-    rep.figures.push_back(std::move(f));
-  }
-  {
-    Figure f = makeFigure("fig8", "Fig. 8  Resistance torques (9), robot in charge, exoskeleton + arm", "torque [N m]", run_robot);
-    addResistanceParts(f, run_robot);
-    rep.figures.push_back(std::move(f));
-  }
-  {
-    Figure f = makeFigure("fig9", "Fig. 9  Total resistance Qr and pneumatic torque Qp, robot in charge, " +
-                                      pressuresText(robot.pa_kpa, robot.pb_kpa),
-                          "torque [N m]", run_robot);
-    f.series.push_back(makeSeries(run_robot, "Qr", "Qr total resistance (9)", qr));
-    f.series.push_back(makeSeries(run_robot, "Qp", "Qp pneumatic (3), " + pressuresText(robot.pa_kpa, robot.pb_kpa), qp));
-    if (options.with_alternatives) {
-      f.series.push_back(makeSeries(run_robot_alt, "Qp_alt", "Qp " + alt_robot, qp, true));
-    }
-    rep.figures.push_back(std::move(f));
-  }
-  {
-    Figure f = makeFigure("fig10a", "Fig. 10a  Electric drive command Qe (15) at the joint", "torque [N m]", run_robot);
-    f.series.push_back(makeSeries(run_robot, "Qe", "Qe at the joint (15), " + pressuresText(robot.pa_kpa, robot.pb_kpa), net));
-    if (options.with_alternatives) {
-      f.series.push_back(makeSeries(run_robot_alt, "Qe_alt", "Qe " + alt_robot, net, true));
-    }
-    rep.figures.push_back(std::move(f));
-  }
-  {
-    Figure f = makeFigure("fig10b", "Fig. 10b  Motor torque Qm (16) at the motor axis", "torque [N m]", run_robot);
-    f.references = {{dt.motor_nominal_torque_nm, "motor nominal torque (continuous limit)"},
-                    {-dt.motor_nominal_torque_nm, ""},
-                    {dt.gearheadLimitedMotorTorqueNm(), "gearhead 7 N m output limit, at the motor axis"},
-                    {-dt.gearheadLimitedMotorTorqueNm(), ""}};
-    f.series.push_back(makeSeries(run_robot, "Qm", "Qm at the motor (16), " + pressuresText(robot.pa_kpa, robot.pb_kpa), qm));
-    if (options.with_alternatives) {
-      f.series.push_back(makeSeries(run_robot_alt, "Qm_alt", "Qm " + alt_robot, qm, true));
-    }
-    rep.figures.push_back(std::move(f));
-  }
+double qpOf(const RunSample& s) { return s.torques.pneumatic.torque_nm; }
+double qrOf(const RunSample& s) { return s.torques.resistance.total_nm; }
+double netOf(const RunSample& s) { return s.torques.net_nm; }
+double qmOf(const RunSample& s) { return s.torques.motor_nm; }
 
-  const auto add_claim = [&](std::string figure, std::string statement, std::string series, bool alt,
-                             double limit, double peak) {
+std::string gearText(double n) {
+  std::ostringstream s;
+  s << "n = " << n;
+  return s.str();
+}
+
+std::string alternativeText(const SimulationCase& alt) {
+  return "alternative " + pressuresText(alt.pa_kpa, alt.pb_kpa);
+}
+
+/// Figures 5a-7: patient in charge.
+void addPatientFigures(Reproduction& rep, const PaperRuns& r, bool alternatives) {
+  const std::string printed = pressuresText(r.patient.pa_kpa, r.patient.pb_kpa);
+  const std::string alt = alternativeText(r.patient_alt);
+  Figure f5a = makeFigure("fig5a", "Fig. 5a  Resistance torques (9), patient in charge, " + gearText(r.study.gear_ratio),
+                          "torque [N m]", r.run_study);
+  addResistanceParts(f5a, r.run_study);
+  rep.figures.push_back(std::move(f5a));
+  Figure f5b = makeFigure("fig5b", "Fig. 5b  Resistance torques (9), patient in charge, " + gearText(r.patient.gear_ratio),
+                          "torque [N m]", r.run_patient);
+  addResistanceParts(f5b, r.run_patient);
+  rep.figures.push_back(std::move(f5b));
+  Figure f6 = makeFigure("fig6", "Fig. 6  Total resistance Qr and pneumatic torque Qp, patient in charge, " + printed,
+                         "torque [N m]", r.run_patient);
+  f6.series.push_back(makeSeries(r.run_patient, "Qr", "Qr total resistance (9)", qrOf));
+  f6.series.push_back(makeSeries(r.run_patient, "Qp", "Qp pneumatic (3), " + printed, qpOf));
+  if (alternatives) f6.series.push_back(makeSeries(r.run_patient_alt, "Qp_alt", "Qp " + alt, qpOf, true));
+  rep.figures.push_back(std::move(f6));
+  Figure f7 = makeFigure("fig7", "Fig. 7  Interaction torque Qh (14), patient in charge", "torque [N m]", r.run_patient);
+  f7.references = {{kInteractionClaimNm, "paper's claim: |Qh| <= 1.6 N m"}, {-kInteractionClaimNm, ""}};
+  f7.series.push_back(makeSeries(r.run_patient, "Qh", "Qh interaction (14), " + printed, netOf));
+  if (alternatives) f7.series.push_back(makeSeries(r.run_patient_alt, "Qh_alt", "Qh " + alt, netOf, true));
+  rep.figures.push_back(std::move(f7));
+}
+
+/// Figures 8-10b: robot in charge.
+void addRobotFigures(Reproduction& rep, const PaperRuns& r, const DriveTrainParams& dt, bool alternatives) {
+  const std::string printed = pressuresText(r.robot.pa_kpa, r.robot.pb_kpa);
+  const std::string alt = alternativeText(r.robot_alt);
+  Figure f8 = makeFigure("fig8", "Fig. 8  Resistance torques (9), robot in charge, exoskeleton + arm", "torque [N m]",
+                         r.run_robot);
+  addResistanceParts(f8, r.run_robot);
+  rep.figures.push_back(std::move(f8));
+  Figure f9 = makeFigure("fig9", "Fig. 9  Total resistance Qr and pneumatic torque Qp, robot in charge, " + printed,
+                         "torque [N m]", r.run_robot);
+  f9.series.push_back(makeSeries(r.run_robot, "Qr", "Qr total resistance (9)", qrOf));
+  f9.series.push_back(makeSeries(r.run_robot, "Qp", "Qp pneumatic (3), " + printed, qpOf));
+  if (alternatives) f9.series.push_back(makeSeries(r.run_robot_alt, "Qp_alt", "Qp " + alt, qpOf, true));
+  rep.figures.push_back(std::move(f9));
+  Figure f10a = makeFigure("fig10a", "Fig. 10a  Electric drive command Qe (15) at the joint", "torque [N m]", r.run_robot);
+  f10a.series.push_back(makeSeries(r.run_robot, "Qe", "Qe at the joint (15), " + printed, netOf));
+  if (alternatives) f10a.series.push_back(makeSeries(r.run_robot_alt, "Qe_alt", "Qe " + alt, netOf, true));
+  rep.figures.push_back(std::move(f10a));
+  Figure f10b = makeFigure("fig10b", "Fig. 10b  Motor torque Qm (16) at the motor axis", "torque [N m]", r.run_robot);
+  f10b.references = {{dt.motor_nominal_torque_nm, "motor nominal torque (continuous limit)"},
+                     {-dt.motor_nominal_torque_nm, ""},
+                     {dt.gearheadLimitedMotorTorqueNm(), "gearhead 7 N m output limit, at the motor axis"},
+                     {-dt.gearheadLimitedMotorTorqueNm(), ""}};
+  f10b.series.push_back(makeSeries(r.run_robot, "Qm", "Qm at the motor (16), " + printed, qmOf));
+  if (alternatives) f10b.series.push_back(makeSeries(r.run_robot_alt, "Qm_alt", "Qm " + alt, qmOf, true));
+  rep.figures.push_back(std::move(f10b));
+}
+
+/// The paper's two claims, printed and alternative runs, with the computed peaks.
+void addClaims(Reproduction& rep, const PaperRuns& r, const DriveTrainParams& dt, bool alternatives) {
+  const auto add = [&](std::string figure, std::string statement, std::string series, bool alt,
+                       double limit, double peak) {
     rep.claims.push_back({std::move(figure), std::move(statement), std::move(series), alt, limit, peak, "N m"});
   };
-  add_claim("fig7", "Qh does not exceed 1.6 Nm", "Qh", false, kInteractionClaimNm, peakAbs(run_patient, net));
-  if (options.with_alternatives) {
-    add_claim("fig7", "Qh does not exceed 1.6 Nm", "Qh_alt", true, kInteractionClaimNm, peakAbs(run_patient_alt, net));
+  add("fig7", "Qh does not exceed 1.6 Nm", "Qh", false, kInteractionClaimNm, peakAbs(r.run_patient, netOf));
+  if (alternatives) {
+    add("fig7", "Qh does not exceed 1.6 Nm", "Qh_alt", true, kInteractionClaimNm, peakAbs(r.run_patient_alt, netOf));
   }
-  add_claim("fig10b", "Qm does not exceed the motor's nominal torque", "Qm", false, dt.motor_nominal_torque_nm,
-            peakAbs(run_robot, qm));
-  if (options.with_alternatives) {
-    add_claim("fig10b", "Qm does not exceed the motor's nominal torque", "Qm_alt", true,
-              dt.motor_nominal_torque_nm, peakAbs(run_robot_alt, qm));
+  add("fig10b", "Qm does not exceed the motor's nominal torque", "Qm", false, dt.motor_nominal_torque_nm,
+      peakAbs(r.run_robot, qmOf));
+  if (alternatives) {
+    add("fig10b", "Qm does not exceed the motor's nominal torque", "Qm_alt", true, dt.motor_nominal_torque_nm,
+        peakAbs(r.run_robot_alt, qmOf));
   }
+}
 
+/// Why the printed robot-in-charge pressures do not balance gravity, with the figures at q0.
+std::string robotBalanceNote(const JointProfile& joint, double gravity_m_s2, const PaperRuns& r) {
+  const SimulationCase& robot = r.robot;
   const double qp_at_q0 = pneumaticTorque(joint.params.pneumatics, joint.params.geometry.pulley_radius_m,
                                           robot.motion.paperMounting(), robot.pa_kpa, robot.pb_kpa,
                                           robot.motion.q0_rad).torque_nm;
@@ -291,8 +293,22 @@ Reproduction reproducePaper(const JointProfile& joint, double gravity_m_s2,
        << " N m. By (1)-(3) pressurising bundle a lowers Qp, so the printed pressures add to the "
           "motor's load rather than balancing gravity, although the text calls the pneumatic drive a "
           "gravity balancer. The labelled alternative applies the same pressure to bundle b ("
-       << pressuresText(robot_alt.pa_kpa, robot_alt.pb_kpa) << "); the printed run stays the reproduction.";
-  rep.notes.push_back(note.str());
+       << pressuresText(r.robot_alt.pa_kpa, r.robot_alt.pb_kpa) << "); the printed run stays the reproduction.";
+  return note.str();
+}
+
+}  // namespace
+
+Reproduction reproducePaper(const JointProfile& joint, double gravity_m_s2,
+                            const ReproductionOptions& options) {
+  if (!(options.sample_rate_hz > 0.0)) throw std::invalid_argument("sample rate must be positive");
+  const auto& dt = joint.params.drive_train;
+  const PaperRuns runs = runPaperCases(joint, gravity_m_s2, options);
+  Reproduction rep;
+  addPatientFigures(rep, runs, options.with_alternatives);
+  addRobotFigures(rep, runs, dt, options.with_alternatives);
+  addClaims(rep, runs, dt, options.with_alternatives);
+  rep.notes.push_back(robotBalanceNote(joint, gravity_m_s2, runs));
   rep.notes.push_back(
       "Equations (6)-(8) are used as printed with omega(t) = t; with a rising frequency (7) and (8) are "
       "not the exact derivatives of (6) (see docs/model.md).");

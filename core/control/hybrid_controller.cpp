@@ -120,6 +120,32 @@ void HybridController::updatePneumatics(const JointSensors& measured, double q_c
   command.bundle_b = loop_b_.update(setpoint_b_kpa_, measured.pb_kpa);
 }
 
+double HybridController::impedanceTorque(const JointEstimate& est, const Reference& ref,
+                                         bool tracks) const noexcept {
+  double qd_term = 0.0;  // Qd of (4) with the damping Bd
+  if (tracks) {
+    qd_term = config_.stiffness_nm_per_rad * (ref.q_rad - est.q_rad) +
+              config_.damping_nms_per_rad * (ref.qd_rad_s - est.qd_rad_s);
+  }
+  double load_term = 0.0;
+  if (config_.mode == ControlMode::kAssistResist) {
+    const auto& r = config_.resist;
+    load_term = -(r.viscous_nms_per_rad * est.qd_rad_s + r.constant_nm * std::tanh(est.qd_rad_s / r.velocity_band_rad_s));
+  }
+  return qd_term + load_term;
+}
+
+double HybridController::blended(double q_new) noexcept {
+  if (rebase_pending_) {
+    offset_nm_ = last_q_nm_ - q_new;
+    offset_step_nm_ = std::abs(offset_nm_) * period_s_ / config_.blend_time_s;
+    rebase_pending_ = false;
+  }
+  offset_nm_ -= std::clamp(offset_nm_, -offset_step_nm_, offset_step_nm_);
+  last_q_nm_ = q_new + offset_nm_;
+  return last_q_nm_;
+}
+
 void HybridController::update(const JointSensors& measured, JointCommand& command,
                               JointControllerOutputs& outputs) noexcept {
   const auto& dt = joint_.drive_train;
@@ -135,29 +161,9 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
   const JointKinematics k_ff =
       config_.mode == ControlMode::kRobotInCharge ? JointKinematics{ref.q_rad, ref.qd_rad_s, ref.qdd_rad_s2} : k_est;
   const double c_drive = efficiencyFunction(powerFlowDirection(last_qe_nm_, est.qd_rad_s), dt.gearhead_efficiency);
-  const double qf = feedForward(k_ff, c_drive);
-
-  double qd_term = 0.0;  // Qd of (4) with the damping Bd
-  if (tracks) {
-    qd_term = config_.stiffness_nm_per_rad * (ref.q_rad - est.q_rad) +
-              config_.damping_nms_per_rad * (ref.qd_rad_s - est.qd_rad_s);
-  }
-  double load_term = 0.0;
-  if (config_.mode == ControlMode::kAssistResist) {
-    const auto& r = config_.resist;
-    load_term = -(r.viscous_nms_per_rad * est.qd_rad_s + r.constant_nm * std::tanh(est.qd_rad_s / r.velocity_band_rad_s));
-  }
   // (4) Q = Qd + Qf - Qh: the device has no interaction torque sensor, so the Qh term is zero,
   // as in both of the paper's simulated modes (docs/control.md).
-  const double q_new = qd_term + qf + load_term;
-  if (rebase_pending_) {
-    offset_nm_ = last_q_nm_ - q_new;
-    offset_step_nm_ = std::abs(offset_nm_) * period_s_ / config_.blend_time_s;
-    rebase_pending_ = false;
-  }
-  offset_nm_ -= std::clamp(offset_nm_, -offset_step_nm_, offset_step_nm_);
-  const double q_cmd = q_new + offset_nm_;
-  last_q_nm_ = q_cmd;
+  const double q_cmd = blended(impedanceTorque(est, ref, tracks) + feedForward(k_ff, c_drive));
 
   updatePneumatics(measured, q_cmd, command);
   const double qp = pneumaticTorque(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_, measured.pa_kpa,
@@ -173,22 +179,28 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
 
   command.enable = true;
   command.motor_torque_nm = qm;
-
-  // Telemetry: the model's Qr on the estimate, and Qh estimated as what the model cannot explain.
-  const double c_actual = efficiencyFunction(powerFlowDirection(measured.motor_torque_actual_nm, est.qd_rad_s),
-                                             dt.gearhead_efficiency);
-  const EvaluationConditions cond{n, c_drive, gravity_m_s2_, mounting_, 0.0, 0.0};
-  const double qr_model = resistanceTorque(joint_, load_, cond, k_est).total_nm;
   outputs.target_q_rad = ref.q_rad;
-  outputs.qr_nm = qr_model;
   outputs.qp_nm = qp;
   outputs.qe_nm = qe;
   outputs.qm_nm = qm;
-  outputs.qh_estimate_nm = qr_model - qp - measured.motor_torque_actual_nm * n / c_actual;
+  reportModel(measured, k_est, c_drive, qp, outputs);
   ControllerPhase phase = ControllerPhase::kFollowing;
   if (ramp_ < 1.0 || approaching_) phase = ControllerPhase::kEngaging;
   else if (ref.finished) phase = ControllerPhase::kFinished;
   outputs.phase = static_cast<std::uint32_t>(phase);
+}
+
+void HybridController::reportModel(const JointSensors& measured, const JointKinematics& k_est,
+                                   double c_drive, double qp, JointControllerOutputs& outputs) const noexcept {
+  // The model's Qr on the estimate, and Qh estimated as what the model cannot explain.
+  const auto& dt = joint_.drive_train;
+  const double n = dt.gearRatio();
+  const double c_actual = efficiencyFunction(powerFlowDirection(measured.motor_torque_actual_nm, k_est.qd_rad_s),
+                                             dt.gearhead_efficiency);
+  const EvaluationConditions cond{n, c_drive, gravity_m_s2_, mounting_, 0.0, 0.0};
+  const double qr_model = resistanceTorque(joint_, load_, cond, k_est).total_nm;
+  outputs.qr_nm = qr_model;
+  outputs.qh_estimate_nm = qr_model - qp - measured.motor_torque_actual_nm * n / c_actual;
 }
 
 }  // namespace hybridarm::core

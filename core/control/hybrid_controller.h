@@ -55,6 +55,14 @@ class HybridController {
   void restartTrajectory(double from_q_rad) noexcept;
   Reference reference() noexcept;
   double feedForward(const JointKinematics& k, double c) const noexcept;
+  /// Qd of (4) with the damping Bd, and assist/resist's load [N m at the joint].
+  [[nodiscard]] double impedanceTorque(const JointEstimate& est, const Reference& ref,
+                                       bool tracks) const noexcept;
+  /// Q with the bumpless offset of a change, blended out over blend_time_s [N m].
+  [[nodiscard]] double blended(double q_new) noexcept;
+  /// Qr of the model and the estimate of Qh, into `outputs`.
+  void reportModel(const JointSensors& measured, const JointKinematics& k_est, double c_drive,
+                   double qp, JointControllerOutputs& outputs) const noexcept;
   void updatePneumatics(const JointSensors& measured, double q_command_nm, JointCommand& command) noexcept;
   void refreshLoad() noexcept;
 

@@ -18,7 +18,6 @@ TherapyHandler::TherapyHandler(const DeviceProfile& profile, const ControllerCon
                                const ControllerTuning& tuning)
     : joint_(jointAt(profile, options.joint_index)),
       options_(options),
-      period_s_(period_s),
       controller_(joint_, profile.gravity_m_s2, period_s, initial, tuning),
       supervisor_(joint_, limits, period_s, options.joint_index),
       black_box_(period_s),

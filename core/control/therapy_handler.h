@@ -75,7 +75,6 @@ class TherapyHandler final : public CycleHandler {
 
   JointProfile joint_;
   TherapyHandlerOptions options_;
-  double period_s_;
   HybridController controller_;
   SafetySupervisor supervisor_;
   BlackBox black_box_;

@@ -197,48 +197,84 @@ double equalEnergyWallStiffness(double max_torque_nm, double zone_rad, double on
   return 2.0 * f / (std::sqrt(r * r + d * d / 3.0) + r);
 }
 
-SafetyLimits defaultSafetyLimits(const JointProfile& joint) {
+namespace {
+
+TorqueLimits defaultTorqueLimits(const DriveTrainParams& d) {
+  TorqueLimits t;
+  // The joint torque the transmission is rated for: the gearhead's output limit through the belt.
+  t.joint_torque_nm = d.gearhead_max_output_torque_nm * d.belt_ratio;
+  t.motor_nominal_nm = d.motor_nominal_torque_nm;
+  t.motor_peak_nm = std::min(d.motor_peak_torque_nm, d.gearheadLimitedMotorTorqueNm());
+  t.motor_peak_duration_s = kPeakDurationS;
+  t.thermal_release_fraction = kThermalRelease;
+  t.drive_follow_margin_nm = kDriveFollowFraction * t.motor_peak_nm;
+  t.drive_follow_cycles = kDriveFollowCycles;
+  return t;
+}
+
+RangeLimits defaultRangeLimits(const JointProfile& joint, double joint_torque_nm) {
   const JointGeometry& g = joint.params.geometry;
   const DriveTrainParams& d = joint.params.drive_train;
   const double n = d.gearRatio();
-  SafetyLimits l;
-
-  // The joint torque the transmission is rated for: the gearhead's output limit through the belt.
-  l.torque.joint_torque_nm = d.gearhead_max_output_torque_nm * d.belt_ratio;
-  l.torque.motor_nominal_nm = d.motor_nominal_torque_nm;
-  l.torque.motor_peak_nm = std::min(d.motor_peak_torque_nm, d.gearheadLimitedMotorTorqueNm());
-  l.torque.motor_peak_duration_s = kPeakDurationS;
-  l.torque.thermal_release_fraction = kThermalRelease;
-  l.torque.drive_follow_margin_nm = kDriveFollowFraction * l.torque.motor_peak_nm;
-  l.torque.drive_follow_cycles = kDriveFollowCycles;
-
   const double soft = degToRad(kSoftMarginDeg);
   const double hard = degToRad(kHardMarginDeg);
-  l.range = {g.range_min_rad + soft,
-             g.range_max_rad - soft,
-             g.range_min_rad + hard,
-             g.range_max_rad - hard,
-             0.0,
-             0.0};
+  RangeLimits r{g.range_min_rad + soft, g.range_max_rad - soft, g.range_min_rad + hard,
+                g.range_max_rad - hard, 0.0,                    0.0};
   // The wall starts soft (its stiffness rises from zero over the onset) and then stiffens, so that
   // up to the hard limit it stores what a linear spring reaching the joint torque limit at the
   // hard limit would; damped critically for that linear spring with the heaviest load
   // (exoskeleton + arm) and the motor's inertia reflected through n.
-  const double linear_stiffness = l.torque.joint_torque_nm / (soft - hard);
-  l.range.wall_onset_rad = degToRad(kWallOnsetDeg);
-  l.range.wall_stiffness_nm_per_rad =
-      equalEnergyWallStiffness(l.torque.joint_torque_nm, soft - hard, l.range.wall_onset_rad);
+  const double linear_stiffness = joint_torque_nm / (soft - hard);
+  r.wall_onset_rad = degToRad(kWallOnsetDeg);
+  r.wall_stiffness_nm_per_rad = equalEnergyWallStiffness(joint_torque_nm, soft - hard, r.wall_onset_rad);
   const double inertia = joint.loads.exoskeleton_with_arm.inertia_kgm2 +
                          (d.rotor_inertia_kgm2 + d.gearhead_inertia_kgm2) * n * n;
-  l.range.wall_damping_nms_per_rad = 2.0 * std::sqrt(linear_stiffness * inertia);
+  r.wall_damping_nms_per_rad = 2.0 * std::sqrt(linear_stiffness * inertia);
+  return r;
+}
 
+PlausibilityLimits defaultPlausibility(double max_pressure_kpa) {
+  PlausibilityLimits p;
+  p.angle_margin_rad = degToRad(kAngleMarginDeg);
+  p.pressure_min_kpa = kPressureMinKpa;
+  p.pressure_max_kpa = kPressureMaxFactor * max_pressure_kpa;
+  p.max_angle_rate_rad_s = kMaxAngleRateRadS;
+  p.max_pressure_rate_kpa_s = kMaxPressureRateKpaS;
+  p.frozen_cycles = kFrozenCycles;
+  p.frozen_torque_nm = kFrozenTorqueNm;
+  p.stale_cycles = kStaleCycles;
+  p.arm_plausible_frames = kArmPlausibleFrames;
+  return p;
+}
+
+SafeStateParams defaultSafeState(double joint_torque_nm) {
+  SafeStateParams s;
+  // The brake saturates the joint torque limit from 1 rad/s: with the heaviest load the time
+  // constant J / D is 43 ms; it stays on until the arm has settled on its held pneumatic balance
+  // (docs/safety.md "The e-stop").
+  s.brake_time_s = kBrakeTimeS;
+  s.still_time_s = kStillTimeS;
+  s.brake_damping_nms_per_rad = joint_torque_nm / kBrakeSaturationRadS;
+  s.stopped_velocity_rad_s = kStoppedVelocityRadS;
+  s.ramp_time_s = kRampTimeS;
+  s.hold_time_s = kHoldTimeS;
+  s.vent_exhaust_opening = kVentOpening;
+  s.emergency_stop = EmergencyStopReaction::kBrakeThenRamp;
+  return s;
+}
+
+}  // namespace
+
+SafetyLimits defaultSafetyLimits(const JointProfile& joint) {
+  SafetyLimits l;
+  l.torque = defaultTorqueLimits(joint.params.drive_train);
+  l.range = defaultRangeLimits(joint, l.torque.joint_torque_nm);
   l.velocity.limit_rad_s = kVelocityLimitRadS;
   l.velocity.fault_rad_s = kVelocityFaultFactor * kVelocityLimitRadS;
   // The brake reaches the joint torque limit at the fault threshold.
   l.velocity.brake_damping_nms_per_rad =
       l.torque.joint_torque_nm / (l.velocity.fault_rad_s - l.velocity.limit_rad_s);
   l.velocity.filter_cutoff_hz = kVelocityFilterHz;
-
   const auto& pn = joint.params.pneumatics;
   l.pressure.max_a_kpa = pn.bundle_a.max_pressure_kpa;
   l.pressure.max_b_kpa = pn.bundle_b.max_pressure_kpa;
@@ -246,30 +282,9 @@ SafetyLimits defaultSafetyLimits(const JointProfile& joint) {
   l.pressure.fault_margin_kpa =
       kPressureFaultFraction * std::max(l.pressure.max_a_kpa, l.pressure.max_b_kpa);
   l.pressure.relief_exhaust_opening = 1.0;
-
-  l.plausibility.angle_margin_rad = degToRad(kAngleMarginDeg);
-  l.plausibility.pressure_min_kpa = kPressureMinKpa;
-  l.plausibility.pressure_max_kpa =
-      kPressureMaxFactor * std::max(l.pressure.max_a_kpa, l.pressure.max_b_kpa);
-  l.plausibility.max_angle_rate_rad_s = kMaxAngleRateRadS;
-  l.plausibility.max_pressure_rate_kpa_s = kMaxPressureRateKpaS;
-  l.plausibility.frozen_cycles = kFrozenCycles;
-  l.plausibility.frozen_torque_nm = kFrozenTorqueNm;
-  l.plausibility.stale_cycles = kStaleCycles;
-  l.plausibility.arm_plausible_frames = kArmPlausibleFrames;
-
+  l.plausibility = defaultPlausibility(std::max(l.pressure.max_a_kpa, l.pressure.max_b_kpa));
   l.watchdog = {kMaxBadExchanges, kMaxOverrunCycles, kMaxSkippedDeadlines};
-  // The brake saturates the joint torque limit from 1 rad/s: with the heaviest load the time
-  // constant J / D is 43 ms; it stays on until the arm has settled on its held pneumatic balance
-  // (docs/safety.md "The e-stop").
-  l.safe_state.brake_time_s = kBrakeTimeS;
-  l.safe_state.still_time_s = kStillTimeS;
-  l.safe_state.brake_damping_nms_per_rad = l.torque.joint_torque_nm / kBrakeSaturationRadS;
-  l.safe_state.stopped_velocity_rad_s = kStoppedVelocityRadS;
-  l.safe_state.ramp_time_s = kRampTimeS;
-  l.safe_state.hold_time_s = kHoldTimeS;
-  l.safe_state.vent_exhaust_opening = kVentOpening;
-  l.safe_state.emergency_stop = EmergencyStopReaction::kBrakeThenRamp;
+  l.safe_state = defaultSafeState(l.torque.joint_torque_nm);
   return l;
 }
 

@@ -14,6 +14,7 @@ add_library(hybridarm_can STATIC
   sdo_client.cpp
   can_bus_config.cpp
   can_plant.cpp
+  can_plant_startup.cpp
   socketcan_plant.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/project_dbc.cpp
 )

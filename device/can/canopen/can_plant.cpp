@@ -162,8 +162,7 @@ void CanPlant::fillSensors(core::JointSensors& s) const noexcept {
   }
 }
 
-core::ExchangeStatus CanPlant::read(core::SensorFrame& out) noexcept {
-  const bool poll_only = peer_ != nullptr || clock_.simulated();
+void CanPlant::receiveAnswers(bool poll_only) noexcept {
   // The bounded wait runs from the later of the SYNC and this call: on the wall clock the read
   // comes a period after the SYNC, and a node thread that was preempted gets the wait again.
   const std::int64_t start = clock_.nowNs();
@@ -186,7 +185,9 @@ core::ExchangeStatus CanPlant::read(core::SensorFrame& out) noexcept {
     if (r == CanReceiveResult::kError) io_error_ = true;
     break;
   }
-  const std::int64_t now = clock_.nowNs();
+}
+
+std::uint32_t CanPlant::linkFaults(std::int64_t now) const noexcept {
   std::uint32_t faults = 0;
   if (bus_off_) faults |= kLinkBusOff;
   if (io_error_) faults |= kLinkIoError;
@@ -199,6 +200,13 @@ core::ExchangeStatus CanPlant::read(core::SensorFrame& out) noexcept {
     if (nmt_state_[kPneumatic] != NmtState::kOperational) faults |= kLinkPneumaticNotOperational;
   }
   if (pneu_emcy_.load(std::memory_order_relaxed) != 0) faults |= kLinkPneumaticEmcy;
+  return faults;
+}
+
+core::ExchangeStatus CanPlant::read(core::SensorFrame& out) noexcept {
+  receiveAnswers(peer_ != nullptr || clock_.simulated());
+  const std::int64_t now = clock_.nowNs();
+  const std::uint32_t faults = linkFaults(now);
   link_faults_.store(faults, std::memory_order_relaxed);
 
   const bool complete = (received_mask_ & expected_mask_) == expected_mask_;
@@ -268,7 +276,7 @@ core::ExchangeStatus CanPlant::write(const core::CommandFrame& in) noexcept {
   valves(cmd.bundle_b, Signal::kInletB, Signal::kExhaustB);
 
   core::ExchangeStatus status = core::ExchangeStatus::kOk;
-  const auto sendOne = [this, &status](const CanFrame& f) {
+  const auto send_one = [this, &status](const CanFrame& f) {
     const CanSendResult r = channel_.send(f);
     if (r == CanSendResult::kOk) {
       record(f);
@@ -281,159 +289,15 @@ core::ExchangeStatus CanPlant::write(const core::CommandFrame& in) noexcept {
       status = core::ExchangeStatus::kMissed;  // ENOBUFS: not sent this cycle, counted
     }
   };
-  for (const auto& l : config_.drive.rpdos) sendOne(encodePdo(l, raw_));
-  for (const auto& l : config_.pneumatic.rpdos) sendOne(encodePdo(l, raw_));
-  sendOne(encodeSync(config_.sync_cob_id, 0));
+  for (const auto& l : config_.drive.rpdos) send_one(encodePdo(l, raw_));
+  for (const auto& l : config_.pneumatic.rpdos) send_one(encodePdo(l, raw_));
+  send_one(encodeSync(config_.sync_cob_id, 0));
   syncs_.bump();
   received_mask_ = 0;
   sync_time_ns_ = clock_.nowNs();
   if (peer_ != nullptr) peer_->service();
   clock_.advance(period_ns_);
   return status;
-}
-
-void CanPlant::configureNode(BusLink& link, const CanNodeConfig& node, bool is_drive,
-                             std::vector<std::string>& report) {
-  SdoClient sdo(link, node.node_id, node.sdo_timeout_ns);
-  const std::string who = node.name + " (node " + std::to_string(node.node_id) + ")";
-  const auto check = [&who](const SdoResult& r, const std::string& what) {
-    if (!r.ok()) throw CanStartupError(who + ": " + what + " failed: " + r.message());
-  };
-  std::vector<std::uint8_t> name;
-  check(sdo.upload(0x1008, 0x00, name), "reading the device name 0x1008");
-  report.push_back(who + ": device name \"" + std::string(name.begin(), name.end()) + "\"");
-  check(sdo.writeU16(0x1017, 0x00, node.heartbeat_period_ms),
-        "setting the heartbeat producer time 0x1017");
-  const auto mapPdos = [&](const std::vector<PdoLayout>& pdos, std::uint16_t comm,
-                           std::uint16_t map, const char* kind) {
-    for (std::size_t i = 0; i < pdos.size(); ++i) {
-      const auto& l = pdos[i];
-      const auto c = static_cast<std::uint16_t>(comm + i);
-      const auto m = static_cast<std::uint16_t>(map + i);
-      const std::string what =
-          std::string(kind) + std::to_string(i + 1) + " (" + hex(l.cob_id, 3) + ")";
-      // CiA 301 7.4.8: disable the PDO (COB-ID bit 31), clear the mapping, map, count, enable.
-      check(sdo.writeU32(c, 0x01, 0x80000000U | l.cob_id), "disabling " + what);
-      check(sdo.writeU8(m, 0x00, 0), "clearing the mapping of " + what);
-      for (std::uint8_t k = 0; k < l.count; ++k) {
-        const ObjectInfo& o = objectOf(l.slots[k].signal);
-        const std::uint32_t entry = (static_cast<std::uint32_t>(o.index) << 16) |
-                                    (static_cast<std::uint32_t>(o.subindex) << 8) | o.bits;
-        check(sdo.writeU32(m, static_cast<std::uint8_t>(k + 1), entry),
-              "mapping " + hex(o.index, 4) + " (" + std::string(o.name) + ") into " + what);
-      }
-      check(sdo.writeU8(m, 0x00, l.count), "setting the object count of " + what);
-      check(sdo.writeU8(c, 0x02, 1), "setting " + what + " synchronous (transmission type 1)");
-      check(sdo.writeU32(c, 0x01, l.cob_id), "enabling " + what);
-    }
-  };
-  mapPdos(node.rpdos, 0x1400, 0x1600, "RPDO");
-  mapPdos(node.tpdos, 0x1800, 0x1A00, "TPDO");
-  if (is_drive) {
-    check(sdo.writeU8(0x6060, 0x00, static_cast<std::uint8_t>(kModeCyclicSynchronousTorque)),
-          "setting modes of operation 0x6060 to 10 (cyclic synchronous torque)");
-    check(sdo.writeU32(0x60A9, 0x00, kSiUnitVelocityMilliRpm),
-          "setting the velocity unit 0x60A9 to 0.001 rpm");
-    // The second watchdog: RPDO1's deadline (CiA 301 0x1400:05, event timer as deadline
-    // monitoring); the EPOS4 faults with 0x8250 "RPDO timeout" when no RPDO1 arrives in time.
-    check(sdo.writeU16(0x1400, 0x05, config_.drive_rpdo_timeout_ms),
-          "setting the RPDO1 timeout 0x1400:05");
-    std::uint32_t rated_unm = 0;
-    check(sdo.readU32(0x6076, 0x00, rated_unm), "reading the motor rated torque 0x6076");
-    const double rated_nm = rated_unm * 1e-6;  // EPOS4: 0x6076 in uN m
-    if (std::abs(rated_nm - config_.rated_torque_nm) > 0.01 * config_.rated_torque_nm) {
-      char b[200];
-      std::snprintf(b, sizeof b,
-                    "%s: motor rated torque 0x6076 is %.4f N m, the profile's "
-                    "motor_nominal_torque_nm is %.4f N m; "
-                    "target torques would be scaled wrongly",
-                    who.c_str(), rated_nm, config_.rated_torque_nm);
-      throw CanStartupError(b);
-    }
-    std::uint32_t mode = 0;
-    check(sdo.readU32(0x6061, 0x00, mode), "reading modes of operation display 0x6061");
-    if (static_cast<std::int8_t>(mode & 0xFF) != kModeCyclicSynchronousTorque) {
-      throw CanStartupError(
-          who + ": modes of operation display 0x6061 is " +
-          std::to_string(static_cast<int>(static_cast<std::int8_t>(mode & 0xFF))) +
-          ", expected 10 (CST)");
-    }
-    report.push_back(who + ": CST mode, rated torque " + std::to_string(rated_nm) +
-                     " N m, RPDO timeout " + std::to_string(config_.drive_rpdo_timeout_ms) + " ms");
-  }
-  report.push_back(who + ": " + std::to_string(node.rpdos.size()) + " RPDO(s), " +
-                   std::to_string(node.tpdos.size()) + " TPDO(s) mapped, heartbeat " +
-                   std::to_string(node.heartbeat_period_ms) + " ms");
-}
-
-std::vector<std::string> CanPlant::start() {
-  std::vector<std::string> report;
-  report.push_back(describeBusLoad(config_.bus_frames, config_.bitrate_bit_s));
-  running_ = false;
-  BusLink link(channel_, clock_, peer_);
-  link.setObserver([this](const CanFrame& f) { dispatch(f, false); });
-  link.setTap([this](const CanFrame& f) { record(f); });
-  const CanNodeConfig* nodes[2] = {&config_.drive, &config_.pneumatic};
-  for (const CanNodeConfig* n : nodes) {
-    const std::string who = n->name + " (node " + std::to_string(n->node_id) + ")";
-    if (!link.send(encodeNmt(NmtCommand::kResetNode, n->node_id))) {
-      throw CanStartupError("cannot send NMT reset node to the " + who + " on " +
-                            config_.interface_name);
-    }
-    const std::uint32_t hb = kHeartbeatBase + n->node_id;
-    CanFrame f;
-    const bool booted = link.waitFor(
-        n->boot_timeout_ns,
-        [hb](const CanFrame& c) {
-          return c.id == hb && c.dlc == 1 && c.data[0] == 0 && c.flags == 0;
-        },
-        f);
-    if (!booted) {
-      throw CanStartupError(who + " absent: no boot-up message within " +
-                            std::to_string(n->boot_timeout_ns / 1'000'000) +
-                            " ms after NMT reset node (check power, wiring, node ID and bit rate)");
-    }
-    report.push_back(who + ": boot-up after reset node");
-  }
-  configureNode(link, config_.drive, true, report);
-  configureNode(link, config_.pneumatic, false, report);
-  for (const CanNodeConfig* n : nodes) {
-    (void)link.send(encodeNmt(NmtCommand::kStart, n->node_id));
-    const std::uint32_t hb = kHeartbeatBase + n->node_id;
-    CanFrame f;
-    const bool up = link.waitFor(
-        n->heartbeat_timeout_ns,
-        [hb](const CanFrame& c) {
-          return c.id == hb && c.dlc == 1 && c.data[0] == 0x05 && c.flags == 0;
-        },
-        f);
-    const std::string who = n->name + " (node " + std::to_string(n->node_id) + ")";
-    if (!up) {
-      throw CanStartupError(who + ": no heartbeat in NMT operational within " +
-                            std::to_string(n->heartbeat_timeout_ns / 1'000'000) +
-                            " ms after NMT start");
-    }
-    dispatch(f, false);
-    report.push_back(who + ": operational");
-  }
-  // First exchange, drive disabled and valves closed, so that the first read() has data.
-  running_ = true;
-  const core::CommandFrame safe{};
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    (void)write(safe);
-    core::SensorFrame frame;
-    const core::ExchangeStatus s = read(frame);
-    if (s == core::ExchangeStatus::kOk) {
-      report.push_back("first SYNC answered: drive " +
-                       std::string(cia402StateName(stateFromStatusword(static_cast<std::uint16_t>(
-                           raw_[static_cast<std::size_t>(Signal::kStatusword)])))) +
-                       ", q = " + std::to_string(frame.joints[0].q_rad) + " rad");
-      return report;
-    }
-    if (s == core::ExchangeStatus::kFault)
-      throw CanStartupError("first exchange failed: " + faultText());
-  }
-  throw CanStartupError("no complete set of TPDOs after 100 SYNCs: the nodes do not answer SYNC");
 }
 
 }  // namespace hybridarm::device::can

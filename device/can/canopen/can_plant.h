@@ -29,6 +29,8 @@ namespace hybridarm::device::can {
 
 /// Start-up failed: what() names the node, the step and the cause (SDO abort with its text, SDO
 /// timeout, node absent, ...).
+class SdoClient;
+
 class CanStartupError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -108,8 +110,16 @@ class CanPlant final : public core::Plant {
 
   void dispatch(const CanFrame& f, bool in_window) noexcept;
   void record(const CanFrame& f) noexcept;
+  // The cycle (can_plant.cpp).
+  void receiveAnswers(bool poll_only) noexcept;
+  [[nodiscard]] std::uint32_t linkFaults(std::int64_t now) const noexcept;
+  // The start-up (can_plant_startup.cpp).
+  void resetNode(BusLink& link, const CanNodeConfig& node, std::vector<std::string>& report);
   void configureNode(BusLink& link, const CanNodeConfig& node, bool is_drive,
                      std::vector<std::string>& report);
+  void configureDrive(SdoClient& sdo, const std::string& who, std::vector<std::string>& report);
+  void startNode(BusLink& link, const CanNodeConfig& node, std::vector<std::string>& report);
+  void firstExchange(std::vector<std::string>& report);
   void fillSensors(core::JointSensors& s) const noexcept;
 
   CanBusConfig config_;

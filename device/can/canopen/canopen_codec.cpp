@@ -1,7 +1,113 @@
 #include "device/can/canopen/canopen_codec.h"
 
+#include <array>
+
 namespace hybridarm::device::can {
 namespace {
+
+template <typename Code>
+struct CodeText {
+  Code code;
+  std::string_view text;
+};
+
+template <typename Code, std::size_t N>
+const std::string_view* findText(const std::array<CodeText<Code>, N>& table, Code code) noexcept {
+  for (const auto& e : table) {
+    if (e.code == code) return &e.text;
+  }
+  return nullptr;
+}
+
+constexpr std::array<CodeText<std::uint16_t>, 19> kEmcyTexts{{
+    {0x0000, "no error (error reset)"},
+    {0x2310, "overcurrent: the motor current exceeded the drive's limit"},
+    {0x2320, "power stage protection: short circuit in the motor wiring or power stage"},
+    {0x3210, "overvoltage: the supply voltage of the power stage is too high"},
+    {0x3220, "undervoltage: the supply voltage of the power stage is too low"},
+    {0x4210, "overtemperature: the drive's power stage is too hot"},
+    {0x4380, "motor thermal overload: the motor's I2t limit was reached"},
+    {0x5113, "logic supply voltage too low"},
+    {0x7320, "position sensor (encoder) error"},
+    {0x7380, "position sensor breach: encoder signals missing or wired wrongly"},
+    {0x7390, "hall sensor error"},
+    {0x8110, "CAN overrun: received frames were lost"},
+    {0x8120, "CAN error passive: the drive sees many bus errors"},
+    {0x8130, "CAN heartbeat or life guarding error: the drive lost the master"},
+    {0x81FD, "CAN bus-off at the drive"},
+    {0x8210, "PDO not processed because of a length error"},
+    {0x8250, "RPDO timeout: the drive received no command in time (its own watchdog)"},
+    {0x8611, "following error: the motor does not follow the command"},
+    {0x6320, "software parameter error: the drive's configuration is inconsistent"},
+}};
+
+constexpr std::array<CodeText<std::uint8_t>, 30> kEmcyClassTexts{{
+    {0x10, "generic error"},
+    {0x20, "current error"},
+    {0x21, "current error"},
+    {0x22, "current error"},
+    {0x23, "current error"},
+    {0x30, "voltage error"},
+    {0x31, "voltage error"},
+    {0x32, "voltage error"},
+    {0x33, "voltage error"},
+    {0x40, "temperature error"},
+    {0x41, "temperature error"},
+    {0x42, "temperature error"},
+    {0x43, "temperature error"},
+    {0x50, "device hardware error"},
+    {0x51, "device hardware error"},
+    {0x60, "device software error"},
+    {0x61, "device software error"},
+    {0x62, "device software error"},
+    {0x63, "device software error"},
+    {0x70, "additional modules (sensor) error"},
+    {0x71, "additional modules (sensor) error"},
+    {0x72, "additional modules (sensor) error"},
+    {0x73, "additional modules (sensor) error"},
+    {0x80, "communication error"},
+    {0x81, "communication error"},
+    {0x82, "communication error"},
+    {0x86, "protocol error of the drive (motion)"},
+    {0x90, "external error"},
+    {0xF0, "additional functions error"},
+    {0xFF, "device-specific error"},
+}};
+
+constexpr std::array<CodeText<std::uint32_t>, 31> kSdoAbortTexts{{
+    {0x05030000, "toggle bit not alternated"},
+    {0x05040000, "SDO protocol timed out"},
+    {0x05040001, "client/server command specifier not valid or unknown"},
+    {0x05040002, "invalid block size"},
+    {0x05040003, "invalid sequence number"},
+    {0x05040004, "CRC error"},
+    {0x05040005, "out of memory"},
+    {0x06010000, "unsupported access to an object"},
+    {0x06010001, "attempt to read a write-only object"},
+    {0x06010002, "attempt to write a read-only object"},
+    {0x06020000, "object does not exist in the object dictionary"},
+    {0x06040041, "object cannot be mapped to the PDO"},
+    {0x06040042, "the number and length of the objects to be mapped would exceed the PDO length"},
+    {0x06040043, "general parameter incompatibility"},
+    {0x06040047, "general internal incompatibility in the device"},
+    {0x06060000, "access failed because of a hardware error"},
+    {0x06070010, "data type does not match, length of service parameter does not match"},
+    {0x06070012, "data type does not match, length of service parameter too high"},
+    {0x06070013, "data type does not match, length of service parameter too low"},
+    {0x06090011, "sub-index does not exist"},
+    {0x06090030, "invalid value for parameter (download only)"},
+    {0x06090031, "value of parameter written too high"},
+    {0x06090032, "value of parameter written too low"},
+    {0x06090036, "maximum value is less than minimum value"},
+    {0x060A0023, "resource not available: SDO connection"},
+    {0x08000000, "general error"},
+    {0x08000020, "data cannot be transferred or stored to the application"},
+    {0x08000021, "data cannot be transferred or stored because of local control"},
+    {0x08000022, "data cannot be transferred or stored because of the present device state"},
+    {0x08000023, "object dictionary dynamic generation failed or no object dictionary is present"},
+    {0x08000024, "no data available"},
+}};
+
 
 [[nodiscard]] bool plainFrame(const CanFrame& f) noexcept {
   return (f.flags & (CanFrame::kError | CanFrame::kRemote | CanFrame::kExtended)) == 0;
@@ -210,95 +316,11 @@ std::optional<Emcy> decodeEmcy(const CanFrame& f) noexcept {
 }
 
 std::string_view emcyText(std::uint16_t code) noexcept {
-  // EPOS4 Firmware Specification, "Error code definition" (the common ones), then CiA 301 Table 21.
-  switch (code) {
-    case 0x0000:
-      return "no error (error reset)";
-    case 0x2310:
-      return "overcurrent: the motor current exceeded the drive's limit";
-    case 0x2320:
-      return "power stage protection: short circuit in the motor wiring or power stage";
-    case 0x3210:
-      return "overvoltage: the supply voltage of the power stage is too high";
-    case 0x3220:
-      return "undervoltage: the supply voltage of the power stage is too low";
-    case 0x4210:
-      return "overtemperature: the drive's power stage is too hot";
-    case 0x4380:
-      return "motor thermal overload: the motor's I2t limit was reached";
-    case 0x5113:
-      return "logic supply voltage too low";
-    case 0x7320:
-      return "position sensor (encoder) error";
-    case 0x7380:
-      return "position sensor breach: encoder signals missing or wired wrongly";
-    case 0x7390:
-      return "hall sensor error";
-    case 0x8110:
-      return "CAN overrun: received frames were lost";
-    case 0x8120:
-      return "CAN error passive: the drive sees many bus errors";
-    case 0x8130:
-      return "CAN heartbeat or life guarding error: the drive lost the master";
-    case 0x81FD:
-      return "CAN bus-off at the drive";
-    case 0x8210:
-      return "PDO not processed because of a length error";
-    case 0x8250:
-      return "RPDO timeout: the drive received no command in time (its own watchdog)";
-    case 0x8611:
-      return "following error: the motor does not follow the command";
-    case 0x6320:
-      return "software parameter error: the drive's configuration is inconsistent";
-    default:
-      break;
-  }
-  switch (code >> 8) {
-    case 0x10:
-      return "generic error";
-    case 0x20:
-    case 0x21:
-    case 0x22:
-    case 0x23:
-      return "current error";
-    case 0x30:
-    case 0x31:
-    case 0x32:
-    case 0x33:
-      return "voltage error";
-    case 0x40:
-    case 0x41:
-    case 0x42:
-    case 0x43:
-      return "temperature error";
-    case 0x50:
-    case 0x51:
-      return "device hardware error";
-    case 0x60:
-    case 0x61:
-    case 0x62:
-    case 0x63:
-      return "device software error";
-    case 0x70:
-    case 0x71:
-    case 0x72:
-    case 0x73:
-      return "additional modules (sensor) error";
-    case 0x80:
-    case 0x81:
-    case 0x82:
-      return "communication error";
-    case 0x86:
-      return "protocol error of the drive (motion)";
-    case 0x90:
-      return "external error";
-    case 0xF0:
-      return "additional functions error";
-    case 0xFF:
-      return "device-specific error";
-    default:
-      return "unknown error code";
-  }
+  // EPOS4 Firmware Specification, "Error code definition" (the common ones), then the error class
+  // of CiA 301 Table 21.
+  if (const auto* exact = findText(kEmcyTexts, code)) return *exact;
+  if (const auto* cls = findText(kEmcyClassTexts, static_cast<std::uint8_t>(code >> 8))) return *cls;
+  return "unknown error code";
 }
 
 std::string_view errorRegisterText(std::uint8_t r) noexcept {
@@ -417,72 +439,8 @@ std::optional<SdoMessage> decodeSdoResponse(const CanFrame& f) noexcept {
 
 std::string_view sdoAbortText(std::uint32_t code) noexcept {
   // CiA 301 Table 22 (SDO abort codes), in our words.
-  switch (code) {
-    case 0x05030000:
-      return "toggle bit not alternated";
-    case 0x05040000:
-      return "SDO protocol timed out";
-    case 0x05040001:
-      return "client/server command specifier not valid or unknown";
-    case 0x05040002:
-      return "invalid block size";
-    case 0x05040003:
-      return "invalid sequence number";
-    case 0x05040004:
-      return "CRC error";
-    case 0x05040005:
-      return "out of memory";
-    case 0x06010000:
-      return "unsupported access to an object";
-    case 0x06010001:
-      return "attempt to read a write-only object";
-    case 0x06010002:
-      return "attempt to write a read-only object";
-    case 0x06020000:
-      return "object does not exist in the object dictionary";
-    case 0x06040041:
-      return "object cannot be mapped to the PDO";
-    case 0x06040042:
-      return "the number and length of the objects to be mapped would exceed the PDO length";
-    case 0x06040043:
-      return "general parameter incompatibility";
-    case 0x06040047:
-      return "general internal incompatibility in the device";
-    case 0x06060000:
-      return "access failed because of a hardware error";
-    case 0x06070010:
-      return "data type does not match, length of service parameter does not match";
-    case 0x06070012:
-      return "data type does not match, length of service parameter too high";
-    case 0x06070013:
-      return "data type does not match, length of service parameter too low";
-    case 0x06090011:
-      return "sub-index does not exist";
-    case 0x06090030:
-      return "invalid value for parameter (download only)";
-    case 0x06090031:
-      return "value of parameter written too high";
-    case 0x06090032:
-      return "value of parameter written too low";
-    case 0x06090036:
-      return "maximum value is less than minimum value";
-    case 0x060A0023:
-      return "resource not available: SDO connection";
-    case 0x08000000:
-      return "general error";
-    case 0x08000020:
-      return "data cannot be transferred or stored to the application";
-    case 0x08000021:
-      return "data cannot be transferred or stored because of local control";
-    case 0x08000022:
-      return "data cannot be transferred or stored because of the present device state";
-    case 0x08000023:
-      return "object dictionary dynamic generation failed or no object dictionary is present";
-    case 0x08000024:
-      return "no data available";
-    default:
-      return "unknown abort code";
-  }
+  if (const auto* text = findText(kSdoAbortTexts, code)) return *text;
+  return "unknown abort code";
 }
 
 }  // namespace hybridarm::device::can

@@ -117,16 +117,29 @@ void EmulatedExoskeleton::onSync() noexcept {
   ++counters_.syncs;
   const bool drive_op = drive_node_.operational();
   const bool pneu_op = pneu_node_.operational();
-  if (drive_op) {
-    const bool was_fault = cia402_.state() == Cia402State::kFault;
-    cia402_.applyControlword(static_cast<std::uint16_t>(raw_[idx(Signal::kControlword)]));
-    if (was_fault && cia402_.state() != Cia402State::kFault) {
-      error_code_ = 0;
-      Emcy e;  // error reset (CiA 301 7.2.7.1): code 0x0000
-      e.node_id = drive_node_.nodeId();
-      (void)drive_node_.send(encodeEmcy(e));
-    }
+  if (drive_op) applyControlword();
+  (void)plant_.write(commandFromRpdos(drive_op, pneu_op));
+  (void)plant_.read(frame_);
+  fillTpdoSignals();
+  sendTpdos(drive_op, pneu_op);
+  if (faults_.unexpected_syncs.load(std::memory_order_relaxed) > 0) {
+    faults_.unexpected_syncs.fetch_sub(1, std::memory_order_relaxed);
+    sendStrayFrames();
   }
+}
+
+void EmulatedExoskeleton::applyControlword() noexcept {
+  const bool was_fault = cia402_.state() == Cia402State::kFault;
+  cia402_.applyControlword(static_cast<std::uint16_t>(raw_[idx(Signal::kControlword)]));
+  if (was_fault && cia402_.state() != Cia402State::kFault) {
+    error_code_ = 0;
+    Emcy e;  // error reset (CiA 301 7.2.7.1): code 0x0000
+    e.node_id = drive_node_.nodeId();
+    (void)drive_node_.send(encodeEmcy(e));
+  }
+}
+
+core::CommandFrame EmulatedExoskeleton::commandFromRpdos(bool drive_op, bool pneu_op) const noexcept {
   core::CommandFrame cmd;
   cmd.joint_count = 1;
   core::JointCommand& j = cmd.joints[0];
@@ -145,9 +158,10 @@ void EmulatedExoskeleton::onSync() noexcept {
   v[3] += faults_.leak_b.load(std::memory_order_relaxed);
   j.bundle_a = {core::BundleCommandMode::kValves, rawToOpening(v[0]), rawToOpening(v[1]), 0.0};
   j.bundle_b = {core::BundleCommandMode::kValves, rawToOpening(v[2]), rawToOpening(v[3]), 0.0};
-  (void)plant_.write(cmd);
-  (void)plant_.read(frame_);
+  return cmd;
+}
 
+void EmulatedExoskeleton::fillTpdoSignals() noexcept {
   const core::JointSensors& s = frame_.joints[0];
   raw_[idx(Signal::kStatusword)] = cia402_.statusword();
   raw_[idx(Signal::kTorqueActual)] = torqueToPerMille(s.motor_torque_actual_nm, rated_torque_nm_);
@@ -163,7 +177,9 @@ void EmulatedExoskeleton::onSync() noexcept {
   raw_[idx(Signal::kPressureA)] = pressureToRaw(s.pa_kpa);
   raw_[idx(Signal::kPressureB)] = pressureToRaw(s.pb_kpa);
   raw_[idx(Signal::kJointAngle)] = angleToCounts(s.q_rad);
+}
 
+void EmulatedExoskeleton::sendTpdos(bool drive_op, bool pneu_op) noexcept {
   const bool hold = faults_.late_syncs.load(std::memory_order_relaxed) > 0;
   if (hold) faults_.late_syncs.fetch_sub(1, std::memory_order_relaxed);
   const bool malformed = faults_.malformed_syncs.load(std::memory_order_relaxed) > 0;
@@ -178,22 +194,22 @@ void EmulatedExoskeleton::onSync() noexcept {
   if (pneu_op) {
     for (const auto& l : pneu_node_.tpdos()) emit(pneu_node_, encodePdo(l, raw_), hold);
   }
-  if (faults_.unexpected_syncs.load(std::memory_order_relaxed) > 0) {
-    faults_.unexpected_syncs.fetch_sub(1, std::memory_order_relaxed);
-    CanFrame stray;  // an identifier nobody on this bus uses
-    stray.id = 0x123;
-    stray.dlc = 8;
-    (void)channel_.send(stray);
-    CanFrame rtr;  // a remote request for the drive's TPDO1
-    rtr.id = drive_node_.tpdos().empty() ? 0x181 : drive_node_.tpdos()[0].cob_id;
-    rtr.flags = CanFrame::kRemote;
-    (void)channel_.send(rtr);
-    CanFrame ext;  // an extended frame
-    ext.id = 0x18FF0001;
-    ext.flags = CanFrame::kExtended;
-    ext.dlc = 2;
-    (void)channel_.send(ext);
-  }
+}
+
+void EmulatedExoskeleton::sendStrayFrames() noexcept {
+  CanFrame stray;  // an identifier nobody on this bus uses
+  stray.id = 0x123;
+  stray.dlc = 8;
+  (void)channel_.send(stray);
+  CanFrame rtr;  // a remote request for the drive's TPDO1
+  rtr.id = drive_node_.tpdos().empty() ? 0x181 : drive_node_.tpdos()[0].cob_id;
+  rtr.flags = CanFrame::kRemote;
+  (void)channel_.send(rtr);
+  CanFrame ext;  // an extended frame
+  ext.id = 0x18FF0001;
+  ext.flags = CanFrame::kExtended;
+  ext.dlc = 2;
+  (void)channel_.send(ext);
 }
 
 void EmulatedExoskeleton::handle(const CanFrame& f) noexcept {

@@ -65,6 +65,11 @@ class EmulatedExoskeleton final : public BusPeer {
  private:
   void handle(const CanFrame& f) noexcept;
   void onSync() noexcept;
+  void applyControlword() noexcept;
+  [[nodiscard]] core::CommandFrame commandFromRpdos(bool drive_op, bool pneu_op) const noexcept;
+  void fillTpdoSignals() noexcept;
+  void sendTpdos(bool drive_op, bool pneu_op) noexcept;
+  void sendStrayFrames() noexcept;
   void enterFault(std::uint16_t code) noexcept;
   /// An EMCY from `node` with `code` and its error register.
   static void sendEmcy(EmulatedNode& node, std::uint16_t code) noexcept;

@@ -119,7 +119,7 @@ std::uint32_t EmulatedNode::checkWrite(std::uint16_t index, std::uint8_t sub,
     if (sub == 0) {
       if (v > 8) return kSdoAbortValueRange;
       unsigned bits = 0;
-      for (std::uint8_t k = 1; k <= v; ++k) bits += value(index, k) & 0xFF;
+      for (unsigned k = 1; k <= v; ++k) bits += value(index, static_cast<std::uint8_t>(k)) & 0xFF;
       return bits > 64 ? kSdoAbortPdoLength : 0;
     }
     if (v == 0) return 0;
@@ -143,8 +143,8 @@ void EmulatedNode::rebuildPdos() {
       if ((cob & 0x80000000U) != 0) continue;
       core::PdoProfile p;
       p.cob_id = cob & 0x7FF;
-      for (std::uint8_t k = 1; k <= value(map, 0x00); ++k) {
-        const std::uint32_t e = value(map, k);
+      for (unsigned k = 1; k <= value(map, 0x00); ++k) {
+        const std::uint32_t e = value(map, static_cast<std::uint8_t>(k));
         p.entries.push_back({static_cast<std::uint16_t>(e >> 16),
                              static_cast<std::uint8_t>((e >> 8) & 0xFF),
                              static_cast<std::uint8_t>(e & 0xFF)});

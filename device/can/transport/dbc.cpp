@@ -211,6 +211,31 @@ class Parser {
     DbcSignal s;
     s.line = line_;
     s.name = *name;
+    parseLayout(c, sig, s);
+    parseScaling(c, sig, s);
+    auto unit = c.quoted();
+    if (!unit) fail(sig + " needs a quoted unit (\"\" for none)");
+    s.unit = *unit;
+    do {
+      auto r = c.identifier();
+      if (!r) fail(sig + ": expected receiving node names, found " + quote(c.rest()));
+      s.receivers.emplace_back(*r);
+    } while (c.consume(','));
+    expectEnd(c, sig);
+    if (skip_signals_) return;
+    if (current_->signal(s.name) != nullptr) {
+      fail(sig + " is defined twice in message " + current_->name);
+    }
+    if (!signalFits(s, current_->dlc * 8U)) {
+      fail(sig + " (start " + std::to_string(s.start_bit) + ", " + std::to_string(s.length) +
+           " bits, " + (s.little_endian ? "intel" : "motorola") + ") does not fit in message " +
+           current_->name + "'s " + std::to_string(current_->dlc) + " bytes");
+    }
+    current_->signals.push_back(std::move(s));
+  }
+
+  /// "<start bit>|<length>@<byte order><sign>".
+  void parseLayout(Cursor& c, const std::string& sig, DbcSignal& s) {
     const auto start = c.unsignedInt();
     if (!start || !c.consume('|')) fail(sig + " needs <start bit>|<length>");
     const auto length = c.unsignedInt();
@@ -234,6 +259,10 @@ class Parser {
       fail(sig + ": length " + std::to_string(*length) + " is not 1..64 bits");
     s.start_bit = static_cast<std::uint32_t>(*start);
     s.length = static_cast<std::uint32_t>(*length);
+  }
+
+  /// "(<factor>,<offset>) [<min>|<max>]".
+  void parseScaling(Cursor& c, const std::string& sig, DbcSignal& s) {
     if (!c.consume('(')) fail(sig + " needs (<factor>,<offset>)");
     const auto factor = c.number();
     if (!factor || !c.consume(',')) fail(sig + ": the factor is not a number");
@@ -250,25 +279,6 @@ class Parser {
     if (*mn > *mx) fail(sig + ": the minimum is greater than the maximum");
     s.minimum = *mn;
     s.maximum = *mx;
-    auto unit = c.quoted();
-    if (!unit) fail(sig + " needs a quoted unit (\"\" for none)");
-    s.unit = *unit;
-    do {
-      auto r = c.identifier();
-      if (!r) fail(sig + ": expected receiving node names, found " + quote(c.rest()));
-      s.receivers.emplace_back(*r);
-    } while (c.consume(','));
-    expectEnd(c, sig);
-    if (skip_signals_) return;
-    if (current_->signal(s.name) != nullptr) {
-      fail(sig + " is defined twice in message " + current_->name);
-    }
-    if (!signalFits(s, current_->dlc * 8U)) {
-      fail(sig + " (start " + std::to_string(s.start_bit) + ", " + std::to_string(s.length) +
-           " bits, " + (s.little_endian ? "intel" : "motorola") + ") does not fit in message " +
-           current_->name + "'s " + std::to_string(current_->dlc) + " bytes");
-    }
-    current_->signals.push_back(std::move(s));
   }
 
   DbcMessage* messageForId(std::uint64_t raw_id, std::string_view what) {

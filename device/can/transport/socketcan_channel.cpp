@@ -132,38 +132,26 @@ std::optional<std::string> canInterfaceProblem(const std::string& interface) {
   return problem;
 }
 
-SocketCanOpenResult SocketCanChannel::open(std::string interface, const SocketCanOptions& options) {
-  SocketCanOpenResult result;
-  // AF_CAN first: on a kernel without it nothing else can work, whatever the interface.
-  const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
-  if (fd < 0) {
-    const int err = errno;
-    if (err == EAFNOSUPPORT) {
-      result.error = openError(interface,
-                               "this kernel has no SocketCAN support (AF_CAN is missing; load the "
-                               "'can' and 'can_raw' modules: `modprobe can can_raw`)");
-    } else if (err == EPROTONOSUPPORT) {
-      result.error = openError(interface,
-                               "this kernel has AF_CAN but no raw CAN sockets (load the 'can_raw' "
-                               "module: `modprobe can_raw`)");
-    } else if (err == EACCES || err == EPERM) {
-      result.error = openError(
-          interface, "permission denied creating a raw CAN socket (" + errnoText(err) + ")");
-    } else {
-      result.error =
-          openError(interface, "socket(PF_CAN, SOCK_RAW, CAN_RAW) failed: " + errnoText(err));
-    }
-    return result;
+namespace {
+
+/// Why socket(PF_CAN, SOCK_RAW, CAN_RAW) failed with `err`, in words an engineer can act on.
+std::string socketProblem(int err) {
+  if (err == EAFNOSUPPORT) {
+    return "this kernel has no SocketCAN support (AF_CAN is missing; load the 'can' and 'can_raw' "
+           "modules: `modprobe can can_raw`)";
   }
-  SocketCanChannel channel(fd, interface, options.kernel_timestamps);
-  if (auto problem = canInterfaceProblem(interface)) {
-    result.error = openError(interface, *problem);
-    return result;
+  if (err == EPROTONOSUPPORT) {
+    return "this kernel has AF_CAN but no raw CAN sockets (load the 'can_raw' module: `modprobe "
+           "can_raw`)";
   }
-  auto fail = [&](const char* what) {
-    result.error = openError(interface, std::string(what) + ": " + errnoText(errno));
-    return std::move(result);
-  };
+  if (err == EACCES || err == EPERM) {
+    return "permission denied creating a raw CAN socket (" + errnoText(err) + ")";
+  }
+  return "socket(PF_CAN, SOCK_RAW, CAN_RAW) failed: " + errnoText(err);
+}
+
+/// Sets the filters and the socket options; the step that failed (errno set), or nullptr.
+const char* applyOptions(int fd, const SocketCanOptions& options) {
   std::vector<can_filter> filters;
   filters.reserve(options.filters.size());
   for (const CanFilter& f : options.filters) {
@@ -176,41 +164,63 @@ SocketCanOpenResult SocketCanChannel::open(std::string interface, const SocketCa
   if (!filters.empty() &&
       ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
                    static_cast<socklen_t>(filters.size() * sizeof(can_filter))) != 0) {
-    return fail("setting the receive filters failed");
+    return "setting the receive filters failed";
   }
   const can_err_mask_t err_mask = options.error_frames ? CAN_ERR_MASK : 0U;
   if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask)) != 0) {
-    return fail("enabling error frames failed");
+    return "enabling error frames failed";
   }
   if (!setIntOption(fd, SOL_CAN_RAW, CAN_RAW_LOOPBACK, options.loopback ? 1 : 0)) {
-    return fail("setting CAN_RAW_LOOPBACK failed");
+    return "setting CAN_RAW_LOOPBACK failed";
   }
   if (!setIntOption(fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, options.receive_own_messages ? 1 : 0)) {
-    return fail("setting CAN_RAW_RECV_OWN_MSGS failed");
+    return "setting CAN_RAW_RECV_OWN_MSGS failed";
   }
   if (options.kernel_timestamps && !setIntOption(fd, SOL_SOCKET, SO_TIMESTAMPNS, 1)) {
-    return fail("enabling kernel receive timestamps (SO_TIMESTAMPNS) failed");
+    return "enabling kernel receive timestamps (SO_TIMESTAMPNS) failed";
   }
   if (options.send_buffer_bytes > 0 &&
       !setIntOption(fd, SOL_SOCKET, SO_SNDBUF, options.send_buffer_bytes)) {
-    return fail("setting SO_SNDBUF failed");
+    return "setting SO_SNDBUF failed";
   }
+  return nullptr;
+}
+
+/// Binds to the interface; why it could not, or "".
+std::string bindTo(int fd, const std::string& interface) {
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = static_cast<int>(::if_nametoindex(interface.c_str()));
-  if (addr.can_ifindex == 0) return fail("the interface disappeared");
-  if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) != 0) {
-    const int err = errno;
-    if (err == ENETDOWN) {
-      result.error = openError(interface, "the interface is down");
-      return result;
-    }
-    if (err == EACCES || err == EPERM) {
-      result.error =
-          openError(interface, "permission denied binding to it (" + errnoText(err) + ")");
-      return result;
-    }
-    return fail("bind failed");
+  if (addr.can_ifindex == 0) return "the interface disappeared: " + errnoText(errno);
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) == 0) return {};
+  const int err = errno;
+  if (err == ENETDOWN) return "the interface is down";
+  if (err == EACCES || err == EPERM) return "permission denied binding to it (" + errnoText(err) + ")";
+  return "bind failed: " + errnoText(err);
+}
+
+}  // namespace
+
+SocketCanOpenResult SocketCanChannel::open(std::string interface, const SocketCanOptions& options) {
+  SocketCanOpenResult result;
+  // AF_CAN first: on a kernel without it nothing else can work, whatever the interface.
+  const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+  if (fd < 0) {
+    result.error = openError(interface, socketProblem(errno));
+    return result;
+  }
+  SocketCanChannel channel(fd, interface, options.kernel_timestamps);
+  if (auto problem = canInterfaceProblem(interface)) {
+    result.error = openError(interface, *problem);
+    return result;
+  }
+  if (const char* what = applyOptions(fd, options)) {
+    result.error = openError(interface, std::string(what) + ": " + errnoText(errno));
+    return result;
+  }
+  if (std::string why = bindTo(fd, interface); !why.empty()) {
+    result.error = openError(interface, why);
+    return result;
   }
   result.channel.emplace(std::move(channel));
   return result;
@@ -296,6 +306,37 @@ CanSendResult SocketCanChannel::send(const CanFrame& frame) noexcept {
   return CanSendResult::kError;
 }
 
+SocketCanChannel::Wait SocketCanChannel::waitReadable(std::int64_t deadline_ns) noexcept {
+  const std::int64_t left_ns = deadline_ns - monotonicNowNs();
+  if (left_ns <= 0) return Wait::kTimeout;
+  pollfd pfd{fd_, POLLIN, 0};
+  const timespec wait{static_cast<time_t>(left_ns / 1'000'000'000),
+                      static_cast<long>(left_ns % 1'000'000'000)};
+  const int ready = ::ppoll(&pfd, 1, &wait, nullptr);
+  if (ready < 0 && errno != EINTR) return Wait::kError;
+  if (ready > 0 && (pfd.revents & (POLLERR | POLLNVAL)) != 0) return Wait::kError;
+  // POLLHUP without POLLIN: the socketpair peer is gone.
+  if (ready > 0 && (pfd.revents & POLLIN) == 0 && (pfd.revents & POLLHUP) != 0) return Wait::kError;
+  return Wait::kAgain;
+}
+
+void SocketCanChannel::stamp(msghdr& msg, CanFrame& out) noexcept {
+  out.timestamp_ns = 0;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS &&
+        c->cmsg_len >= CMSG_LEN(sizeof(timespec))) {
+      timespec ts{};
+      std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
+      out.timestamp_ns = static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+    }
+  }
+  if (out.timestamp_ns != 0) {
+    bump(kernel_stamped_);
+  } else {
+    out.timestamp_ns = monotonicNowNs();
+  }
+}
+
 CanReceiveResult SocketCanChannel::receive(CanFrame& out,
                                            std::chrono::nanoseconds timeout) noexcept {
   if (fd_ < 0) {
@@ -315,26 +356,12 @@ CanReceiveResult SocketCanChannel::receive(CanFrame& out,
     msg.msg_controllen = sizeof(control);
     const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
     if (n < 0) {
-      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {
+      const Wait w = errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR
+                         ? Wait::kError
+                         : waitReadable(deadline_ns);
+      if (w == Wait::kTimeout) return CanReceiveResult::kTimeout;
+      if (w == Wait::kError) {
         bump(io_errors_);
-        return CanReceiveResult::kError;
-      }
-      const std::int64_t left_ns = deadline_ns - monotonicNowNs();
-      if (left_ns <= 0) return CanReceiveResult::kTimeout;
-      pollfd pfd{fd_, POLLIN, 0};
-      const timespec wait{static_cast<time_t>(left_ns / 1'000'000'000),
-                          static_cast<long>(left_ns % 1'000'000'000)};
-      const int ready = ::ppoll(&pfd, 1, &wait, nullptr);
-      if (ready < 0 && errno != EINTR) {
-        bump(io_errors_);
-        return CanReceiveResult::kError;
-      }
-      if (ready > 0 && (pfd.revents & (POLLERR | POLLNVAL)) != 0) {
-        bump(io_errors_);
-        return CanReceiveResult::kError;
-      }
-      if (ready > 0 && (pfd.revents & POLLIN) == 0 && (pfd.revents & POLLHUP) != 0) {
-        bump(io_errors_);  // the socketpair peer is gone
         return CanReceiveResult::kError;
       }
       continue;
@@ -349,20 +376,7 @@ CanReceiveResult SocketCanChannel::receive(CanFrame& out,
       bump(io_errors_);
       return CanReceiveResult::kError;
     }
-    out.timestamp_ns = 0;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS &&
-          c->cmsg_len >= CMSG_LEN(sizeof(timespec))) {
-        timespec ts{};
-        std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
-        out.timestamp_ns = static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-      }
-    }
-    if (out.timestamp_ns != 0) {
-      bump(kernel_stamped_);
-    } else {
-      out.timestamp_ns = monotonicNowNs();
-    }
+    stamp(msg, out);
     bump(received_);
     if ((out.flags & CanFrame::kError) != 0) bump(error_frames_);
     return CanReceiveResult::kFrame;

@@ -21,6 +21,8 @@
 
 #include "device/can/transport/can_channel.h"
 
+struct msghdr;
+
 namespace hybridarm::device::can {
 
 /// One kernel receive filter: a frame passes when (frame_id & mask) == (id & mask). `extended`
@@ -94,6 +96,11 @@ class SocketCanChannel final : public CanChannel {
     counter.store(counter.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   }
   void closeFd() noexcept;
+  enum class Wait : std::uint8_t { kAgain, kTimeout, kError };
+  /// Waits until the socket is readable or the deadline passes (monotonic ns).
+  [[nodiscard]] Wait waitReadable(std::int64_t deadline_ns) noexcept;
+  /// The frame's receive time: the kernel's stamp from `msg`, else now.
+  void stamp(msghdr& msg, CanFrame& out) noexcept;
 
   int fd_ = -1;
   std::string name_;
