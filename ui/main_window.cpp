@@ -73,7 +73,12 @@ void MainWindow::connectPanels() {
   connect(params, &ParametersPanel::applyRequested, this,
           [this](const core::ControllerConfig& c) { controller_.apply(c); });
   connect(session_bar_, &SessionBar::simulatedPatientChanged, params,
-          [params](core::SimulatedPatientKind p) { params->setArmLoad(p == core::SimulatedPatientKind::kRelaxedArm); });
+          [params](core::SimulatedPatientKind p) { params->setArmLoad(core::carriesArmWeight(p)); });
+  connect(modes, &ModePanel::modeSelected, session_bar_, [this](core::ControlMode m) {
+    session_bar_->suggestSimulatedPatient(m == core::ControlMode::kRobotInCharge
+                                              ? core::SimulatedPatientKind::kRelaxedArm
+                                              : core::SimulatedPatientKind::kCooperative);
+  });
   connect(session_bar_, &SessionBar::profileChooseRequested, this, &MainWindow::chooseProfile);
   connect(controls_, &TherapyControls::startClicked, this, [this] { startFromPanels(); });
   connect(controls_, &TherapyControls::resumeClicked, this, [this] { controller_.resume(); });
@@ -211,7 +216,7 @@ void MainWindow::restoreSettings() {
   // By name: the enum's order is no promise to a settings file.
   const auto patient = core::parseSimulatedPatientName(
       s.value(QStringLiteral("session/simulated_patient_name")).toString().toStdString());
-  session_bar_->setSimulatedPatient(patient.value_or(core::SimulatedPatientKind::kActive));
+  if (patient) session_bar_->setSimulatedPatient(*patient);
   therapy_->livePlot()->setWindowSeconds(s.value(QStringLiteral("plot/window_s"), 10.0).toDouble());
   therapy_->livePlot()->setAutoscale(s.value(QStringLiteral("plot/autoscale"), true).toBool());
 }

@@ -40,6 +40,8 @@ SessionBar::SessionBar(SessionDatabase& database, QWidget* parent)
   });
   connect(simulated_, &QComboBox::currentIndexChanged, this,
           [this] { Q_EMIT simulatedPatientChanged(simulatedPatient()); });
+  // Only a choice the therapist made stays when the mode changes (suggestSimulatedPatient()).
+  connect(simulated_, &QComboBox::activated, this, [this] { patient_chosen_ = true; });
   connect(&database_, &SessionDatabase::changed, this, &SessionBar::reloadPatients);
   reloadPatients();
 }
@@ -56,11 +58,21 @@ void SessionBar::fillDeviceChoices() {
   device_->addItem(tr("Exoskeleton (CAN bus)"), static_cast<int>(core::DeviceKind::kCan));
   device_->setItemData(2, tr("The real exoskeleton on the device profile's CAN interface"),
                        Qt::ToolTipRole);
-  simulated_->addItem(tr("Active patient"), static_cast<int>(core::SimulatedPatientKind::kActive));
-  simulated_->addItem(tr("Relaxed arm"), static_cast<int>(core::SimulatedPatientKind::kRelaxedArm));
-  simulated_->addItem(tr("Exoskeleton alone"), static_cast<int>(core::SimulatedPatientKind::kNobody));
-  simulated_->setToolTip(
-      tr("Who is in the simulated exoskeleton: an active patient follows the trajectory"));
+  // The named scenarios of docs/simulation.md "Simulated patients" (#16).
+  const auto scenario = [this](const QString& text, core::SimulatedPatientKind kind, const QString& tip) {
+    simulated_->addItem(text, static_cast<int>(kind));
+    simulated_->setItemData(simulated_->count() - 1, tip, Qt::ToolTipRole);
+  };
+  scenario(tr("Cooperative patient"), core::SimulatedPatientKind::kCooperative,
+           tr("Goes with the session's motion, a reaction late"));
+  scenario(tr("Relaxed arm"), core::SimulatedPatientKind::kRelaxedArm,
+           tr("The exoskeleton carries a relaxed arm: the usual case for robot in charge"));
+  scenario(tr("Resisting patient"), core::SimulatedPatientKind::kResisting,
+           tr("Holds the arm where the session starts, against the device"));
+  scenario(tr("Spasm"), core::SimulatedPatientKind::kSpasm,
+           tr("A relaxed arm that contracts suddenly with 15 N·m, 3 s into the session"));
+  scenario(tr("Exoskeleton alone"), core::SimulatedPatientKind::kNobody, tr("Nobody in the exoskeleton"));
+  simulated_->setToolTip(tr("Who is in the simulated exoskeleton"));
   profile_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   choose_profile_->setToolTip(tr("Load another device profile (JSON)"));
 }
@@ -137,7 +149,16 @@ void SessionBar::setDevice(core::DeviceKind kind) {
 void SessionBar::setTherapist(const QString& name) { therapist_->setText(name); }
 
 void SessionBar::setSimulatedPatient(core::SimulatedPatientKind patient) {
-  simulated_->setCurrentIndex(simulated_->findData(static_cast<int>(patient)));
+  const int i = simulated_->findData(static_cast<int>(patient));
+  if (i < 0) return;  // a scenario the GUI does not offer (the paper's active patient)
+  simulated_->setCurrentIndex(i);
+  patient_chosen_ = true;
+}
+
+void SessionBar::suggestSimulatedPatient(core::SimulatedPatientKind patient) {
+  if (patient_chosen_) return;
+  const int i = simulated_->findData(static_cast<int>(patient));
+  if (i >= 0) simulated_->setCurrentIndex(i);
 }
 
 void SessionBar::setProfile(const QString& name, const QString& source) {

@@ -36,7 +36,11 @@ class SessionBar : public QWidget {
   /// Selects the patient with `code` if it exists.
   void selectPatient(const QString& code);
   void setTherapist(const QString& name);
+  /// The therapist's (or the saved) choice: it stays when the mode changes.
   void setSimulatedPatient(core::SimulatedPatientKind patient);
+  /// The mode's usual patient (a relaxed arm for robot in charge, else a cooperative one), unless
+  /// the therapist chose one.
+  void suggestSimulatedPatient(core::SimulatedPatientKind patient);
   void setDevice(core::DeviceKind kind);
   void setProfile(const QString& name, const QString& source);
   /// Locks the choices during a session.
@@ -56,6 +60,7 @@ class SessionBar : public QWidget {
   void fillDeviceChoices();
   void layOut();
   SessionDatabase& database_;
+  bool patient_chosen_ = false;
   QComboBox* patient_;
   QPushButton* new_patient_;
   QLineEdit* therapist_;

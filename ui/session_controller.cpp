@@ -43,12 +43,7 @@ core::SessionRequest sessionRequestFor(const SessionSetup& setup, const core::Co
   r.profile_text = profile.json;
   r.profile_source = profile.source.toStdString();
   r.controller = config;
-  r.patient.kind = setup.simulated_patient;
-  if (setup.simulated_patient == core::SimulatedPatientKind::kActive) {
-    r.patient.stiffness_nm_per_rad = 40.0;
-    r.patient.damping_nms_per_rad = 2.0;
-    r.patient.max_torque_nm = 15.0;
-  }
+  r.patient = core::simulatedPatientScenario(setup.simulated_patient);
   r.clock = core::ClockMode::kRealtime;
   r.drive_at_start = false;
   r.record = {store, setup.patient_id, setup.therapist.trimmed().toStdString()};
@@ -114,7 +109,7 @@ std::optional<QString> SessionController::start(const SessionSetup& setup,
   if (setup.therapist.trimmed().isEmpty())
     return refuse(tr("Enter the therapist's name before starting."));
   core::ControllerConfig config = requested;
-  config.use_arm_load = setup.simulated_patient == core::SimulatedPatientKind::kRelaxedArm;
+  config.use_arm_load = core::carriesArmWeight(setup.simulated_patient);
   if (auto why = check(config)) return refuse(tr("These settings cannot be used: %1.").arg(*why));
 
   try {

@@ -52,15 +52,14 @@ struct SessionSetup {
   std::int64_t patient_id = 0;
   QString patient_code;
   QString therapist;
-  core::SimulatedPatientKind simulated_patient = core::SimulatedPatientKind::kActive;
+  core::SimulatedPatientKind simulated_patient = core::SimulatedPatientKind::kCooperative;
   core::DeviceKind device = core::DeviceKind::kSimulated;
 };
 
 /// The GUI's session as the service takes it: the device, the profile as loaded, the panels'
 /// settings, on the realtime clock, started by the Start button, recorded in `store` for the
-/// patient and therapist. The active simulated patient is a cooperative one: a soft PD (40 N m/rad,
-/// 2 N m s/rad, at most 15 N m) toward the session's own motion, so that a robot-in-charge session
-/// does not become a tug of war with a patient who insists on their own timing.
+/// patient and therapist. The simulated patient is the named scenario the therapist chose
+/// (core::simulatedPatientScenario()).
 [[nodiscard]] core::SessionRequest sessionRequestFor(const SessionSetup& setup,
                                                      const core::ControllerConfig& config,
                                                      const ProfileChoice& profile,

@@ -39,7 +39,17 @@ void addRunOptions(QCommandLineParser& p) {
   addOption(p, "realtime", "Run at 1 kHz on the wall clock (default: simulation clock).");
   addOption(p, "seed", "Seed of the simulated sensor noise.", "N", "1");
   addOption(p, "profile", "Device profile (default: built-in paper-j2).", "FILE");
-  addOption(p, "patient", "none, passive (relaxed arm) or active (follows the sweep).", "KIND");
+  addOption(p, "patient",
+            "The simulated patient (docs/simulation.md): none, relaxed (a relaxed arm; also "
+            "'passive'), active (the paper's: performs the sweep on their own), cooperative (goes "
+            "with the session's motion), resisting (holds the start), spasm (a relaxed arm that "
+            "contracts at --spasm-at).",
+            "KIND");
+  addOption(p, "patient-lag", "Cooperative patient: how late they go with the device [s] (0.15).", "S");
+  addOption(p, "patient-weakness", "The patient's weakness, 0 (full strength) .. 1 (none).", "F");
+  addOption(p, "spasm-at", "A spasm at this plant time [s] (spasm: 3).", "S");
+  addOption(p, "spasm-torque", "The spasm's torque [N m], its sign the direction (spasm: -15).", "NM");
+  addOption(p, "spasm-duration", "The spasm's duration [s] (spasm: 1).", "S");
   addOption(p, "kd", "Stiffness Kd [N m/rad].", "V");
   addOption(p, "bd", "Damping Bd [N m s/rad].", "V");
   addOption(p, "q0", "Centre of the sweep [deg] (235).", "DEG");
@@ -85,6 +95,11 @@ void readNumbers(const QCommandLineParser& p, RunRequest& r) {
   number("pb", r.pb_kpa, false);
   number("cocontraction", r.cocontraction_kpa, false);
   number("velocity-limit", r.velocity_limit_rad_s, false);
+  number("patient-lag", r.patient_lag_s, false);
+  number("patient-weakness", r.patient_weakness, false);
+  number("spasm-at", r.spasm_start_s, false);
+  number("spasm-torque", r.spasm_torque_nm, false);
+  number("spasm-duration", r.spasm_duration_s, false);
 }
 
 RunRequest requestFrom(const QCommandLineParser& p) {
@@ -104,7 +119,8 @@ RunRequest requestFrom(const QCommandLineParser& p) {
   if (!ok) throw UsageError("--seed: '" + seed.toStdString() + "' is not a non-negative integer");
   r.realtime = p.isSet(QStringLiteral("realtime"));
   if (p.isSet(QStringLiteral("patient"))) {
-    r.patient = choice<PatientKind>(p, "patient", parsePatientKind, "none, passive, active");
+    r.patient = choice<PatientKind>(p, "patient", parsePatientKind,
+                                    "none, relaxed (passive), active, cooperative, resisting, spasm");
   }
   if (p.isSet(QStringLiteral("pneumatics"))) {
     r.pneumatics = choice<PneumaticsKind>(p, "pneumatics", parsePneumaticsKind, "lowfreq, balance, fixed, off");

@@ -23,15 +23,24 @@ namespace {
 using core::SessionRequest;
 using core::SimulatedPatientKind;
 
-/// The angle a session starts at: the request's, else the controller's starting point (its hold
-/// angle, or its trajectory's centre), else the patient's motion's.
-double startAngle(const SessionRequest& r) {
-  if (r.start.q_rad) return *r.start.q_rad;
-  const core::TrajectorySpec t =
-      r.controller ? r.controller->trajectory : simulatedPatientMotion(r);
+double trajectoryStart(const core::TrajectorySpec& t) {
   return t.kind == core::TrajectoryKind::kHold || t.kind == core::TrajectoryKind::kMinimumJerk
              ? t.q_from_rad
              : t.q0_rad;
+}
+
+/// The angle a session starts at: the request's, else the controller's starting point (its hold
+/// angle, or its trajectory's centre), else the patient's own motion's, else 235 deg.
+double startAngle(const SessionRequest& r) {
+  if (r.start.q_rad) return *r.start.q_rad;
+  if (r.controller) return trajectoryStart(r.controller->trajectory);
+  if (r.patient.motion) return trajectoryStart(*r.patient.motion);
+  return core::degToRad(235.0);
+}
+
+bool movesOnItsOwn(core::SimulatedPatientKind kind) {
+  return kind == SimulatedPatientKind::kActive || kind == SimulatedPatientKind::kCooperative ||
+         kind == SimulatedPatientKind::kResisting;
 }
 
 nlohmann::json trajectoryJson(const core::TrajectorySpec& t) {
@@ -45,14 +54,25 @@ nlohmann::json trajectoryJson(const core::TrajectorySpec& t) {
 /// What the simulated patient resolved to: what acts, and only that.
 nlohmann::json patientJson(const SessionRequest& r) {
   const core::SimulatedPatient& p = r.patient;
-  nlohmann::json o{{"kind", core::simulatedPatientName(p.kind)}};
-  if (p.kind != SimulatedPatientKind::kActive) return o;
+  nlohmann::json o{{"kind", core::simulatedPatientName(p.kind)},
+                   {"carries_arm_weight", core::carriesArmWeight(p.kind)}};
+  if (p.kind != SimulatedPatientKind::kNobody && p.spasm_torque_nm != 0.0) {
+    o["spasm"] = {{"torque_nm", p.spasm_torque_nm},
+                  {"start_s", p.spasm_start_s},
+                  {"duration_s", p.spasm_duration_s}};
+  }
+  if (!movesOnItsOwn(p.kind)) return o;
   o["stiffness_nm_per_rad"] = p.stiffness_nm_per_rad;
   o["damping_nms_per_rad"] = p.damping_nms_per_rad;
   o["max_torque_nm"] = p.max_torque_nm;
   o["reaction_delay_s"] = p.reaction_delay_s;
+  o["weakness"] = p.weakness;
   o["motion"] = trajectoryJson(simulatedPatientMotion(r));
-  o["motion_start_s"] = p.motion_start_s;
+  if (p.start_with_device) {
+    o["motion_starts"] = {{"with_the_device", true}, {"lag_s", p.lag_s}};
+  } else {
+    o["motion_starts"] = {{"at_s", p.motion_start_s}};
+  }
   return o;
 }
 
@@ -76,7 +96,7 @@ ResolvedStart resolvedStart(const SessionRequest& r) {
   }
   const core::JointProfile& joint = r.profile.drivenJoint();
   const auto& g = joint.params.geometry;
-  const bool arm = r.patient.kind == SimulatedPatientKind::kRelaxedArm;
+  const bool arm = core::carriesArmWeight(r.patient.kind);
   const core::PressurePair p = core::balanceGravity(
       joint.params.pneumatics, g.pulley_radius_m, {g.bundle_q_min_rad, g.bundle_q_max_rad},
       arm ? joint.loads.exoskeleton_with_arm : joint.loads.exoskeleton, r.profile.gravity_m_s2,
@@ -90,21 +110,28 @@ ResolvedStart resolvedStart(const SessionRequest& r) {
 void setUpSimulation(device::SimulatedPlant& plant, const SessionRequest& r) {
   const core::JointProfile& joint = r.profile.drivenJoint();
   const std::size_t j = plant.jointIndex(joint.params.name);
-  const bool arm = r.patient.kind == SimulatedPatientKind::kRelaxedArm;
+  const core::SimulatedPatient& p = r.patient;
+  const bool arm = core::carriesArmWeight(p.kind);
   plant.setLoad(j, arm ? device::LoadChoice::kExoskeletonWithArm : device::LoadChoice::kExoskeleton);
   device::HumanParams human;
-  human.mode = r.patient.kind == SimulatedPatientKind::kActive ? device::HumanMode::kActivePatient
-               : arm                                          ? device::HumanMode::kPassiveArm
-                                                              : device::HumanMode::kAbsent;
-  human.stiffness_nm_per_rad = r.patient.stiffness_nm_per_rad;
-  human.damping_nms_per_rad = r.patient.damping_nms_per_rad;
-  human.max_torque_nm = r.patient.max_torque_nm;
-  human.reaction_delay_s = r.patient.reaction_delay_s;
+  human.mode = movesOnItsOwn(p.kind) ? device::HumanMode::kActivePatient
+               : arm                 ? device::HumanMode::kPassiveArm
+                                     : device::HumanMode::kAbsent;
+  human.stiffness_nm_per_rad = p.stiffness_nm_per_rad;
+  human.damping_nms_per_rad = p.damping_nms_per_rad;
+  human.max_torque_nm = p.max_torque_nm;
+  human.reaction_delay_s = p.reaction_delay_s;
+  human.weakness = p.weakness;
+  human.spasm_torque_nm = p.spasm_torque_nm;
+  human.spasm_start_s = p.spasm_start_s;
+  human.spasm_duration_s = p.spasm_duration_s;
   plant.setHuman(j, human);
   device::TargetMotion target;
   target.kind = device::TargetKind::kTrajectory;
   target.trajectory = simulatedPatientMotion(r);
-  target.start_s = r.patient.motion_start_s;
+  target.start_s = p.motion_start_s;
+  target.start_with_device = p.start_with_device;
+  target.lag_s = p.lag_s;
   plant.setTarget(j, target);
   const ResolvedStart start = resolvedStart(r);
   plant.setJointState(j, {start.q_rad, 0.0, start.pa_kpa, start.pb_kpa});
@@ -235,6 +262,12 @@ class CanSessionPlant final : public core::SessionPlant {
 }  // namespace
 
 core::TrajectorySpec simulatedPatientMotion(const SessionRequest& r) {
+  if (r.patient.kind == SimulatedPatientKind::kResisting) {
+    core::TrajectorySpec hold;  // holds the arm where the session starts
+    hold.kind = core::TrajectoryKind::kHold;
+    hold.q_from_rad = startAngle(r);
+    return hold;
+  }
   if (r.patient.motion) return *r.patient.motion;
   if (r.controller) {
     const core::TrajectorySpec& t = r.controller->trajectory;
@@ -242,8 +275,7 @@ core::TrajectorySpec simulatedPatientMotion(const SessionRequest& r) {
   }
   core::TrajectorySpec t;
   t.kind = core::TrajectoryKind::kHarmonic;
-  t.q0_rad = r.start.q_rad.value_or(r.controller ? r.controller->trajectory.q_from_rad
-                                                 : core::degToRad(235.0));
+  t.q0_rad = startAngle(r);
   t.qm_rad = core::degToRad(25.0);
   t.omega_start_rad_s = 2.0 * std::numbers::pi * 0.25;
   t.duration_s = 3600.0;

@@ -15,8 +15,14 @@ struct Named {
 
 constexpr std::array<Named<RunMode>, 4> kModes{
     {{RunMode::kPassive, "passive"}, {RunMode::kPatient, "patient"}, {RunMode::kRobot, "robot"}, {RunMode::kAssist, "assist"}}};
-constexpr std::array<Named<PatientKind>, 3> kPatients{
-    {{PatientKind::kNone, "none"}, {PatientKind::kPassiveArm, "passive"}, {PatientKind::kActive, "active"}}};
+// The scenarios by core's names, and the CLI's older spellings of two of them.
+constexpr std::array<Named<PatientKind>, 7> kPatients{{{PatientKind::kNobody, "none"},
+                                                       {PatientKind::kRelaxedArm, "relaxed"},
+                                                       {PatientKind::kRelaxedArm, "passive"},
+                                                       {PatientKind::kActive, "active"},
+                                                       {PatientKind::kCooperative, "cooperative"},
+                                                       {PatientKind::kResisting, "resisting"},
+                                                       {PatientKind::kSpasm, "spasm"}}};
 constexpr std::array<Named<PneumaticsKind>, 4> kPneumatics{{{PneumaticsKind::kLowFrequency, "lowfreq"},
                                                             {PneumaticsKind::kBalance, "balance"},
                                                             {PneumaticsKind::kFixed, "fixed"},
@@ -31,7 +37,7 @@ std::optional<E> lookup(const std::array<Named<E>, N>& table, std::string_view n
 }
 
 PatientKind patientOf(const RunRequest& r) {
-  return r.patient.value_or(r.mode == RunMode::kRobot ? PatientKind::kPassiveArm : PatientKind::kActive);
+  return r.patient.value_or(r.mode == RunMode::kRobot ? PatientKind::kRelaxedArm : PatientKind::kActive);
 }
 
 core::TrajectorySpec sweepOf(const RunRequest& r) {
@@ -63,7 +69,7 @@ std::string_view runModeName(RunMode mode) {
 core::ControllerConfig controllerConfigFor(const RunRequest& r) {
   core::ControllerConfig c;
   c.trajectory = sweepOf(r);
-  c.use_arm_load = patientOf(r) == PatientKind::kPassiveArm;
+  c.use_arm_load = core::carriesArmWeight(patientOf(r));
   switch (r.mode) {
     case RunMode::kPatient:
     case RunMode::kPassive:
@@ -114,15 +120,21 @@ core::SessionRequest sessionRequestFor(const RunRequest& r, const core::DevicePr
   s.profile_source = std::move(profile_source);
   if (r.mode != RunMode::kPassive) s.controller = controllerConfigFor(r);
   const core::TrajectorySpec sweep = sweepOf(r);
-  switch (patientOf(r)) {
-    case PatientKind::kNone: s.patient.kind = core::SimulatedPatientKind::kNobody; break;
-    case PatientKind::kPassiveArm: s.patient.kind = core::SimulatedPatientKind::kRelaxedArm; break;
-    case PatientKind::kActive: s.patient.kind = core::SimulatedPatientKind::kActive; break;
+  s.patient = core::simulatedPatientScenario(patientOf(r));
+  if (s.patient.kind == PatientKind::kActive) {
+    // The paper's patient performs the sweep with the simulation's default muscles (300 N m/rad):
+    // one who insists on their own timing (docs/simulation.md).
+    s.patient.motion = sweep;
+    s.patient.motion_start_s = r.sweep_start_s;
   }
-  // The paper's patient performs the sweep with the simulation's default muscles (300 N m/rad):
-  // one who insists on their own timing (docs/simulation.md).
-  s.patient.motion = sweep;
-  s.patient.motion_start_s = r.sweep_start_s;
+  s.patient.lag_s = r.patient_lag_s.value_or(s.patient.lag_s);
+  s.patient.weakness = r.patient_weakness.value_or(s.patient.weakness);
+  if (r.spasm_start_s || r.spasm_torque_nm || r.spasm_duration_s) {
+    const core::SimulatedPatient spasm = core::simulatedPatientScenario(PatientKind::kSpasm);
+    s.patient.spasm_start_s = r.spasm_start_s.value_or(spasm.spasm_start_s);
+    s.patient.spasm_torque_nm = r.spasm_torque_nm.value_or(spasm.spasm_torque_nm);
+    s.patient.spasm_duration_s = r.spasm_duration_s.value_or(spasm.spasm_duration_s);
+  }
   s.start.q_rad = sweep.q0_rad;
   if (r.mode == RunMode::kPassive) {
     // The passive drives of the paper's (14): pa = 10 kPa, pb = 0.

@@ -14,13 +14,15 @@
 namespace hybridarm::app {
 
 enum class RunMode : std::uint8_t { kPassive, kPatient, kRobot, kAssist };
-enum class PatientKind : std::uint8_t { kNone, kPassiveArm, kActive };
+/// The simulated patient: core's named scenarios (session_request.h).
+using PatientKind = core::SimulatedPatientKind;
 enum class PneumaticsKind : std::uint8_t { kLowFrequency, kBalance, kFixed, kOff };
 /// sim, can-emulated, can (core::parseDeviceKind, deviceKindName).
 using PlantKind = core::DeviceKind;
 
 std::optional<RunMode> parseRunMode(std::string_view name);
 std::string_view runModeName(RunMode mode);
+/// none, relaxed (or passive), active, cooperative, resisting, spasm.
 std::optional<PatientKind> parsePatientKind(std::string_view name);
 std::optional<PneumaticsKind> parsePneumaticsKind(std::string_view name);
 
@@ -34,7 +36,12 @@ struct RunRequest {
   double duration_s = 10.0;
   std::uint64_t seed = 1;
   bool realtime = false;
-  std::optional<PatientKind> patient;   ///< default: passive arm for robot, active otherwise
+  std::optional<PatientKind> patient;   ///< default: relaxed arm for robot, active otherwise
+  std::optional<double> patient_lag_s;       ///< cooperative: how late they go with the device
+  std::optional<double> patient_weakness;    ///< 0 full strength .. 1 none
+  std::optional<double> spasm_start_s;       ///< spasm: when it starts (plant time)
+  std::optional<double> spasm_torque_nm;     ///< spasm: its torque (sign: direction)
+  std::optional<double> spasm_duration_s;
   std::optional<double> stiffness_nm_per_rad;
   std::optional<double> damping_nms_per_rad;
   std::optional<double> q0_rad;          ///< default 235 deg

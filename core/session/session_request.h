@@ -34,31 +34,51 @@ enum class DeviceKind : std::uint8_t {
   return kind != DeviceKind::kCan;
 }
 
-/// Who is in the simulated exoskeleton.
+/// Who is in the simulated exoskeleton: the named scenarios of docs/simulation.md "Simulated
+/// patients" (#16); simulatedPatientScenario() gives each one's documented parameters.
 enum class SimulatedPatientKind : std::uint8_t {
-  kNobody,      ///< the exoskeleton alone
-  kRelaxedArm,  ///< a relaxed arm: the exoskeleton carries its weight (exoskeleton_with_arm load)
-  kActive,      ///< an active patient whose muscles track a motion of their own
+  kNobody,       ///< the exoskeleton alone
+  kRelaxedArm,   ///< a relaxed arm: the exoskeleton carries its weight (exoskeleton_with_arm load)
+  kActive,       ///< the paper's active patient: performs a motion of their own, stiffly
+  kCooperative,  ///< goes with the session's own motion, a reaction late, with a settable weakness
+  kResisting,    ///< holds the arm where the session starts, against the device
+  kSpasm,        ///< a relaxed arm that, at a given time, contracts suddenly (a spasm)
 };
 
-/// "nobody", "relaxed_arm", "active".
+/// "nobody", "relaxed_arm", "active", "cooperative", "resisting", "spasm".
 [[nodiscard]] std::string_view simulatedPatientName(SimulatedPatientKind kind) noexcept;
 [[nodiscard]] std::optional<SimulatedPatientKind> parseSimulatedPatientName(
     std::string_view text) noexcept;
+/// The exoskeleton carries the arm's weight (a relaxed arm, with or without its spasm); an active
+/// patient carries their own.
+[[nodiscard]] constexpr bool carriesArmWeight(SimulatedPatientKind kind) noexcept {
+  return kind == SimulatedPatientKind::kRelaxedArm || kind == SimulatedPatientKind::kSpasm;
+}
 
-/// The simulated patient (device/sim/human_model.h). The muscle parameters and the motion act for
-/// kActive only.
+/// The simulated patient (device/sim/human_model.h). The muscles and the motion act for the kinds
+/// that move (active, cooperative, resisting), the spasm for every kind but nobody.
 struct SimulatedPatient {
   SimulatedPatientKind kind = SimulatedPatientKind::kActive;
   double stiffness_nm_per_rad = 300.0;  ///< the muscles' PD toward the motion
   double damping_nms_per_rad = 9.0;
   double max_torque_nm = 30.0;          ///< saturation of the muscle torque
   double reaction_delay_s = 0.0;
+  double weakness = 0.0;                ///< 0 full strength .. 1 none
   /// What the patient tries to do; nullopt: the session's trajectory when it moves (harmonic,
-  /// sweep), else a gentle harmonic around its start (+-25 deg at 0.25 Hz, faded in and out).
+  /// sweep), else a gentle harmonic around its start (+-25 deg at 0.25 Hz, faded in and out);
+  /// a resisting patient holds the start.
   std::optional<TrajectorySpec> motion;
-  double motion_start_s = 1.0;  ///< plant time at which the motion starts
+  double motion_start_s = 1.0;          ///< plant time at which the motion starts
+  /// The motion starts when the device starts driving, lag_s later (motion_start_s unused).
+  bool start_with_device = false;
+  double lag_s = 0.0;
+  double spasm_torque_nm = 0.0;         ///< 0: no spasm
+  double spasm_start_s = 0.0;           ///< plant time
+  double spasm_duration_s = 0.0;
 };
+
+/// The documented parameters of a named scenario (docs/simulation.md "Simulated patients").
+[[nodiscard]] SimulatedPatient simulatedPatientScenario(SimulatedPatientKind kind);
 
 /// Where the simulated joint starts. Unset: at the controller's starting point (the hold angle,
 /// or the trajectory's centre), with the bundle pressures that balance the load there, as a

@@ -32,12 +32,30 @@ TargetPoint TargetMotion::at(double t_s) const noexcept {
           sweep.qm_rad * std::cos(phase) * (w + w_rate * t_s)};
 }
 
+double HumanParams::spasmTorqueNm(double t_s) const noexcept {
+  if (spasm_torque_nm == 0.0 || mode == HumanMode::kAbsent) return 0.0;
+  const double from = t_s - spasm_start_s;
+  const double to = spasm_start_s + spasm_duration_s - t_s;
+  if (from <= 0.0 || to <= 0.0) return 0.0;
+  const auto smooth = [](double x) { return x >= 1.0 ? 1.0 : x * x * (3.0 - 2.0 * x); };
+  const double rise = spasm_rise_s > 0.0 ? spasm_rise_s : 1e-9;
+  return spasm_torque_nm * smooth(from / rise) * smooth(to / rise);
+}
+
 void HumanModel::configure(const HumanParams& params, double period_s) {
   requireNonNegative("passive_viscosity_nms_per_rad", params.passive_viscosity_nms_per_rad, 100.0);
   requireNonNegative("stiffness_nm_per_rad", params.stiffness_nm_per_rad, 1.0e4);
   requireNonNegative("damping_nms_per_rad", params.damping_nms_per_rad, 1.0e3);
   requireNonNegative("max_torque_nm", params.max_torque_nm, 200.0);
   requireNonNegative("reaction_delay_s", params.reaction_delay_s, 1.0);
+  requireNonNegative("weakness", params.weakness, 1.0);
+  if (!std::isfinite(params.spasm_torque_nm) || std::abs(params.spasm_torque_nm) > 200.0) {
+    throw std::invalid_argument("HumanParams.spasm_torque_nm = " + std::to_string(params.spasm_torque_nm) +
+                                " is out of range, allowed [-200, 200]");
+  }
+  requireNonNegative("spasm_start_s", params.spasm_start_s, 1.0e6);
+  requireNonNegative("spasm_duration_s", params.spasm_duration_s, 1.0e6);
+  requireNonNegative("spasm_rise_s", params.spasm_rise_s, 1.0);
   params_ = params;
   delay_periods_ = static_cast<std::size_t>(std::llround(params.reaction_delay_s / period_s));
   const TargetPoint newest = history_.empty() ? TargetPoint{} : history_[head_];
@@ -76,7 +94,8 @@ double HumanModel::torqueNm(double q_rad, double qd_rad_s,
   }
   const double muscle = params_.stiffness_nm_per_rad * (target.q_rad - q_fb) +
                         params_.damping_nms_per_rad * (target.qd_rad_s - qd_fb);
-  return std::clamp(muscle, -params_.max_torque_nm, params_.max_torque_nm) + passive;
+  return (1.0 - params_.weakness) * std::clamp(muscle, -params_.max_torque_nm, params_.max_torque_nm) +
+         passive;
 }
 
 }  // namespace hybridarm::device

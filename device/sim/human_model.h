@@ -1,7 +1,10 @@
 #pragma once
 /// The patient's side of the interaction: no one, a relaxed (passive) arm, or an active patient
-/// whose muscles track a target motion with a bounded PD law and an optional reaction delay. The
-/// torque is Qh of (14): applied by the patient to the exoskeleton, positive towards increasing q.
+/// whose muscles track a target motion with a bounded PD law, an optional reaction delay and
+/// weakness; and, for anyone in the device, a spasm: a muscle torque that rises within tens of
+/// milliseconds at a given time and lasts a while. The torque is Qh of (14): applied by the
+/// patient to the exoskeleton, positive towards increasing q. The named scenarios built from
+/// these (cooperative, relaxed, resisting, spasm): docs/simulation.md "Simulated patients".
 /// Units: rad, rad/s, N m, s. configure() and reset() allocate (not real-time); torque() and
 /// record() are real-time safe, noexcept and allocation-free.
 
@@ -26,6 +29,16 @@ struct HumanParams {
   double damping_nms_per_rad = 9.0;            ///< Kd of the muscle torque
   double max_torque_nm = 30.0;                 ///< saturation of the muscle torque
   double reaction_delay_s = 0.0;               ///< feedback delay, rounded to whole periods
+  double weakness = 0.0;  ///< 0 full strength .. 1 none: the muscle torque times (1 - weakness)
+  /// A spasm (any mode but kAbsent): spasm_torque_nm from spasm_start_s for spasm_duration_s,
+  /// rising and falling with a smoothstep over spasm_rise_s. 0 N m: none.
+  double spasm_torque_nm = 0.0;
+  double spasm_start_s = 0.0;
+  double spasm_duration_s = 0.0;
+  double spasm_rise_s = 0.02;
+
+  /// The spasm's torque at plant time t [N m]; 0 outside it.
+  [[nodiscard]] double spasmTorqueNm(double t_s) const noexcept;
 };
 
 /// Target angle and rate of the active patient [rad, rad/s].
@@ -48,6 +61,11 @@ struct TargetMotion {
   core::HarmonicSweep sweep;
   core::TrajectorySpec trajectory;
   double start_s = 0.0;  ///< kTrajectory: plant time of the trajectory's t = 0
+  /// kTrajectory: the motion starts when the device does: start_s is set, by the plant, to the
+  /// first period the motor drive is enabled plus lag_s (a patient who goes with the device, a
+  /// reaction late). Until then the target is the trajectory's start at rest.
+  bool start_with_device = false;
+  double lag_s = 0.0;
 
   /// The target at plant time t. For the sweep, q is (6) as printed and q' its exact derivative
   /// qm cos(w t) (w + w' t), not (7): with w rising, (7) is not the rate of (6). A trajectory
@@ -60,7 +78,15 @@ class HumanModel {
   /// Sets the parameters; sizes the delay line for `period_s`. Throws std::invalid_argument for a
   /// negative or non-finite parameter (naming it) or a delay above 1 s.
   void configure(const HumanParams& params, double period_s);
-  void setTarget(const TargetMotion& target) noexcept { target_ = target; }
+  void setTarget(const TargetMotion& target) noexcept {
+    target_ = target;
+    if (target_.start_with_device) target_.start_s = kNotStarted;
+  }
+  /// The device drives from plant time t: a target that starts with the device starts now (plus
+  /// its lag), once. Real-time safe.
+  void deviceStarted(double t_s) noexcept {
+    if (target_.start_with_device && target_.start_s == kNotStarted) target_.start_s = t_s + target_.lag_s;
+  }
   /// Fills the delay line with a state at rest in q (call with the joint's initial state).
   void reset(double q_rad, double qd_rad_s) noexcept;
   /// Stores the state at the end of a control period for the delayed feedback.
@@ -76,6 +102,8 @@ class HumanModel {
   [[nodiscard]] std::size_t delayPeriods() const noexcept { return delay_periods_; }
 
  private:
+  static constexpr double kNotStarted = 1.0e300;
+
   HumanParams params_;
   TargetMotion target_;
   std::size_t delay_periods_ = 0;

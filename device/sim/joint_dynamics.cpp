@@ -109,7 +109,7 @@ JointDerivative JointDynamics::evaluate(const JointState& s, const StageInputs& 
                          : dt.viscous_friction_nms * qd +
                                dt.coulomb_friction_nm * smoothSign(qd * inv_coulomb_band_);
   const double qstop = endStopTorqueNm(q, qd);
-  const double qh = human_.torqueNm(q, qd, in.target);
+  const double qh = human_.torqueNm(q, qd, in.target) + in.spasm_nm;
   const double f = qp.torque_nm - qg - qfr + qstop + qh;  // everything but the drive train
   const double qm = in.motor_torque_nm;
 

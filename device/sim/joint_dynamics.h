@@ -40,6 +40,7 @@ struct JointDerivative {
 struct StageInputs {
   double motor_torque_nm = 0.0;  ///< delivered by the motor, at the motor axis
   TargetPoint target;            ///< of the active patient
+  double spasm_nm = 0.0;         ///< the patient's spasm at the stage's time (HumanParams)
 };
 
 /// The torques of one evaluation [N m], each as it acts on the joint unless its name says

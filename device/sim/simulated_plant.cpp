@@ -38,6 +38,7 @@ SimulatedPlant::SimulatedPlant(const core::DeviceProfile& profile, SimConfig con
       period_ns_(std::llround(config_.integrator.period_s * 1.0e9)),
       substep_s_(config_.integrator.period_s / config_.integrator.substeps),
       stage_targets_(2 * static_cast<std::size_t>(config_.integrator.substeps) + 1),
+      stage_spasm_nm_(stage_targets_.size(), 0.0),
       sensors_(config_.sensors) {
   joints_.reserve(config_.joint_names.size());
   for (const auto& joint_name : config_.joint_names) {
@@ -191,6 +192,7 @@ core::ExchangeStatus SimulatedPlant::write(const core::CommandFrame& in) noexcep
 }
 
 void SimulatedPlant::stepJoint(Joint& j, const core::JointCommand& cmd, double t0_s) noexcept {
+  if (cmd.enable) j.dynamics.human().deviceStarted(t0_s);
   const JointDynamics& dyn = j.dynamics;
   const BundleDrive da = dyn.bundleA().resolve(cmd.bundle_a);
   const BundleDrive db = dyn.bundleB().resolve(cmd.bundle_b);
@@ -200,12 +202,14 @@ void SimulatedPlant::stepJoint(Joint& j, const core::JointCommand& cmd, double t
   // them once per time, not per stage, saves a third of the trigonometry.
   const bool active = dyn.human().params().mode == HumanMode::kActivePatient;
   const double half = 0.5 * substep_s_;
+  const HumanParams& human = dyn.human().params();
   for (std::size_t i = 0; i < stage_targets_.size(); ++i) {
-    stage_targets_[i] =
-        active ? dyn.human().target().at(t0_s + static_cast<double>(i) * half) : TargetPoint{};
+    const double t_s = t0_s + static_cast<double>(i) * half;
+    stage_targets_[i] = active ? dyn.human().target().at(t_s) : TargetPoint{};
+    stage_spasm_nm_[i] = human.spasmTorqueNm(t_s);
   }
   auto inputs = [&](std::size_t i) {
-    return StageInputs{j.drive.torqueAtStageNm(i), stage_targets_[i]};
+    return StageInputs{j.drive.torqueAtStageNm(i), stage_targets_[i], stage_spasm_nm_[i]};
   };
 
   JointState s = j.state;
@@ -237,7 +241,8 @@ void SimulatedPlant::refresh() {
   for (auto& j : joints_) {
     const JointDynamics& dyn = j.dynamics;
     const bool active = dyn.human().params().mode == HumanMode::kActivePatient;
-    const StageInputs in{j.drive.torqueNm(), active ? dyn.human().target().at(t_s) : TargetPoint{}};
+    const StageInputs in{j.drive.torqueNm(), active ? dyn.human().target().at(t_s) : TargetPoint{},
+                         dyn.human().params().spasmTorqueNm(t_s)};
     (void)dyn.evaluate(j.state, in, BundleDrive{}, BundleDrive{}, &j.forces);
   }
   sampleFrame();

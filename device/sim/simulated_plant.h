@@ -98,6 +98,7 @@ class SimulatedPlant final : public core::Plant {
   double substep_s_ = 0.0;
   std::vector<Joint> joints_;
   std::vector<TargetPoint> stage_targets_;  // target at the 2 substeps + 1 stage times of a period
+  std::vector<double> stage_spasm_nm_;      // the spasm at the same times
   SensorModel sensors_;
   core::SensorFrame frame_;
   std::uint64_t steps_ = 0;

@@ -149,7 +149,7 @@ TEST(AssistResist, TheAssistSpringCarriesAnArmThatDoesNotMove) {
   // the target motion (qm = 55 deg, slowed to omega <= 2 rad/s); a spring lags, so the error is
   // bounded, not small.
   RunRequest assist = paperSweep(RunMode::kAssist);
-  assist.patient = app::PatientKind::kNone;
+  assist.patient = app::PatientKind::kNobody;
   assist.stiffness_nm_per_rad = 30.0;
   assist.omega_max_rad_s = 2.0;
   const RunResult r = runSession(assist);

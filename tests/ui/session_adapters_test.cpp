@@ -30,7 +30,7 @@ namespace {
 app::RunRequest cliRequest() {
   app::RunRequest r;
   r.mode = app::RunMode::kRobot;
-  r.patient = app::PatientKind::kPassiveArm;
+  r.patient = app::PatientKind::kRelaxedArm;
   r.qm_rad = core::degToRad(10.0);
   return r;
 }

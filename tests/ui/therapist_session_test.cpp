@@ -219,7 +219,7 @@ void TherapistSessionTest::aSimulatedSessionEndToEnd() {
   // A second Start while running is refused.
   QVERIFY(!controls->startButton()->isEnabled());
   SessionSetup setup{bar->patientId(), bar->patientCode(), bar->therapist(),
-                     core::SimulatedPatientKind::kActive};
+                     core::SimulatedPatientKind::kCooperative};
   const auto refused = c.start(setup, params->config());
   QVERIFY(refused.has_value());
   QVERIFY2(refused->contains(QStringLiteral("already running")), qPrintable(*refused));
