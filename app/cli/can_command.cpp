@@ -73,7 +73,7 @@ int runDecode(const QStringList& args) {
   // Not parseOrHelp(): this subcommand takes a positional argument.
   if (!parser.parse(args)) throw UsageError(parser.errorText().toStdString());
   if (parser.isSet(QStringLiteral("help"))) {
-    std::fputs(qPrintable(parser.helpText()), stdout);
+    std::fputs(qPrintable(commandHelpText(parser, args)), stdout);
     return kExitOk;
   }
   if (parser.positionalArguments().size() != 1) throw UsageError("give exactly one candump capture file");

@@ -2,6 +2,7 @@
 /// Small helpers shared by the CLI commands: argument parsing with clear errors.
 
 #include <QCommandLineParser>
+#include <QCoreApplication>
 #include <QString>
 #include <optional>
 #include <stdexcept>
@@ -14,12 +15,23 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The subcommand's help. Qt's usage line names the executable as it was started; this one names
+/// the command as args[0] does ("hybridarm-cli sessions export"), which is what a user types.
+inline QString commandHelpText(const QCommandLineParser& parser, const QStringList& args) {
+  QString text = parser.helpText();
+  const QString usage = QStringLiteral("Usage: ") + QCoreApplication::arguments().constFirst();
+  if (!args.isEmpty() && text.startsWith(usage)) {
+    text.replace(0, usage.size(), QStringLiteral("Usage: ") + args.constFirst());
+  }
+  return text;
+}
+
 /// Parses the subcommand's arguments; prints help and returns false when --help was given.
 /// Throws UsageError on an unknown option or a stray positional argument.
 inline bool parseOrHelp(QCommandLineParser& parser, const QStringList& args) {
   if (!parser.parse(args)) throw UsageError(parser.errorText().toStdString());
   if (parser.isSet(QStringLiteral("help"))) {
-    std::fputs(qPrintable(parser.helpText()), stdout);
+    std::fputs(qPrintable(commandHelpText(parser, args)), stdout);
     return false;
   }
   if (!parser.positionalArguments().isEmpty()) {

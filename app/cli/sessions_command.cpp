@@ -51,7 +51,7 @@ bool parseWithId(QCommandLineParser& parser, const QStringList& args, std::int64
                                QStringLiteral("The session's number, as `sessions list` shows."));
   if (!parser.parse(args)) throw UsageError(parser.errorText().toStdString());
   if (parser.isSet(QStringLiteral("help"))) {
-    std::fputs(qPrintable(parser.helpText()), stdout);
+    std::fputs(qPrintable(commandHelpText(parser, args)), stdout);
     return false;
   }
   const QStringList positional = parser.positionalArguments();

@@ -26,6 +26,25 @@ TEST(Executables, CliVersionAndHelp) {
   EXPECT_NE(sub.out.find("--out"), std::string::npos);
 }
 
+// #19: a command's help names the command as the user types it (the man page shows these), not
+// the path the executable was started from.
+TEST(Executables, ACommandsHelpNamesTheCommand) {
+  const std::vector<std::vector<std::string>> commands{
+      {"reproduce"}, {"run"}, {"sessions", "export"}, {"can", "decode"}};
+  for (const auto& command : commands) {
+    std::vector<std::string> argv{HYBRIDARM_CLI};
+    std::string typed = "hybridarm-cli";
+    for (const auto& word : command) {
+      argv.push_back(word);
+      typed += " " + word;
+    }
+    argv.push_back("--help");
+    const auto r = runProcess(argv);
+    EXPECT_EQ(r.exit_code, 0) << typed << ": " << r.err;
+    EXPECT_EQ(r.out.rfind("Usage: " + typed + " [options]", 0), 0U) << r.out;
+  }
+}
+
 TEST(Executables, CliWithoutOrWithUnknownCommandIsAUsageError) {
   EXPECT_EQ(runProcess({HYBRIDARM_CLI}).exit_code, 2);
   const auto r = runProcess({HYBRIDARM_CLI, "frobnicate"});
