@@ -2,6 +2,14 @@ cmake_minimum_required(VERSION 3.25)
 project(HybridArm VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Therapist application for a hybrid pneumatic/electric arm exoskeleton")
 
+# The application's ID, a reverse domain name: the .desktop file's name, the AppStream component's
+# ID and the desktop file name the GUI reports (Wayland's app_id). "org.hybridarm" stands in until
+# the project names a domain of its own (docs/packaging.md).
+set(HYBRIDARM_APP_ID "org.hybridarm.hybridarm")
+# The icon's sizes in the hicolor theme, rendered from resources/icons/hybridarm.svg (app/).
+set(HYBRIDARM_ICON_SIZES 16 22 24 32 48 64 128 256 512)
+set(HYBRIDARM_ICON_DIR ${PROJECT_BINARY_DIR}/icons)
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

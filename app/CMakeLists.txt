@@ -1,4 +1,5 @@
 # The executables: wiring only. Objects are built in main() and passed by constructor.
+include(GNUInstallDirs)
 add_subdirectory(session)
 if(NOT HYBRIDARM_BUILD_UI AND NOT HYBRIDARM_BUILD_CLI)
   return()
@@ -23,7 +24,7 @@ if(HYBRIDARM_BUILD_CLI)
   # Qt Core for the command line; Widgets only through hybridarm_figures, for `reproduce`.
   target_link_libraries(hybridarm-cli PRIVATE hybridarm_figures hybridarm_app_common
                         hybridarm_app_session hybridarm_store hybridarm_warnings)
-  install(TARGETS hybridarm-cli RUNTIME DESTINATION bin)
+  install(TARGETS hybridarm-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
 if(NOT HYBRIDARM_BUILD_UI)
@@ -36,12 +37,40 @@ add_library(hybridarm_gui STATIC gui/gui_app.cpp)
 target_include_directories(hybridarm_gui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hybridarm_gui PUBLIC hybridarm_ui hybridarm_app_session PRIVATE hybridarm_warnings)
 
-add_executable(hybridarm gui/main.cpp gui/hybridarm.qrc)
-set_target_properties(hybridarm PROPERTIES AUTORCC ON)
-target_link_libraries(hybridarm PRIVATE hybridarm_gui hybridarm_app_common hybridarm_warnings)
-install(FILES ${PROJECT_SOURCE_DIR}/resources/hybridarm.desktop DESTINATION share/applications)
-install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/hybridarm.svg DESTINATION share/icons/hicolor/scalable/apps)
-install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/hybridarm.png DESTINATION share/icons/hicolor/256x256/apps)
+# The icon in the hicolor sizes, rendered from the one SVG at build time: the window icon and the
+# package's icons cannot drift from it.
+find_program(HYBRIDARM_RSVG_CONVERT rsvg-convert)
+if(NOT HYBRIDARM_RSVG_CONVERT)
+  message(FATAL_ERROR "rsvg-convert renders the application's icon (Debian package librsvg2-bin; "
+                      "installer/setup.sh installs it)")
+endif()
+set(icon_svg ${PROJECT_SOURCE_DIR}/resources/icons/hybridarm.svg)
+set(icon_pngs)
+foreach(size ${HYBRIDARM_ICON_SIZES})
+  set(png ${HYBRIDARM_ICON_DIR}/hicolor/${size}x${size}/apps/hybridarm.png)
+  add_custom_command(OUTPUT ${png}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${HYBRIDARM_ICON_DIR}/hicolor/${size}x${size}/apps
+    COMMAND ${HYBRIDARM_RSVG_CONVERT} --width=${size} --height=${size} --output=${png} ${icon_svg}
+    DEPENDS ${icon_svg}
+    VERBATIM)
+  list(APPEND icon_pngs ${png})
+endforeach()
+add_custom_target(hybridarm_icons ALL DEPENDS ${icon_pngs})
 
-install(TARGETS hybridarm RUNTIME DESTINATION bin)
-install(FILES ${PROJECT_SOURCE_DIR}/resources/profiles/paper-j2.json DESTINATION share/hybridarm/profiles)
+add_executable(hybridarm gui/main.cpp)
+qt_add_resources(hybridarm hybridarm_window_icon PREFIX /icons
+                 BASE ${HYBRIDARM_ICON_DIR}/hicolor/256x256/apps
+                 FILES ${HYBRIDARM_ICON_DIR}/hicolor/256x256/apps/hybridarm.png)
+add_dependencies(hybridarm hybridarm_icons)
+target_compile_definitions(hybridarm PRIVATE HYBRIDARM_APP_ID="${HYBRIDARM_APP_ID}")
+target_link_libraries(hybridarm PRIVATE hybridarm_gui hybridarm_app_common hybridarm_warnings)
+install(TARGETS hybridarm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/resources/hybridarm.desktop
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/applications RENAME ${HYBRIDARM_APP_ID}.desktop)
+install(FILES ${icon_svg} DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+foreach(size ${HYBRIDARM_ICON_SIZES})
+  install(FILES ${HYBRIDARM_ICON_DIR}/hicolor/${size}x${size}/apps/hybridarm.png
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/${size}x${size}/apps)
+endforeach()
+install(FILES ${PROJECT_SOURCE_DIR}/resources/profiles/paper-j2.json
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/hybridarm/profiles)

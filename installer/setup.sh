@@ -10,6 +10,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy
   xvfb xauth
+  # The application's icon, rendered from its SVG at build time.
+  librsvg2-bin
   # The real Linux CAN stack under qemu (device_can_vcan_test, scripts/qemu-vcan/): the guest
   # kernel itself is fetched by the test with apt-get download, never installed.
   qemu-system-x86 busybox-static cpio kmod can-utils

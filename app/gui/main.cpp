@@ -219,7 +219,7 @@ void scheduleSmokeTestHooks(const GuiOptions& o, hybridarm::app::GuiApp& gui,
 int runGui(QApplication& app, const GuiOptions& o, const QElapsedTimer& since_main) {
   QApplication::setApplicationDisplayName(QStringLiteral("HybridArm"));
   QApplication::setWindowIcon(QIcon(QStringLiteral(":/icons/hybridarm.png")));
-  QApplication::setDesktopFileName(QStringLiteral("hybridarm"));
+  QApplication::setDesktopFileName(QStringLiteral(HYBRIDARM_APP_ID));
   const QString theme =
       o.theme.isEmpty() ? QSettings().value(QStringLiteral("view/theme")).toString() : o.theme;
   hybridarm::ui::applyTheme(app, hybridarm::ui::parseTheme(theme));
