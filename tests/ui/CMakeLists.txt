@@ -23,5 +23,6 @@ hybridarm_add_test(NAME ui_model_test LABELS "unit;ui"
 
 hybridarm_add_qt_test(NAME ui_parameters_panel_test SOURCES parameters_panel_test.cpp LIBS hybridarm_ui)
 
-hybridarm_add_qt_test(NAME ui_therapist_session_test SOURCES therapist_session_test.cpp stored_session.cpp
-  LIBS hybridarm_gui)
+hybridarm_add_qt_test(NAME ui_therapist_session_test
+  SOURCES therapist_session_test.cpp session_driver.cpp stored_session.cpp LIBS hybridarm_gui)
+

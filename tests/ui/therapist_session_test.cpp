@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "app/gui/gui_app.h"
+#include "tests/ui/session_driver.h"
 #include "tests/ui/stored_session.h"
 #include "ui/field_row.h"
 #include "ui/live_plot_panel.h"
@@ -52,12 +53,9 @@ class TherapistSessionTest : public QObject {
   void cleanupTestCase();
 
  private:
-  /// Brings the therapy to Running, resetting a fault the loaded test machine may cause
-  /// (a cycle-timing fault is the supervisor doing its job; the test is about the UI).
-  bool driveToRunning(int timeout_ms = 20000);
-  bool waitForPhase(SessionPhase phase, int timeout_ms = 10000);
-  /// Keeps the therapy running for `seconds` of telemetry in a row (resetting spontaneous faults).
-  bool runFor(double seconds, int timeout_ms = 60000);
+  bool driveToRunning() { return driver_->driveToRunning(); }
+  bool waitForPhase(SessionPhase phase) { return driver_->waitForPhase(phase); }
+  bool runFor(double seconds) { return driver_->runFor(seconds); }
   bool eStopAndCheck(const std::function<void()>& press);
   void resetToPaused();
   void screenshot(QWidget& w, const QString& name);
@@ -67,7 +65,10 @@ class TherapistSessionTest : public QObject {
 
   QTemporaryDir dir_;
   std::unique_ptr<app::GuiApp> gui_;
-  int spontaneous_faults_ = 0;
+  /// Resets a fault the loaded test machine may cause (a cycle-timing fault is the supervisor
+  /// doing its job; the test is about the UI).
+  std::unique_ptr<testing::SessionDriver> driver_;
+  int other_faults_ = 0;  ///< faults that latched before an e-stop the test pressed
 };
 
 void TherapistSessionTest::initTestCase() {
@@ -81,70 +82,17 @@ void TherapistSessionTest::initTestCase() {
   gui_ = std::make_unique<app::GuiApp>(
       std::move(profile), dir_.filePath(QStringLiteral("sessions.sqlite")).toStdString());
   QVERIFY2(gui_->database().available(), qPrintable(gui_->database().error()));
+  driver_ = std::make_unique<testing::SessionDriver>(*gui_);
   gui_->window().resize(1440, 900);
   gui_->window().show();
   QVERIFY(QTest::qWaitForWindowExposed(&gui_->window()));
 }
 
 void TherapistSessionTest::cleanupTestCase() {
+  const int faults = (driver_ ? driver_->spontaneousFaults() : 0) + other_faults_;
+  driver_.reset();
   gui_.reset();
-  if (spontaneous_faults_ > 0)
-    qWarning("%d spontaneous supervisor fault(s) were reset during the test", spontaneous_faults_);
-}
-
-bool TherapistSessionTest::waitForPhase(SessionPhase phase, int timeout_ms) {
-  QElapsedTimer t;
-  t.start();
-  SessionController& c = gui_->controller();
-  QSignalSpy spy(&c, &SessionController::phaseChanged);
-  while (c.phase() != phase && t.elapsed() < timeout_ms) spy.wait(50);
-  return c.phase() == phase;
-}
-
-bool TherapistSessionTest::driveToRunning(int timeout_ms) {
-  QElapsedTimer t;
-  t.start();
-  SessionController& c = gui_->controller();
-  TherapyControls* controls = gui_->window().therapyControls();
-  QSignalSpy spy(&c, &SessionController::phaseChanged);
-  while (t.elapsed() < timeout_ms) {
-    switch (c.phase()) {
-      case SessionPhase::kRunning:
-        return true;
-      case SessionPhase::kFault:
-        qWarning("the supervisor latched %s while the test waited to drive: resetting",
-                 core::technicalName(c.fault()).data());
-        ++spontaneous_faults_;
-        QTest::mouseClick(controls->resetButton(), Qt::LeftButton);
-        spy.wait(100);
-        break;
-      case SessionPhase::kPaused:
-        QTest::mouseClick(controls->startButton(), Qt::LeftButton);
-        break;
-      default:
-        spy.wait(50);
-        break;
-    }
-  }
-  return c.phase() == SessionPhase::kRunning;
-}
-
-bool TherapistSessionTest::runFor(double seconds, int timeout_ms) {
-  QElapsedTimer t;
-  t.start();
-  const LiveTraceBuffer& buffer = gui_->window().therapyPage()->livePlot()->buffer();
-  QSignalSpy spy(&gui_->adapter(), &FacadeAdapter::statusUpdated);
-  double since = -1.0;
-  while (t.elapsed() < timeout_ms) {
-    if (gui_->controller().phase() != SessionPhase::kRunning) {
-      since = -1.0;
-      if (!driveToRunning(std::max(1, timeout_ms - static_cast<int>(t.elapsed())))) return false;
-    }
-    if (since < 0.0) since = buffer.newestTime();
-    if (buffer.newestTime() >= since + seconds) return true;
-    spy.wait(100);
-  }
-  return false;
+  if (faults > 0) qWarning("%d spontaneous supervisor fault(s) were reset during the test", faults);
 }
 
 bool TherapistSessionTest::eStopAndCheck(const std::function<void()>& press) {
@@ -155,16 +103,13 @@ bool TherapistSessionTest::eStopAndCheck(const std::function<void()>& press) {
     if (!waitForPhase(SessionPhase::kFault)) return false;
     if (c.fault() == FaultCode::kEmergencyStop) return true;
     // Another fault latched first (a loaded machine): reset and press again.
-    ++spontaneous_faults_;
+    ++other_faults_;
     resetToPaused();
   }
   return false;
 }
 
-void TherapistSessionTest::resetToPaused() {
-  QTest::mouseClick(gui_->window().therapyControls()->resetButton(), Qt::LeftButton);
-  QVERIFY(waitForPhase(SessionPhase::kPaused));
-}
+void TherapistSessionTest::resetToPaused() { QVERIFY(driver_->resetToPaused()); }
 
 void TherapistSessionTest::screenshot(QWidget& w, const QString& name) {
   const QPixmap shot = w.grab();
