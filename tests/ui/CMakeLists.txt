@@ -26,3 +26,16 @@ hybridarm_add_qt_test(NAME ui_parameters_panel_test SOURCES parameters_panel_tes
 hybridarm_add_qt_test(NAME ui_therapist_session_test
   SOURCES therapist_session_test.cpp session_driver.cpp stored_session.cpp LIBS hybridarm_gui)
 
+hybridarm_add_qt_test(NAME ui_quick_start_test SOURCES quick_start_test.cpp session_driver.cpp
+  LIBS hybridarm_gui)
+
+# #19: docs/images holds the screenshots the quick start's test takes, copied by
+# scripts/update-doc-images.py; the check fails when they are missing, of another size, not shown
+# by the docs, or not that test's.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set_tests_properties(ui_quick_start_test PROPERTIES FIXTURES_SETUP doc_screenshots)
+add_test(NAME docs_images_test
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/update-doc-images.py --check
+                 --build ${PROJECT_BINARY_DIR})
+set_tests_properties(docs_images_test PROPERTIES LABELS "ui;docs" FIXTURES_REQUIRED doc_screenshots
+                     TIMEOUT 60)
