@@ -170,5 +170,33 @@ TEST_F(CsvExportTest, ThePythonReaderFromTheDocsMatchesTheExport) {
   EXPECT_EQ(r.out, "OK " + std::to_string(review_->channels(id_).size()) + " 3000\n") << r.err;
 }
 
+// #19: the CSV reader that docs/researcher-guide.md gives researchers, run as printed there on an
+// export, reads every channel with its unit and the database's values.
+TEST_F(CsvExportTest, TheCsvReaderFromTheResearchersGuideMatchesTheDatabase) {
+  const std::string python = HYBRIDARM_PYTHON3;
+  if (python.empty()) GTEST_SKIP() << "no python3 with numpy was found at configure time";
+  const auto snippet = [&](const char* doc, const char* name) {
+    const std::string text = test::fileBytes(std::string(HYBRIDARM_SOURCE_DIR) + "/docs/" + doc);
+    const std::string marker = std::string("<!-- snippet: ") + name + " -->\n```python\n";
+    const auto begin = text.find(marker);
+    EXPECT_NE(begin, std::string::npos) << "docs/" << doc << " lost its snippet " << name;
+    const auto end = text.find("```", begin + marker.size());
+    const auto file = dir_.file(std::string(name) + ".py");
+    test::writeBytes(file, begin == std::string::npos
+                               ? std::string()
+                               : text.substr(begin + marker.size(), end - begin - marker.size()));
+    return file.string();
+  };
+  const std::string read_export = snippet("researcher-guide.md", "read_export");
+  const std::string read_channel = snippet("storage.md", "read_channel");
+  const auto csv = dir_.file("samples.csv");
+  test::writeBytes(csv, exportSamples({}));
+  const auto r = test::runProcess(
+      {python, std::string(HYBRIDARM_SOURCE_DIR) + "/tests/core/store/python_csv_reader_check.py",
+       read_export, read_channel, path_.string(), std::to_string(id_), csv.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out, "OK " + std::to_string(review_->channels(id_).size()) + " 3000\n") << r.err;
+}
+
 }  // namespace
 }  // namespace hybridarm::core
