@@ -21,6 +21,7 @@ option(HYBRIDARM_BUILD_UI "Build the GUI (ui/, the hybridarm executable and its 
 option(HYBRIDARM_BUILD_CLI "Build hybridarm-cli (Qt Core; Qt Widgets only to render figures)" ON)
 option(HYBRIDARM_BUILD_TESTS "Build the tests" ON)
 option(HYBRIDARM_BUILD_BENCH "Build the benchmarks" ON)
+option(HYBRIDARM_PACKAGE "The data files' install rules and the Debian package (installer/)" ON)
 option(HYBRIDARM_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
 
 include(cmake/HybridArmWarnings.cmake)
@@ -41,6 +42,9 @@ if(HYBRIDARM_BUILD_UI OR HYBRIDARM_BUILD_CLI)
   add_subdirectory(ui)
 endif()
 add_subdirectory(app)
+if(HYBRIDARM_PACKAGE AND HYBRIDARM_BUILD_UI AND HYBRIDARM_BUILD_CLI)
+  include(installer/packaging.cmake)
+endif()
 
 if(HYBRIDARM_BUILD_TESTS)
   enable_testing()

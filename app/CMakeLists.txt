@@ -65,12 +65,3 @@ add_dependencies(hybridarm hybridarm_icons)
 target_compile_definitions(hybridarm PRIVATE HYBRIDARM_APP_ID="${HYBRIDARM_APP_ID}")
 target_link_libraries(hybridarm PRIVATE hybridarm_gui hybridarm_app_common hybridarm_warnings)
 install(TARGETS hybridarm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/resources/hybridarm.desktop
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/applications RENAME ${HYBRIDARM_APP_ID}.desktop)
-install(FILES ${icon_svg} DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
-foreach(size ${HYBRIDARM_ICON_SIZES})
-  install(FILES ${HYBRIDARM_ICON_DIR}/hicolor/${size}x${size}/apps/hybridarm.png
-          DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/${size}x${size}/apps)
-endforeach()
-install(FILES ${PROJECT_SOURCE_DIR}/resources/profiles/paper-j2.json
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/hybridarm/profiles)

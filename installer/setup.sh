@@ -10,8 +10,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy
   xvfb xauth
-  # The application's icon, rendered from its SVG at build time.
-  librsvg2-bin
+  # The Debian package (installer/packaging.cmake, installer/check-package.sh): the icon rendered
+  # from its SVG, man pages from --help, and the validators the package is checked with.
+  librsvg2-bin help2man dpkg-dev desktop-file-utils appstream lintian
   # The real Linux CAN stack under qemu (device_can_vcan_test, scripts/qemu-vcan/): the guest
   # kernel itself is fetched by the test with apt-get download, never installed.
   qemu-system-x86 busybox-static cpio kmod can-utils
