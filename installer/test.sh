@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets everything up on a fresh Debian 12 machine, builds, and runs every test: the whole suite on
-# the dev preset (the real CAN stack under qemu included: label vcan), then the core and device
-# tests again under AddressSanitizer + UBSan, then each libFuzzer target for a short while.
+# the dev preset (the real CAN stack under qemu included: label vcan), then the Debian package built
+# from the dev tree and checked from a scratch root, then the core and device tests again under
+# AddressSanitizer + UBSan, then each libFuzzer target for a short while.
 # Ends with one line per stage and its time, also when a stage fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,6 +31,7 @@ stage() {
 stage "set-up (Debian packages)" installer/setup.sh
 stage "dev build" installer/build.sh dev
 stage "dev suite" ctest --preset dev -j "$jobs"
+stage "package: cpack on dev, installed and checked" installer/check-package.sh build/dev
 stage "asan build (ASan + UBSan)" installer/build.sh asan
 stage "asan suite: core and device" ctest --preset asan -j "$jobs" -L 'core|device'
 stage "libFuzzer targets, 10 s each" scripts/fuzz.sh 10
