@@ -23,7 +23,10 @@ hybridarm_add_test(NAME ui_model_test LABELS "unit;ui"
 
 hybridarm_add_qt_test(NAME ui_parameters_panel_test SOURCES parameters_panel_test.cpp LIBS hybridarm_ui)
 
-hybridarm_add_qt_test(NAME ui_therapist_session_test SOURCES therapist_session_test.cpp stored_session.cpp
+hybridarm_add_qt_test(NAME ui_therapist_session_test
+  SOURCES therapist_session_test.cpp session_driver.cpp stored_session.cpp LIBS hybridarm_gui)
+
+hybridarm_add_qt_test(NAME ui_quick_start_test SOURCES quick_start_test.cpp session_driver.cpp
   LIBS hybridarm_gui)
 
 # #15: the same session through the GUI's adapter and the CLI's executable, the same record.
@@ -31,3 +34,14 @@ hybridarm_add_qt_test(NAME ui_session_adapters_test SOURCES session_adapters_tes
   LIBS hybridarm_gui hybridarm_test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(ui_session_adapters_test PRIVATE HYBRIDARM_CLI="$<TARGET_FILE:hybridarm-cli>")
 add_dependencies(ui_session_adapters_test hybridarm-cli)
+
+# #19: docs/images holds the screenshots the quick start's test takes, copied by
+# scripts/update-doc-images.py; the check fails when they are missing, of another size, not shown
+# by the docs, or not that test's.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set_tests_properties(ui_quick_start_test PROPERTIES FIXTURES_SETUP doc_screenshots)
+add_test(NAME docs_images_test
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/update-doc-images.py --check
+                 --build ${PROJECT_BINARY_DIR})
+set_tests_properties(docs_images_test PROPERTIES LABELS "ui;docs" FIXTURES_REQUIRED doc_screenshots
+                     TIMEOUT 60)
