@@ -77,6 +77,12 @@ std::unique_ptr<TherapySession> TherapySession::open(SessionRequest request,
       request.duration_s > 24.0 * 3600.0) {
     throw std::invalid_argument("the session's duration must lie in [0, 86400] s");
   }
+  if (request.device == DeviceKind::kCan && request.clock != ClockMode::kRealtime) {
+    // On the simulation clock the loop would run as fast as it can against a real bus and a real
+    // arm: the exoskeleton's time is the wall clock's.
+    throw std::invalid_argument(
+        "the real exoskeleton runs on the wall clock only (hybridarm-cli: add --realtime)");
+  }
   std::unique_ptr<TherapySession> s(new TherapySession());
   s->request_ = std::move(request);
   const SessionRequest& r = s->request_;

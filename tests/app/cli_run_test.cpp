@@ -130,10 +130,15 @@ TEST(RunCommand, TheEmulatedCanPathGivesTheSimulationsFigures) {
 TEST(RunCommand, TheRealCanPlantNamesTheInterfaceItCannotOpen) {
   // The built-in profile's interface is can0. This machine's kernel has no SocketCAN at all;
   // elsewhere can0 may be missing or down: every case must name the interface and the cause.
-  const auto r = runProcess({HYBRIDARM_CLI, "run", "--plant", "can", "--mode", "robot", "--duration", "1",
-                             "--qm", "5", "--omega-max", "1"});
+  const auto r = runProcess({HYBRIDARM_CLI, "run", "--plant", "can", "--realtime", "--mode", "robot",
+                             "--duration", "1", "--qm", "5", "--omega-max", "1"});
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.err.find("can0"), std::string::npos) << r.err;
+  // Without --realtime the real bus is refused before anything is opened (#16).
+  const auto sim_clock = runProcess({HYBRIDARM_CLI, "run", "--plant", "can", "--mode", "robot",
+                                     "--duration", "1", "--qm", "5", "--omega-max", "1"});
+  EXPECT_EQ(sim_clock.exit_code, 2) << sim_clock.out;
+  EXPECT_NE(sim_clock.err.find("wall clock only"), std::string::npos) << sim_clock.err;
   const auto bad = runProcess({HYBRIDARM_CLI, "run", "--plant", "warp", "--duration", "1"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("sim, can-emulated, can"), std::string::npos) << bad.err;

@@ -148,6 +148,7 @@ TEST(SessionService, AllDevicesRunAtTheProfilesPeriodAndAnotherPeriodIsRefused) 
   EXPECT_NEAR(summary.loop_time_s, 0.5, 1e-12);
 
   r.device = DeviceKind::kCan;
+  r.clock = core::ClockMode::kRealtime;  // the real device's clock; the session never runs
   SimulationAsAnyDevice wrong(1e-3);
   try {
     (void)TherapySession::open(r, wrong);
@@ -172,6 +173,21 @@ TEST(SessionService, ABadRequestIsRefusedBeforeAnyPlantIsOpened) {
   SessionRequest stiff = robotRequest();
   stiff.controller->stiffness_nm_per_rad = 900.0;
   EXPECT_THROW((void)TherapySession::open(stiff, plants), std::invalid_argument);
+  EXPECT_EQ(plants.opened, 0);
+}
+
+// A simulated clock runs the loop as fast as it can: never against the real bus and arm.
+TEST(SessionService, TheRealDeviceIsRefusedOnTheSimulationClock) {
+  SimulationAsAnyDevice plants;
+  SessionRequest r = robotRequest();
+  r.device = DeviceKind::kCan;
+  r.clock = core::ClockMode::kSimulated;
+  try {
+    (void)TherapySession::open(r, plants);
+    ADD_FAILURE() << "the real device was opened on the simulation clock";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("wall clock only"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(plants.opened, 0);
 }
 
