@@ -62,6 +62,10 @@ void addRunOptions(QCommandLineParser& p) {
   addOption(p, "cocontraction", "Co-contraction pressure [kPa].", "KPA");
   addOption(p, "velocity-limit",
             "Supervisor's joint-velocity limit [rad/s] (default pi; the paper's sweep needs 6.5).", "W");
+  addOption(p, "interaction-limit",
+            "The interaction reflex's yield threshold for this patient [N m] (default: the "
+            "profile's, 6; it may be lowered, never raised).",
+            "NM");
   addOption(p, "json", "Print the summary as JSON.");
   addOption(p, "can-log", "With a CAN plant: record the bus traffic in this candump log.", "FILE");
   addOption(p, "db", "Record the session in this database (created if missing).", "FILE");
@@ -95,6 +99,7 @@ void readNumbers(const QCommandLineParser& p, RunRequest& r) {
   number("pb", r.pb_kpa, false);
   number("cocontraction", r.cocontraction_kpa, false);
   number("velocity-limit", r.velocity_limit_rad_s, false);
+  number("interaction-limit", r.interaction_yield_nm, false);
   number("patient-lag", r.patient_lag_s, false);
   number("patient-weakness", r.patient_weakness, false);
   number("spasm-at", r.spasm_start_s, false);

@@ -143,6 +143,7 @@ core::SessionRequest sessionRequestFor(const RunRequest& r, const core::DevicePr
   }
   s.sensor_seed = r.seed;
   s.safety.velocity_limit_rad_s = r.velocity_limit_rad_s;
+  s.safety.interaction_yield_nm = r.interaction_yield_nm;
   s.clock = r.realtime ? core::ClockMode::kRealtime : core::ClockMode::kSimulated;
   s.duration_s = r.duration_s;
   s.drive_at_start = r.start_on_session_start;

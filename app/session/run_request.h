@@ -59,6 +59,9 @@ struct RunRequest {
   /// A sweep whose peak velocity qm * omega_max exceeds it is refused, not silently limited
   /// (TherapySession::open).
   std::optional<double> velocity_limit_rad_s;
+  /// The interaction reflex's yield threshold for this patient [N m]; default: the profile's
+  /// (safety.interaction_yield_nm). Lower only: above the profile's it is refused by name.
+  std::optional<double> interaction_yield_nm;
   /// Start driving at the first cycle (headless runs); false waits for TherapyCommand::kStart.
   bool start_on_session_start = true;
 };

@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
       app::sessionRequestFor(r, profile, std::string(core::defaultProfileText()), "built-in");
   auto can = device::can::makeEmulatedCanPlant(profile, app::makeSimulation(sr));
   const auto handler = core::makeTherapyHandler(
-      sr, core::sessionSafetyLimits(profile.drivenJoint(), sr.device, sr.safety), 0);
+      sr, core::sessionSafetyLimits(profile, sr.device, sr.safety), 0);
   TimedPlant plant(*can);
   core::HeadlessRunOptions o;
   o.duration_s = duration;

@@ -42,6 +42,7 @@ std::optional<std::string> ControlFacade::applyConfig(const ControllerConfig& co
 
 std::size_t ControlFacade::drainTelemetry(std::span<TelemetrySample> out) noexcept {
   const std::size_t n = loop_.telemetry(TelemetryChannel::kUi).popBatch(out);
+  handler_.renewOperatorLease();  // the operator's screen is alive, whether samples came or not
   if (n > 0) {
     last_sample_ = out[n - 1];
     have_sample_ = true;

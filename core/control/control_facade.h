@@ -66,7 +66,8 @@ class ControlFacade {
   [[nodiscard]] std::optional<std::string> checkConfig(const ControllerConfig& config) const;
   [[nodiscard]] const ControllerConfig& lastAppliedConfig() const noexcept { return last_config_; }
 
-  /// Moves the newest telemetry into `out` (oldest first); returns how many.
+  /// Moves the newest telemetry into `out` (oldest first); returns how many. Renews the
+  /// operator's lease (TherapyHandler::renewOperatorLease): the screen that drains is alive.
   std::size_t drainTelemetry(std::span<TelemetrySample> out) noexcept;
   [[nodiscard]] FacadeStatus status() const;
 

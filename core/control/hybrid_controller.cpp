@@ -63,12 +63,31 @@ void HybridController::start(const JointSensors& measured) noexcept {
                                   measured.pb_kpa, measured.q_rad)
                       .torque_nm;
   restartTrajectory(measured.q_rad);
+  yielding_ = false;
   offset_nm_ = 0.0;
   offset_step_nm_ = 0.0;
   rebase_pending_ = false;
   ramp_ = 0.0;
   last_q_nm_ = 0.0;
   last_qe_nm_ = 0.0;
+}
+
+void HybridController::yieldToPatient() noexcept {
+  yielding_ = true;
+  offset_nm_ = 0.0;  // no bumpless blend: the reflex must stop the push within a cycle
+  offset_step_nm_ = 0.0;
+  rebase_pending_ = false;
+}
+
+void HybridController::resume(double q_rad) noexcept {
+  if (!yielding_) return;
+  yielding_ = false;
+  restartTrajectory(q_rad);
+}
+
+bool HybridController::tracking() const noexcept {
+  return !yielding_ &&
+         (config_.mode != ControlMode::kPatientInCharge || config_.stiffness_nm_per_rad > 0.0);
 }
 
 void HybridController::restartTrajectory(double from_q_rad) noexcept {
@@ -121,14 +140,15 @@ void HybridController::updatePneumatics(const JointSensors& measured, double q_c
 }
 
 double HybridController::impedanceTorque(const JointEstimate& est, const Reference& ref,
-                                         bool tracks) const noexcept {
+                                         bool tracks) noexcept {
   double qd_term = 0.0;  // Qd of (4) with the damping Bd
   if (tracks) {
     qd_term = config_.stiffness_nm_per_rad * (ref.q_rad - est.q_rad) +
               config_.damping_nms_per_rad * (ref.qd_rad_s - est.qd_rad_s);
   }
+  last_qd_nm_ = qd_term;
   double load_term = 0.0;
-  if (config_.mode == ControlMode::kAssistResist) {
+  if (config_.mode == ControlMode::kAssistResist && !yielding_) {
     const auto& r = config_.resist;
     load_term = -(r.viscous_nms_per_rad * est.qd_rad_s + r.constant_nm * std::tanh(est.qd_rad_s / r.velocity_band_rad_s));
   }
@@ -146,20 +166,30 @@ double HybridController::blended(double q_new) noexcept {
   return last_q_nm_;
 }
 
+void HybridController::coast() noexcept {
+  estimator_.coast();
+  trajectory_t_s_ += period_s_;
+}
+
 void HybridController::update(const JointSensors& measured, JointCommand& command,
                               JointControllerOutputs& outputs) noexcept {
   const auto& dt = joint_.drive_train;
   const double n = dt.gearRatio();
   const JointEstimate& est = estimator_.update(measured.q_rad);
-  const bool tracks = config_.mode != ControlMode::kPatientInCharge || config_.stiffness_nm_per_rad > 0.0;
+  const bool tracks = tracking();
   const Reference ref = tracks ? reference() : Reference{est.q_rad, est.qd_rad_s, est.qdd_rad_s2, false};
   trajectory_t_s_ += period_s_;
 
   // Feed-forward Qf = Qr (9): on the reference when the robot leads the motion, on the estimate
   // when the patient does (transparency must follow the patient, not a plan).
+  // Yielded to the patient (#16): the weight and the friction on the estimate, not its inertia:
+  // compensating the estimated acceleration would add to a spasm's push instead of giving way
+  // to it (22 N m along an 8 N m spasm, measured).
   const JointKinematics k_est{est.q_rad, est.qd_rad_s, est.qdd_rad_s2};
-  const JointKinematics k_ff =
-      config_.mode == ControlMode::kRobotInCharge ? JointKinematics{ref.q_rad, ref.qd_rad_s, ref.qdd_rad_s2} : k_est;
+  const JointKinematics k_ff = yielding_ ? JointKinematics{est.q_rad, est.qd_rad_s, 0.0}
+                               : config_.mode == ControlMode::kRobotInCharge
+                                   ? JointKinematics{ref.q_rad, ref.qd_rad_s, ref.qdd_rad_s2}
+                                   : k_est;
   const double c_drive = efficiencyFunction(powerFlowDirection(last_qe_nm_, est.qd_rad_s), dt.gearhead_efficiency);
   // (4) Q = Qd + Qf - Qh: the device has no interaction torque sensor, so the Qh term is zero,
   // as in both of the paper's simulated modes (docs/control.md).
@@ -180,12 +210,14 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
   command.enable = true;
   command.motor_torque_nm = qm;
   outputs.target_q_rad = ref.q_rad;
+  outputs.qd_nm = last_qd_nm_;
   outputs.qp_nm = qp;
   outputs.qe_nm = qe;
   outputs.qm_nm = qm;
   reportModel(measured, k_est, c_drive, qp, outputs);
   ControllerPhase phase = ControllerPhase::kFollowing;
-  if (ramp_ < 1.0 || approaching_) phase = ControllerPhase::kEngaging;
+  if (yielding_) phase = ControllerPhase::kYielded;
+  else if (ramp_ < 1.0 || approaching_) phase = ControllerPhase::kEngaging;
   else if (ref.finished) phase = ControllerPhase::kFinished;
   outputs.phase = static_cast<std::uint32_t>(phase);
 }

@@ -21,6 +21,7 @@ enum class ControllerPhase : std::uint32_t {
   kEngaging = 1,    ///< enable ramp or the approach move to the trajectory's start
   kFollowing = 2,   ///< on the trajectory (or transparent, patient in charge)
   kFinished = 3,    ///< past the trajectory's end, holding its final point
+  kYielded = 4,     ///< the interaction reflex made it yield: transparent until a resume (#16)
 };
 
 class HybridController {
@@ -39,8 +40,23 @@ class HybridController {
   /// by a minimum-jerk move from where the joint is.
   void start(const JointSensors& measured) noexcept;
 
+  /// The interaction-torque reflex (core/safety/interaction_monitor.h): stop pushing toward the
+  /// target at once, no blending (Qd of (4) zero, the feed-forward on the estimate): transparent,
+  /// as in patient in charge, until resume().
+  void yieldToPatient() noexcept;
+  /// Tracks again after a yield: the trajectory restarts where the joint is (a minimum-jerk
+  /// approach to its start when it has to); the motor is not ramped anew.
+  void resume(double q_rad) noexcept;
+  [[nodiscard]] bool yielding() const noexcept { return yielding_; }
+  /// The controller drives toward a target (robot in charge, assist, a patient-in-charge
+  /// stiffness) and is not yielding: what the reflex judges.
+  [[nodiscard]] bool tracking() const noexcept;
+
   /// One control period: fills the joint's command and the telemetry outputs.
   void update(const JointSensors& measured, JointCommand& command, JointControllerOutputs& outputs) noexcept;
+  /// A cycle without fresh sensors while driving: the estimate is predicted and the trajectory's
+  /// time advances, so the next update sees one period of motion, not two.
+  void coast() noexcept;
 
   /// Largest motor torque the controller will command: min(drive peak, gearhead limit) [N m].
   [[nodiscard]] double motorTorqueLimitNm() const noexcept { return motor_limit_nm_; }
@@ -57,7 +73,7 @@ class HybridController {
   double feedForward(const JointKinematics& k, double c) const noexcept;
   /// Qd of (4) with the damping Bd, and assist/resist's load [N m at the joint].
   [[nodiscard]] double impedanceTorque(const JointEstimate& est, const Reference& ref,
-                                       bool tracks) const noexcept;
+                                       bool tracks) noexcept;
   /// Q with the bumpless offset of a change, blended out over blend_time_s [N m].
   [[nodiscard]] double blended(double q_new) noexcept;
   /// Qr of the model and the estimate of Qh, into `outputs`.
@@ -66,6 +82,8 @@ class HybridController {
   void updatePneumatics(const JointSensors& measured, double q_command_nm, JointCommand& command) noexcept;
   void refreshLoad() noexcept;
 
+  double last_qd_nm_ = 0.0;  // Qd of the last update
+  bool yielding_ = false;
   JointParams joint_;
   JointLoads loads_;
   double gravity_m_s2_;

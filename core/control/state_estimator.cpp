@@ -23,6 +23,12 @@ JointStateEstimator::JointStateEstimator(const EstimatorParams& params, double p
 
 void JointStateEstimator::reset(double q_rad) noexcept { x_ = {q_rad, 0.0, 0.0}; }
 
+void JointStateEstimator::coast() noexcept {
+  const double t = period_s_;
+  x_.q_rad += x_.qd_rad_s * t + 0.5 * x_.qdd_rad_s2 * t * t;
+  x_.qd_rad_s += x_.qdd_rad_s2 * t;
+}
+
 const JointEstimate& JointStateEstimator::update(double q_measured_rad) noexcept {
   const double t = period_s_;
   // Predict with constant acceleration, then correct with the innovation.

@@ -29,6 +29,10 @@ class JointStateEstimator {
   /// One sample of the angle sensor; returns the updated estimate.
   const JointEstimate& update(double q_measured_rad) noexcept;
   [[nodiscard]] const JointEstimate& estimate() const noexcept { return x_; }
+  /// A period without a sample (a missed read): the prediction alone, so that the next sample's
+  /// innovation spans one period, not two (else a single miss reads as a spike of acceleration:
+  /// 80 N m in the model's Qh on the emulated CAN bus, #16).
+  void coast() noexcept;
 
   /// Observer gains (k1, k2, k3) for the triple pole p = exp(-w_o T):
   /// k1 = 1 - p^3, k2 = 1.5 (1 - p)^2 (1 + p), k3 = (1 - p)^3 (docs/control.md derives them).

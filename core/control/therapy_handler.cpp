@@ -24,6 +24,7 @@ TherapyHandler::TherapyHandler(const DeviceProfile& profile, const ControllerCon
       mailbox_(8),
       events_(nextPowerOfTwo(options.event_capacity)) {
   arm_retry_cycles_ = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(options.arm_retry_s / period_s)));
+  lease_ns_ = static_cast<std::int64_t>(std::llround(limits.watchdog.operator_lease_s * 1e9));
 }
 
 std::optional<std::string> TherapyHandler::checkConfig(const ControllerConfig& config) const {
@@ -87,19 +88,29 @@ void TherapyHandler::passiveOutputs(const JointSensors& s, JointControllerOutput
                 .torque_nm;
 }
 
+void TherapyHandler::checkOperatorLease(std::int64_t loop_time_ns) noexcept {
+  const std::uint64_t renewals = lease_renewals_.load(std::memory_order_acquire);
+  if (renewals != lease_seen_renewals_) {
+    lease_seen_renewals_ = renewals;
+    lease_seen_ns_ = loop_time_ns;
+  }
+  const bool armed = lease_ns_ > 0 && renewals > 0;
+  supervisor_.setOperatorLeaseExpired(armed && loop_time_ns - lease_seen_ns_ > lease_ns_);
+}
+
 void TherapyHandler::onCycle(const CycleInput& in, CommandFrame& out, ControllerOutputs& outputs) noexcept {
   const std::size_t j = options_.joint_index;
   const JointSensors& sensors = in.sensors->joints[j];
   pursueRunIntent(in.cycle);
+  checkOperatorLease(in.loop_time_ns);
   // A late frame still carries fresh sensors: driving on it avoids a one-cycle torque drop; the
   // supervisor counts late exchanges against its watchdog.
   const bool fresh = in.read_status == ExchangeStatus::kOk || in.read_status == ExchangeStatus::kLate;
   if (supervisor_.controllerMayDrive() && fresh) {
-    if (!driving_) controller_.start(sensors);
-    driving_ = true;
-    controller_.update(sensors, out.joints[j], outputs.joints[j]);
+    drive(sensors, out.joints[j], outputs.joints[j]);
   } else {
     driving_ = supervisor_.controllerMayDrive() && driving_;
+    if (driving_) controller_.coast();
     passiveOutputs(sensors, outputs.joints[j]);
   }
   supervisor_.apply(in, out);
@@ -110,6 +121,18 @@ void TherapyHandler::onCycle(const CycleInput& in, CommandFrame& out, Controller
   outputs.active_limits = status.active_limits;
   if (driving_) outputs.joints[j].qm_nm = out.joints[j].motor_torque_nm;  // as limited
   publish(in, out, outputs);
+}
+
+void TherapyHandler::drive(const JointSensors& sensors, JointCommand& out,
+                           JointControllerOutputs& outputs) noexcept {
+  if (!driving_) controller_.start(sensors);
+  driving_ = true;
+  // The reflex's verdict of the last cycle (interaction_monitor.h): yield at once, or track again
+  // after the therapist's resume.
+  if (supervisor_.yielding() && !controller_.yielding()) controller_.yieldToPatient();
+  if (!supervisor_.yielding() && controller_.yielding()) controller_.resume(sensors.q_rad);
+  controller_.update(sensors, out, outputs);
+  supervisor_.observeInteraction(outputs.qh_estimate_nm, outputs.qd_nm, controller_.tracking());
 }
 
 void TherapyHandler::publish(const CycleInput& in, const CommandFrame& out, const ControllerOutputs& outputs) noexcept {

@@ -7,6 +7,7 @@
 /// no lock, no throw); submitConfig(), events() consumer side and blackBox() consumer side from
 /// one non-real-time thread (the session facade). The constructor throws std::invalid_argument.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -55,6 +56,12 @@ class TherapyHandler final : public CycleHandler {
   /// it was refused (invalid, or the mailbox full), nullopt when queued.
   std::optional<std::string> submitConfig(const ControllerConfig& config);
   [[nodiscard]] SpscRing<SupervisorEvent>& events() noexcept { return events_; }
+  /// The operator's screen took telemetry (ControlFacade::drainTelemetry()). The first call arms
+  /// the lease; then, while the device drives, no renewal seen for longer than
+  /// SafetyLimits::watchdog.operator_lease_s of loop time is a fault (0: no lease). The control
+  /// cycle notes the loop time at which it sees the count change, so a backlog in the telemetry
+  /// queue does not age a renewal. Any thread; one atomic increment.
+  void renewOperatorLease() noexcept { lease_renewals_.fetch_add(1, std::memory_order_release); }
   [[nodiscard]] BlackBox& blackBox() noexcept { return black_box_; }
   [[nodiscard]] const JointProfile& joint() const noexcept { return joint_; }
 
@@ -69,8 +76,10 @@ class TherapyHandler final : public CycleHandler {
   [[nodiscard]] const HybridController& controller() const noexcept { return controller_; }
 
  private:
+  void checkOperatorLease(std::int64_t loop_time_ns) noexcept;
   void pursueRunIntent(std::uint64_t cycle) noexcept;
   void passiveOutputs(const JointSensors& s, JointControllerOutputs& o) const noexcept;
+  void drive(const JointSensors& sensors, JointCommand& out, JointControllerOutputs& outputs) noexcept;
   void publish(const CycleInput& in, const CommandFrame& out, const ControllerOutputs& outputs) noexcept;
 
   JointProfile joint_;
@@ -80,6 +89,10 @@ class TherapyHandler final : public CycleHandler {
   BlackBox black_box_;
   SpscRing<ControllerConfig> mailbox_;
   SpscRing<SupervisorEvent> events_;
+  std::atomic<std::uint64_t> lease_renewals_{0};  // 0: no operator screen has taken telemetry
+  std::uint64_t lease_seen_renewals_ = 0;          // control thread only
+  std::int64_t lease_seen_ns_ = 0;                 // loop time it saw the last renewal
+  std::int64_t lease_ns_ = 0;
   bool run_intent_ = false;
   bool driving_ = false;
   std::uint64_t next_arm_cycle_ = 0;

@@ -303,6 +303,33 @@ CanNodeProfile readCanNode(ObjectReader& parent, std::string_view key, std::stri
   return n;
 }
 
+ProfileSafety readSafety(ObjectReader& parent, std::string_view source) {
+  ObjectReader r(parent.require("safety", "an object"), "safety", source);
+  ProfileSafety s;
+  const auto number = [&r](std::string_view key, double& into, const Range& range, std::string_view unit,
+                           double scale) {
+    if (r.has(key)) into = scale * r.number(key, range, unit);
+  };
+  const auto count = [&r](std::string_view key, std::uint32_t& into) {
+    if (r.has(key)) into = static_cast<std::uint32_t>(r.integer(key, 1, 10000));
+  };
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  number("velocity_limit_max_deg_s", s.velocity_limit_max_rad_s, {30.0, 720.0}, "deg/s", kDeg);
+  number("interaction_yield_nm", s.interaction_yield_nm, {0.5, 20.0}, "N m", 1.0);
+  number("interaction_stop_nm", s.interaction_stop_nm, {0.5, 30.0}, "N m", 1.0);
+  number("interaction_persist_ms", s.interaction_persist_s, {10.0, 5000.0}, "ms", 1e-3);
+  number("watchdog_window_ms", s.watchdog_window_s, {10.0, 10000.0}, "ms", 1e-3);
+  count("watchdog_bad_exchanges_per_window", s.watchdog_bad_exchanges_per_window);
+  count("watchdog_overruns_per_window", s.watchdog_overruns_per_window);
+  number("position_disagreement_deg", s.position_disagreement_rad, {0.2, 20.0}, "deg", kDeg);
+  number("operator_lease_ms", s.operator_lease_s, {100.0, 5000.0}, "ms", 1e-3);
+  if (s.interaction_stop_nm <= s.interaction_yield_nm) {
+    r.fail("safety.interaction_stop_nm", "must exceed interaction_yield_nm: the safe stop comes after the yield");
+  }
+  r.rejectUnknown();
+  return s;
+}
+
 CanProfile readCan(ObjectReader& parent, std::string_view source) {
   ObjectReader r(parent.require("can", "an object"), "can", source);
   CanProfile c;
@@ -407,6 +434,7 @@ DeviceProfile parseProfile(std::string_view json_text, std::string_view source) 
     }
     p.joints.push_back(std::move(j));
   }
+  if (r.has("safety")) p.safety = readSafety(r, source);
   if (r.has("can")) p.can = readCan(r, source);
   r.rejectUnknown();
   return p;

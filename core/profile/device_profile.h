@@ -39,6 +39,34 @@ struct JointProfile {
   JointLoads loads;
 };
 
+/// The profile's "safety" section (optional, and every field in it; docs/safety.md): the ratings
+/// that bound what a session may set, and the thresholds the device's builder, not the code,
+/// decides. Each is itself bounded by parseProfile() (the ranges below).
+struct ProfileSafety {
+  /// The highest joint-velocity limit a session may set [rad/s]: "velocity_limit_max_deg_s",
+  /// 30..720 (400).
+  double velocity_limit_max_rad_s = 400.0 * 3.14159265358979323846 / 180.0;
+  /// The interaction-torque reflex (docs/safety.md "The interaction-torque reflex") [N m at the
+  /// joint]: "interaction_yield_nm" 0.5..20 (6), the default and the ceiling of a patient's
+  /// threshold; "interaction_stop_nm" above it ..30 (12), a safe stop at once; above the threshold
+  /// "interaction_persist_ms" 10..5000 (500) after yielding, a safe stop.
+  double interaction_yield_nm = 6.0;
+  double interaction_stop_nm = 12.0;
+  double interaction_persist_s = 0.5;
+  /// The watchdogs' sliding windows: "watchdog_window_ms" 10..10000 (1000), and at most
+  /// "watchdog_bad_exchanges_per_window" missed or late exchanges and
+  /// "watchdog_overruns_per_window" overruns in any one window, each 1..10000 (20).
+  double watchdog_window_s = 1.0;
+  std::uint32_t watchdog_bad_exchanges_per_window = 20;
+  std::uint32_t watchdog_overruns_per_window = 20;
+  /// The joint encoder against the drive's motor position through the gear ratio, belt compliance
+  /// allowed for: "position_disagreement_deg" 0.2..20 (2).
+  double position_disagreement_rad = 2.0 * 3.14159265358979323846 / 180.0;
+  /// The operator interface's lease: a session whose screen stops taking telemetry this long is
+  /// stopped, "operator_lease_ms" 100..5000 (500).
+  double operator_lease_s = 0.5;
+};
+
 struct DeviceProfile {
   std::string name;
   std::string description;
@@ -47,6 +75,7 @@ struct DeviceProfile {
   /// file (0.5 .. 10 ms; 1 ms when absent).
   double control_period_s = 1e-3;
   std::vector<JointProfile> joints;  ///< 1..4 joints; the paper parameterises J2 only
+  ProfileSafety safety;              ///< the "safety" section (optional)
   std::optional<CanProfile> can;     ///< the "can" section (optional; needed by --plant can)
 
   /// The joint called `name`, or nullptr.

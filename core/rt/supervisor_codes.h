@@ -32,9 +32,13 @@ enum class FaultCode : std::uint8_t {
   kJointOverspeed,     ///< the supervisor's velocity estimate above the fault threshold
   kControllerOutput,   ///< the controller's command non-finite or with an invalid mode
   kPneumaticHold,      ///< a bundle's valves keep working while the joint is still (detail: 1 a, 2 b)
+  // Added in #16, after the others so that recorded codes keep their meaning.
+  kInteractionTorque,  ///< the patient pushed against the device beyond its reflex's stop
+  kOperatorLease,      ///< the operator's screen stopped taking telemetry while the device drove
+  kPositionDisagreement,  ///< the joint encoder and the motor's position disagree (detail: 1 frozen)
 };
 
-inline constexpr std::size_t kFaultCodeCount = 17;
+inline constexpr std::size_t kFaultCodeCount = 20;
 
 /// The bit of `code` in a condition mask (SupervisorStatus::conditions); 0 for kNone.
 [[nodiscard]] constexpr std::uint32_t faultBit(FaultCode code) noexcept {

@@ -23,6 +23,7 @@ struct JointControllerOutputs {
   double qe_nm = 0.0;           ///< Qe (5)/(15), torque asked of the electric drive at the joint
   double qm_nm = 0.0;           ///< Qm (16), the same at the motor axis
   double qh_estimate_nm = 0.0;  ///< the controller's estimate of the patient's torque Qh (14)
+  double qd_nm = 0.0;           ///< Qd of (4): the torque commanded toward the target (impedance)
   std::uint32_t phase = 0;      ///< handler-defined (the controller's phase); 0 when idle
 };
 

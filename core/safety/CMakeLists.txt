@@ -2,6 +2,7 @@
 # the models, the plant interface and the loop's CycleInput/TelemetrySample.
 add_library(hybridarm_safety STATIC
   fault_code.cpp
+  interaction_monitor.cpp
   safety_limits.cpp
   safety_limits_json.cpp
   supervisor_status.cpp

@@ -67,6 +67,17 @@ constexpr std::array<FaultText, kFaultCodeCount> kTexts{{
      "A muscle does not keep its air while the arm is still (a leak, or a valve that does not "
      "close), so the device was stopped. Check the air hoses and their connections; if it "
      "happens again, ask a technician to check the valves."},
+    {"interaction_torque",
+     "The patient pushed against the exoskeleton harder than allowed, so it stopped pushing and "
+     "switched its motor off gently; the air muscles are holding the arm. Check the patient and "
+     "the exercise settings (a lower stiffness or a slower motion), then press Reset."},
+    {"operator_lease",
+     "This screen stopped responding while the exoskeleton was moving the arm, so the device "
+     "was stopped. When the screen responds again, check the patient, then press Reset."},
+    {"position_disagreement",
+     "The joint's angle sensor and the motor's own position disagree (a sensor that froze or a "
+     "belt that slipped), so the device was stopped. Do not continue the session; ask a "
+     "technician to check the angle sensor and the belt."},
 }};
 
 }  // namespace

@@ -45,6 +45,7 @@ constexpr double kBrakeSaturationRadS = 1.0;
 constexpr double kRampTimeS = 0.2;
 constexpr double kHoldTimeS = 3.0;
 constexpr double kVentOpening = 0.05;
+constexpr double kInteractionFilterHz = 40.0;
 
 std::string describe(std::string_view field, double value) {
   std::ostringstream s;
@@ -135,6 +136,7 @@ void validatePlausibility(const PlausibilityLimits& p, const PressureLimits& pre
   positive("plausibility.max_pressure_rate_kpa_s", p.max_pressure_rate_kpa_s);
   atLeastOne("plausibility.frozen_cycles", p.frozen_cycles);
   positive("plausibility.frozen_torque_nm", p.frozen_torque_nm);
+  positive("plausibility.position_disagreement_rad", p.position_disagreement_rad);
   atLeastOne("plausibility.stale_cycles", p.stale_cycles);
   atLeastOne("plausibility.arm_plausible_frames", p.arm_plausible_frames);
 }
@@ -154,6 +156,20 @@ void validateWatchdog(const WatchdogLimits& w) {
   atLeastOne("watchdog.max_bad_exchanges", w.max_bad_exchanges);
   atLeastOne("watchdog.max_overrun_cycles", w.max_overrun_cycles);
   atLeastOne("watchdog.max_skipped_deadlines", w.max_skipped_deadlines);
+  positive("watchdog.window_s", w.window_s);
+  atLeastOne("watchdog.max_bad_in_window", w.max_bad_in_window);
+  atLeastOne("watchdog.max_overruns_in_window", w.max_overruns_in_window);
+  require(std::isfinite(w.operator_lease_s) && w.operator_lease_s >= 0.0, "watchdog.operator_lease_s",
+          w.operator_lease_s, "finite and >= 0 (0: no operator lease, the simulation clock)");
+}
+
+void validateInteraction(const InteractionLimits& i, const TorqueLimits& t) {
+  require(std::isfinite(i.yield_nm) && i.yield_nm > 0.0 && i.yield_nm <= t.joint_torque_nm,
+          "interaction.yield_nm", i.yield_nm, "in (0, torque.joint_torque_nm]");
+  require(std::isfinite(i.stop_nm) && i.stop_nm > i.yield_nm, "interaction.stop_nm", i.stop_nm,
+          "finite and above interaction.yield_nm");
+  positive("interaction.persist_s", i.persist_s);
+  positive("interaction.filter_hz", i.filter_hz);
 }
 
 void validateSafeState(const SafeStateParams& s) {
@@ -233,7 +249,7 @@ RangeLimits defaultRangeLimits(const JointProfile& joint, double joint_torque_nm
   return r;
 }
 
-PlausibilityLimits defaultPlausibility(double max_pressure_kpa) {
+PlausibilityLimits defaultPlausibility(double max_pressure_kpa, const ProfileSafety& safety) {
   PlausibilityLimits p;
   p.angle_margin_rad = degToRad(kAngleMarginDeg);
   p.pressure_min_kpa = kPressureMinKpa;
@@ -244,6 +260,7 @@ PlausibilityLimits defaultPlausibility(double max_pressure_kpa) {
   p.frozen_torque_nm = kFrozenTorqueNm;
   p.stale_cycles = kStaleCycles;
   p.arm_plausible_frames = kArmPlausibleFrames;
+  p.position_disagreement_rad = safety.position_disagreement_rad;
   return p;
 }
 
@@ -265,7 +282,7 @@ SafeStateParams defaultSafeState(double joint_torque_nm) {
 
 }  // namespace
 
-SafetyLimits defaultSafetyLimits(const JointProfile& joint) {
+SafetyLimits defaultSafetyLimits(const JointProfile& joint, const ProfileSafety& safety) {
   SafetyLimits l;
   l.torque = defaultTorqueLimits(joint.params.drive_train);
   l.range = defaultRangeLimits(joint, l.torque.joint_torque_nm);
@@ -282,9 +299,18 @@ SafetyLimits defaultSafetyLimits(const JointProfile& joint) {
   l.pressure.fault_margin_kpa =
       kPressureFaultFraction * std::max(l.pressure.max_a_kpa, l.pressure.max_b_kpa);
   l.pressure.relief_exhaust_opening = 1.0;
-  l.plausibility = defaultPlausibility(std::max(l.pressure.max_a_kpa, l.pressure.max_b_kpa));
-  l.watchdog = {kMaxBadExchanges, kMaxOverrunCycles, kMaxSkippedDeadlines};
+  l.plausibility =
+      defaultPlausibility(std::max(l.pressure.max_a_kpa, l.pressure.max_b_kpa), safety);
+  l.watchdog = {kMaxBadExchanges,
+                kMaxOverrunCycles,
+                kMaxSkippedDeadlines,
+                safety.watchdog_window_s,
+                safety.watchdog_bad_exchanges_per_window,
+                safety.watchdog_overruns_per_window,
+                safety.operator_lease_s};
   l.safe_state = defaultSafeState(l.torque.joint_torque_nm);
+  l.interaction = {safety.interaction_yield_nm, safety.interaction_stop_nm,
+                   safety.interaction_persist_s, kInteractionFilterHz};
   return l;
 }
 
@@ -297,6 +323,7 @@ void validate(const SafetyLimits& l) {
   validateWatchdog(l.watchdog);
   validatePneumaticHold(l.pneumatic_hold);
   validateSafeState(l.safe_state);
+  validateInteraction(l.interaction, l.torque);
 }
 
 void validateForJoint(const SafetyLimits& l, const JointProfile& joint) {

@@ -78,6 +78,10 @@ struct PlausibilityLimits {
   double frozen_torque_nm = 0.0;           ///< ... while the sent motor torque is at least this
   std::uint32_t stale_cycles = 0;          ///< successful reads in a row without a new sequence
   std::uint32_t arm_plausible_frames = 0;  ///< plausible frames in a row needed to arm
+  /// The joint encoder against the drive's motor position through the gear ratio (#16): their
+  /// disagreement beyond this, or the encoder standing still while the motor turns this far, a
+  /// fault [rad at the joint].
+  double position_disagreement_rad = 0.0;
 };
 
 /// Rule 16: a bundle that does not hold its pressure (pneumatic_hold_monitor.h). In-class defaults
@@ -95,6 +99,27 @@ struct WatchdogLimits {
   std::uint32_t max_bad_exchanges = 0;      ///< missed or late reads/writes in a row
   std::uint32_t max_overrun_cycles = 0;     ///< cycles in a row that follow skipped deadlines
   std::uint32_t max_skipped_deadlines = 0;  ///< deadlines skipped in a single gap
+  /// Sliding windows (#16): at most this many bad exchanges, and overruns, in any window of
+  /// window_s, whether in a row or not (at most kMaxWatchdogWindowCycles periods long).
+  double window_s = 0.0;
+  std::uint32_t max_bad_in_window = 0;
+  std::uint32_t max_overruns_in_window = 0;
+  /// The operator interface's lease [s]: no telemetry taken this long while driving, a fault;
+  /// 0: no lease (the simulation clock, whose time is nobody's).
+  double operator_lease_s = 0.0;
+};
+
+/// The longest sliding window the watchdog keeps, in control periods.
+inline constexpr std::uint32_t kMaxWatchdogWindowCycles = 16384;
+
+/// The interaction-torque reflex (docs/safety.md "The interaction-torque reflex"), on the
+/// controller's estimate of Qh filtered at filter_hz and on the torque it commands toward the
+/// target, while the device tracks a target [N m at the joint, s, Hz].
+struct InteractionLimits {
+  double yield_nm = 0.0;    ///< above it the device yields: stiffness to zero, transparent
+  double stop_nm = 0.0;     ///< above it: a safe stop (FaultCode::kInteractionTorque)
+  double persist_s = 0.0;   ///< still above yield_nm this long after yielding: a safe stop
+  double filter_hz = 0.0;   ///< first-order low-pass on the estimate
 };
 
 /// How the e-stop stops the motor (docs/safety.md "The e-stop").
@@ -125,11 +150,14 @@ struct SafetyLimits {
   WatchdogLimits watchdog;
   SafeStateParams safe_state;
   PneumaticHoldLimits pneumatic_hold;
+  InteractionLimits interaction;
 };
 
-/// The defaults for `joint`, each derived as docs/safety.md documents. No throw for a profile
-/// that parseProfile() accepted.
-[[nodiscard]] SafetyLimits defaultSafetyLimits(const JointProfile& joint);
+/// The defaults for `joint`, each derived as docs/safety.md documents, the profile's safety
+/// section's thresholds (`safety`) taken as they are. No throw for a profile that parseProfile()
+/// accepted.
+[[nodiscard]] SafetyLimits defaultSafetyLimits(const JointProfile& joint,
+                                               const ProfileSafety& safety = {});
 
 /// Checks every field on its own and against the others (soft inside hard, limit below fault,
 /// nominal at most peak). Throws std::invalid_argument whose what() names the field as

@@ -12,9 +12,10 @@ static_assert(sizeof(RangeLimits) == 7 * sizeof(double));
 static_assert(sizeof(VelocityLimits) == 4 * sizeof(double));
 static_assert(sizeof(TorqueLimits) == 7 * sizeof(double));          // 6 doubles, 1 count, padding
 static_assert(sizeof(PressureLimits) == 5 * sizeof(double));
-static_assert(sizeof(PlausibilityLimits) == 8 * sizeof(double));    // 6 doubles, 3 counts, padding
+static_assert(sizeof(PlausibilityLimits) == 9 * sizeof(double));    // 7 doubles, 3 counts, padding
 static_assert(sizeof(PneumaticHoldLimits) == 5 * sizeof(double));   // 4 doubles, 1 count, padding
-static_assert(sizeof(WatchdogLimits) == 3 * sizeof(std::uint32_t));
+static_assert(sizeof(WatchdogLimits) == 5 * sizeof(double));   // 5 counts, 2 durations, padding
+static_assert(sizeof(InteractionLimits) == 4 * sizeof(double));
 static_assert(sizeof(SafeStateParams) == 8 * sizeof(double));       // 7 doubles, the reaction
 NLOHMANN_JSON_SERIALIZE_ENUM(EmergencyStopReaction,
                              {{EmergencyStopReaction::kBrakeThenRamp, "brake_then_ramp"},
@@ -32,16 +33,18 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PressureLimits, max_a_kpa, max_b_kpa, relief_
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PlausibilityLimits, angle_margin_rad, pressure_min_kpa,
                                    pressure_max_kpa, max_angle_rate_rad_s,
                                    max_pressure_rate_kpa_s, frozen_cycles, frozen_torque_nm,
-                                   stale_cycles, arm_plausible_frames)
+                                   stale_cycles, arm_plausible_frames, position_disagreement_rad)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PneumaticHoldLimits, still_velocity_rad_s, settle_s, window_s,
                                    max_valve_activity_s, windows)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(WatchdogLimits, max_bad_exchanges, max_overrun_cycles,
-                                   max_skipped_deadlines)
+                                   max_skipped_deadlines, window_s, max_bad_in_window,
+                                   max_overruns_in_window, operator_lease_s)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(InteractionLimits, yield_nm, stop_nm, persist_s, filter_hz)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SafeStateParams, brake_time_s, brake_damping_nms_per_rad,
                                    stopped_velocity_rad_s, still_time_s, ramp_time_s, hold_time_s,
                                    vent_exhaust_opening, emergency_stop)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SafetyLimits, range, velocity, torque, pressure, plausibility,
-                                   watchdog, safe_state, pneumatic_hold)
+                                   watchdog, safe_state, pneumatic_hold, interaction)
 
 nlohmann::json safetyLimitsJson(const SafetyLimits& limits) { return limits; }
 

@@ -11,12 +11,15 @@ namespace {
 // Which conditions trip in which states (docs/safety.md "State machine"): the motion rules
 // only while the device drives (a therapist may move a disabled arm by hand), the controller's
 // command only while it is used.
-constexpr std::uint32_t kMotionConditions =
-    faultBit(FaultCode::kJointHardLimit) | faultBit(FaultCode::kJointOverspeed);
-// The controller's command and rule 16 (a bundle that does not hold) judge the controller's
-// work: only while it drives.
-constexpr std::uint32_t kControllerCondition =
-    faultBit(FaultCode::kControllerOutput) | faultBit(FaultCode::kPneumaticHold);
+// The operator's lease too: a screen that stops while nothing moves harms no one.
+constexpr std::uint32_t kMotionConditions = faultBit(FaultCode::kJointHardLimit) |
+                                            faultBit(FaultCode::kJointOverspeed) |
+                                            faultBit(FaultCode::kOperatorLease);
+// The controller's command, rule 16 (a bundle that does not hold) and the interaction reflex
+// judge the controller's work: only while it drives.
+constexpr std::uint32_t kControllerCondition = faultBit(FaultCode::kControllerOutput) |
+                                               faultBit(FaultCode::kPneumaticHold) |
+                                               faultBit(FaultCode::kInteractionTorque);
 constexpr std::uint32_t kAlwaysConditions =
     ((1U << kFaultCodeCount) - 2U) & ~kMotionConditions & ~kControllerCondition;
 constexpr std::uint32_t kCutConditions =
@@ -72,12 +75,21 @@ SafetySupervisor::SafetySupervisor(const JointProfile& joint, const SafetyLimits
       limiter_(limits, joint.params.drive_train),
       gear_ratio_(joint.params.drive_train.gearRatio()),
       safe_(limits.safe_state, limits.torque.motor_peak_nm, period_s),
-      hold_(limits.pneumatic_hold, period_s) {
+      hold_(limits.pneumatic_hold, period_s),
+      interaction_(limits.interaction, period_s) {
   status_.phase = safe_.phase();
 }
 
 void SafetySupervisor::request(SupervisorRequest r) noexcept {
   if (r != SupervisorRequest::kNone) pending_ = static_cast<std::uint8_t>(pending_ | requestBit(r));
+}
+
+void SafetySupervisor::observeInteraction(double qh_estimate_nm, double push_nm,
+                                          bool tracking) noexcept {
+  observed_qh_nm_ = qh_estimate_nm;
+  observed_push_nm_ = push_nm;
+  observed_tracking_ = tracking;
+  observed_ = true;
 }
 
 void SafetySupervisor::apply(const CycleInput& in, CommandFrame& cmd) noexcept {
@@ -139,7 +151,27 @@ std::uint32_t SafetySupervisor::evaluate(const CycleInput& in, const CommandFram
     hold_detail_ = bundle;
     c |= faultBit(FaultCode::kPneumaticHold);
   }
+  c |= assessInteraction(in.read_status);
+  if (lease_expired_) c |= faultBit(FaultCode::kOperatorLease);
   return c;
+}
+
+std::uint32_t SafetySupervisor::assessInteraction(ExchangeStatus read_status) noexcept {
+  // A late or missed frame is not a sample of the patient's torque: the estimate's derivatives
+  // jump when the frames resume, so the reflex holds its filter for a settling time (the watchdog
+  // judges the exchange itself).
+  const bool sample_ok = observed_ && read_status == ExchangeStatus::kOk;
+  const std::uint32_t walls =
+      limitBit(SafetyLimit::kSoftWallLower) | limitBit(SafetyLimit::kSoftWallUpper);
+  const bool wall_acting = (status_.active_limits & walls) != 0;  // last cycle's
+  const InteractionAssessment ia = interaction_.assess(
+      {observed_qh_nm_, observed_push_nm_, observed_tracking_, sample_ok, wall_acting},
+      state_ == SupervisorState::kRunning);
+  observed_qh_nm_ = 0.0;  // what the controller does not report again next cycle is not judged
+  observed_push_nm_ = 0.0;
+  observed_tracking_ = false;
+  observed_ = false;
+  return ia.stop ? faultBit(FaultCode::kInteractionTorque) : 0U;
 }
 
 void SafetySupervisor::trip(std::uint32_t conditions) noexcept {
@@ -160,7 +192,12 @@ void SafetySupervisor::trip(std::uint32_t conditions) noexcept {
     return;
   }
   const FaultCode code = firstFault(t);
-  safe_.engage(SafeStateGoal::kVent, sent_torque_nm_, cut ? StopKind::kCut : StopKind::kBrake);
+  // The interaction fault ramps without the brake: the patient moves the arm, and a damper would
+  // push back on them.
+  const StopKind kind = cut                                    ? StopKind::kCut
+                        : code == FaultCode::kInteractionTorque ? StopKind::kRamp
+                                                                : StopKind::kBrake;
+  safe_.engage(SafeStateGoal::kVent, sent_torque_nm_, kind);
   status_.fault = code;
   status_.fault_detail = detailFor(code);
   status_.fault_conditions = t;
@@ -243,9 +280,10 @@ void SafetySupervisor::acceptArm(std::uint32_t blocking) noexcept {
 
 void SafetySupervisor::acceptStart(std::uint32_t conditions) noexcept {
   const SensorAssessment& a = sensors_.last();
-  if (state_ != SupervisorState::kReady) {
-    if (state_ != SupervisorState::kRunning)
-      reject(SupervisorRequest::kStart, RejectReason::kWrongState);
+  if (state_ == SupervisorState::kRunning) {
+    interaction_.release();  // a resume after a yield; otherwise nothing to do
+  } else if (state_ != SupervisorState::kReady) {
+    reject(SupervisorRequest::kStart, RejectReason::kWrongState);
   } else if ((conditions & ~kMotionConditions) != 0) {
     reject(SupervisorRequest::kStart, RejectReason::kConditionActive,
            firstFault(conditions & ~kMotionConditions));
@@ -277,6 +315,7 @@ void SafetySupervisor::command(CommandFrame& cmd) noexcept {
   if (state_ == SupervisorState::kRunning) {
     const SensorAssessment& a = sensors_.last();
     bits |= limiter_.limit({a.q_rad, a.qd_rad_s, a.pa_kpa, a.pb_kpa}, thermal_.limitNm(), jc);
+    if (interaction_.yielding()) bits |= limitBit(SafetyLimit::kInteractionYield);
   } else {
     if (safe_.step(jc, brakeDemand())) {
       SupervisorEvent e;

@@ -27,6 +27,7 @@
 #include "core/rt/cycle_handler.h"
 #include "core/safety/command_limiter.h"
 #include "core/safety/exchange_watchdog.h"
+#include "core/safety/interaction_monitor.h"
 #include "core/safety/motor_thermal_budget.h"
 #include "core/safety/safe_state_sequencer.h"
 #include "core/safety/safety_limits.h"
@@ -41,8 +42,15 @@ class SafetySupervisor {
   SafetySupervisor(const JointProfile& joint, const SafetyLimits& limits, double period_s,
                    std::size_t joint_index = 0);
 
-  /// Queues a request for the next apply().
+  /// Queues a request for the next apply(). kStart while Running ends a yield (a resume).
   void request(SupervisorRequest r) noexcept;
+  /// This cycle's interaction, from the controller, before apply(): its estimate of Qh, the
+  /// torque it commands toward its target, and whether it tracks one (the reflex judges only
+  /// then). Not called: nothing is judged.
+  void observeInteraction(double qh_estimate_nm, double push_nm, bool tracking) noexcept;
+  /// The operator's lease, before apply(): true when the operator's screen has not taken
+  /// telemetry for longer than the lease. A fault while the device drives.
+  void setOperatorLeaseExpired(bool expired) noexcept { lease_expired_ = expired; }
   /// Checks this cycle's sensors, exchanges, timing and the controller's command, then edits
   /// `cmd` in place.
   void apply(const CycleInput& in, CommandFrame& cmd) noexcept;
@@ -52,6 +60,8 @@ class SafetySupervisor {
     return state_ == SupervisorState::kRunning;
   }
   [[nodiscard]] SupervisorState state() const noexcept { return state_; }
+  /// The reflex has made the device yield (Running, transparent) until a resume.
+  [[nodiscard]] bool yielding() const noexcept { return interaction_.yielding(); }
   /// As of the last apply().
   [[nodiscard]] const SupervisorStatus& status() const noexcept { return status_; }
   [[nodiscard]] const SafetyLimits& limits() const noexcept { return limits_; }
@@ -59,6 +69,7 @@ class SafetySupervisor {
 
  private:
   [[nodiscard]] std::uint32_t evaluate(const CycleInput& in, const CommandFrame& cmd) noexcept;
+  [[nodiscard]] std::uint32_t assessInteraction(ExchangeStatus read_status) noexcept;
   void trip(std::uint32_t conditions) noexcept;
   void processRequests(std::uint32_t conditions) noexcept;
   void acceptReset(std::uint32_t blocking) noexcept;
@@ -97,6 +108,12 @@ class SafetySupervisor {
   bool sent_relief_ = false;  // ... while the supervisor relieved a bundle
   PneumaticHoldMonitor hold_;
   std::uint32_t hold_detail_ = 0;  // the bundle rule 16 found
+  InteractionMonitor interaction_;
+  double observed_qh_nm_ = 0.0;    // observeInteraction(), for this cycle
+  double observed_push_nm_ = 0.0;
+  bool observed_tracking_ = false;
+  bool observed_ = false;
+  bool lease_expired_ = false;
 };
 
 }  // namespace hybridarm::core

@@ -34,7 +34,8 @@ std::string_view limitName(SafetyLimit limit) noexcept {
   static constexpr std::array<std::string_view, kSafetyLimitCount> kNames{
       "soft_wall_lower",   "soft_wall_upper",   "wall_pneumatic",    "velocity",
       "joint_torque",      "motor_peak",        "motor_thermal",     "valve_opening",
-      "pressure_setpoint", "pressure_relief_a", "pressure_relief_b", "unsupervised_joint"};
+      "pressure_setpoint", "pressure_relief_a", "pressure_relief_b", "unsupervised_joint",
+      "interaction_yield"};
   return pick(kNames, static_cast<std::size_t>(limit));
 }
 

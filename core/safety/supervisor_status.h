@@ -47,9 +47,10 @@ enum class SafetyLimit : std::uint8_t {
   kPressureReliefA,    ///< bundle a above its maximum: inlet closed, exhaust opened
   kPressureReliefB,    ///< bundle b above its maximum
   kUnsupervisedJoint,  ///< a command to a joint this supervisor does not watch was withheld
+  kInteractionYield,   ///< the interaction-torque reflex: the device yielded to the patient (#16)
 };
 
-inline constexpr std::size_t kSafetyLimitCount = 12;
+inline constexpr std::size_t kSafetyLimitCount = 13;
 
 [[nodiscard]] constexpr std::uint32_t limitBit(SafetyLimit limit) noexcept {
   return 1U << static_cast<unsigned>(limit);

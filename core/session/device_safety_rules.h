@@ -20,14 +20,18 @@ struct DeviceSafetyRule {
   /// The cycle-timing watchdog's counts are raised to at least these (0: the default stands).
   std::uint32_t min_overrun_cycles = 0;
   std::uint32_t min_skipped_deadlines = 0;
+  /// ... and the overruns allowed in one sliding window to at least this (0: the profile's).
+  std::uint32_t min_overruns_in_window = 0;
 };
 
 /// The rule for a device kind.
 [[nodiscard]] const DeviceSafetyRule& safetyRuleFor(DeviceKind kind) noexcept;
 
-/// The limits of a session on `device` for `joint`: defaults, the device's rule, the overrides.
-/// Throws std::invalid_argument naming the field when the result is not valid for the joint.
-[[nodiscard]] SafetyLimits sessionSafetyLimits(const JointProfile& joint, DeviceKind device,
+/// The limits of a session on `device` for the profile's driven joint: the profile's defaults and
+/// safety section, the device's rule, the overrides. An override beyond the profile's ceiling
+/// (velocity_limit_max_deg_s, interaction_yield_nm) or not valid for the joint throws
+/// std::invalid_argument naming the field, its value and what is allowed.
+[[nodiscard]] SafetyLimits sessionSafetyLimits(const DeviceProfile& profile, DeviceKind device,
                                                const SafetyOverrides& overrides);
 
 }  // namespace hybridarm::core

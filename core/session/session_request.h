@@ -93,6 +93,9 @@ struct SimulationStart {
 struct SafetyOverrides {
   /// The supervisor's joint-velocity limit [rad/s]; the fault threshold follows at 1.5 times it.
   std::optional<double> velocity_limit_rad_s;
+  /// The interaction-torque reflex's yield threshold for this patient [N m at the joint], at most
+  /// the profile's interaction_yield_nm (the default).
+  std::optional<double> interaction_yield_nm;
 };
 
 /// For whom the session is recorded; no store: not recorded.

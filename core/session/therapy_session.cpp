@@ -92,7 +92,11 @@ std::unique_ptr<TherapySession> TherapySession::open(SessionRequest request,
   if (r.controller) {
     if (auto why = checkControllerConfig(*r.controller, s->joint_)) throw std::invalid_argument(*why);
   }
-  s->limits_ = sessionSafetyLimits(s->joint_, r.device, r.safety);
+  s->limits_ = sessionSafetyLimits(r.profile, r.device, r.safety);
+  // The operator lease guards a screen that froze while a patient's arm moves in real time; on
+  // the simulation clock the loop's time runs as fast as the machine allows and is nobody's: the
+  // lease is off, and the record says so (operator_lease_s 0).
+  if (r.clock == ClockMode::kSimulated) s->limits_.watchdog.operator_lease_s = 0.0;
   if (r.controller) checkTrajectoryAgainstLimits(*r.controller, s->limits_);
   s->rule_ = &safetyRuleFor(r.device);
   s->profile_sha256_ = core::profileSha256(r.profile_text);

@@ -159,6 +159,8 @@ constexpr std::array kChannels{
                sizeof(double), "the controller's estimate of the patient's torque Qh (14)"),
     jointField("phase", "-", T::kU64, kOutputJoints + offsetof(JointControllerOutputs, phase), kJo,
                sizeof(JointControllerOutputs::phase), "the controller's phase; 0 when idle"),
+    jointField("Qd", "N m", T::kF64, kOutputJoints + offsetof(JointControllerOutputs, qd_nm), kJo,
+               sizeof(double), "Qd (4), the impedance torque toward the target"),
 };
 
 void checkJointNames(std::span<const std::string> joint_names) {

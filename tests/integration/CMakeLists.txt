@@ -10,3 +10,7 @@ hybridarm_add_test(NAME control_facade_test LABELS "integration;device;threads"
 hybridarm_add_test(NAME session_service_test LABELS "integration;core;threads"
   SOURCES session_service_test.cpp
   LIBS hybridarm_app_session nlohmann_json::nlohmann_json)
+# The interaction-torque reflex (#16): yields to the patient, a spasm within 20 ms.
+hybridarm_add_test(NAME interaction_reflex_test LABELS "integration;device"
+  SOURCES interaction_reflex_test.cpp
+  LIBS hybridarm_app_session)

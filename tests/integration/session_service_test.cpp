@@ -3,12 +3,14 @@
 // exoskeleton, on the simulation clock unless a test needs the loop's own thread.
 #include "core/session/therapy_session.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <fstream>
+#include <numbers>
 #include <stdexcept>
 #include <thread>
 
@@ -83,43 +85,73 @@ struct Recorded {
 };
 
 TEST(SessionLimits, TheRealDeviceGetsExactlyTheProfilesDefaults) {
-  const core::JointProfile& joint = core::defaultProfile().drivenJoint();
-  EXPECT_EQ(core::safetyLimitsJsonText(core::sessionSafetyLimits(joint, DeviceKind::kCan, {})),
-            core::safetyLimitsJsonText(core::defaultSafetyLimits(joint)));
+  const core::DeviceProfile profile = core::defaultProfile();
+  const core::JointProfile& joint = profile.drivenJoint();
+  EXPECT_EQ(core::safetyLimitsJsonText(core::sessionSafetyLimits(profile, DeviceKind::kCan, {})),
+            core::safetyLimitsJsonText(core::defaultSafetyLimits(joint, profile.safety)));
   EXPECT_EQ(core::safetyRuleFor(DeviceKind::kCan).name, "device-defaults");
 }
 
 // The simulated joint cannot be hurt by a late cycle: both simulated devices, GUI or CLI, widen
 // the cycle-timing watchdog by the same named rule, and nothing else.
 TEST(SessionLimits, TheSimulatedDevicesWidenOnlyTheCycleTimingWatchdog) {
-  const core::JointProfile& joint = core::defaultProfile().drivenJoint();
+  const core::DeviceProfile profile = core::defaultProfile();
+  const core::JointProfile& joint = profile.drivenJoint();
   for (const DeviceKind kind : {DeviceKind::kSimulated, DeviceKind::kEmulatedCan}) {
-    core::SafetyLimits l = core::sessionSafetyLimits(joint, kind, {});
+    core::SafetyLimits l = core::sessionSafetyLimits(profile, kind, {});
     EXPECT_EQ(core::safetyRuleFor(kind).name, "simulated-joint-timing");
     EXPECT_EQ(l.watchdog.max_overrun_cycles, 25U);
     EXPECT_EQ(l.watchdog.max_skipped_deadlines, 250U);
-    const core::SafetyLimits d = core::defaultSafetyLimits(joint);
+    EXPECT_EQ(l.watchdog.max_overruns_in_window, 250U);
+    const core::SafetyLimits d = core::defaultSafetyLimits(joint, profile.safety);
     EXPECT_EQ(l.watchdog.max_bad_exchanges, d.watchdog.max_bad_exchanges);
+    EXPECT_EQ(l.watchdog.max_bad_in_window, d.watchdog.max_bad_in_window);
     l.watchdog = d.watchdog;
     EXPECT_EQ(core::safetyLimitsJsonText(l), core::safetyLimitsJsonText(d));
   }
 }
 
 TEST(SessionLimits, AVelocityOverrideMovesTheFaultAndTheBrakeWithIt) {
-  const core::JointProfile& joint = core::defaultProfile().drivenJoint();
+  const core::DeviceProfile profile = core::defaultProfile();
   core::SafetyOverrides o;
   o.velocity_limit_rad_s = 6.5;
-  const core::SafetyLimits l = core::sessionSafetyLimits(joint, DeviceKind::kCan, o);
+  const core::SafetyLimits l = core::sessionSafetyLimits(profile, DeviceKind::kCan, o);
   EXPECT_EQ(l.velocity.limit_rad_s, 6.5);
   EXPECT_EQ(l.velocity.fault_rad_s, 9.75);
   // The brake reaches the joint torque limit at the fault threshold: 14 N m / 3.25 rad/s.
   EXPECT_NEAR(l.velocity.brake_damping_nms_per_rad, l.torque.joint_torque_nm / 3.25, 1e-12);
   o.velocity_limit_rad_s = -1.0;
-  EXPECT_THROW((void)core::sessionSafetyLimits(joint, DeviceKind::kCan, o), std::invalid_argument);
+  EXPECT_THROW((void)core::sessionSafetyLimits(profile, DeviceKind::kCan, o), std::invalid_argument);
+}
+
+// The profile's safety section is the ceiling a session may not raise: 401 deg/s is refused by
+// name, as is a patient's interaction threshold above the profile's.
+TEST(SessionLimits, AnOverrideAboveTheProfilesCeilingIsRefusedByName) {
+  const core::DeviceProfile profile = core::defaultProfile();
+  core::SafetyOverrides o;
+  o.velocity_limit_rad_s = 401.0 * std::numbers::pi / 180.0;
+  try {
+    (void)core::sessionSafetyLimits(profile, DeviceKind::kSimulated, o);
+    ADD_FAILURE() << "401 deg/s was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("velocity_limit_max_deg_s"));
+    EXPECT_THAT(e.what(), testing::HasSubstr("400.0 deg/s"));
+  }
+  o.velocity_limit_rad_s.reset();
+  o.interaction_yield_nm = 3.5;
+  EXPECT_EQ(core::sessionSafetyLimits(profile, DeviceKind::kSimulated, o).interaction.yield_nm, 3.5);
+  o.interaction_yield_nm = 6.5;
+  try {
+    (void)core::sessionSafetyLimits(profile, DeviceKind::kSimulated, o);
+    ADD_FAILURE() << "6.5 N m was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("interaction_yield_nm"));
+  }
 }
 
 TEST(SessionRecord, TheLimitsRoundTripThroughTheirJson) {
-  core::SafetyLimits l = core::defaultSafetyLimits(core::defaultProfile().drivenJoint());
+  const core::DeviceProfile profile = core::defaultProfile();
+  core::SafetyLimits l = core::defaultSafetyLimits(profile.drivenJoint());
   l.range.wall_onset_rad = 0.0625;
   l.watchdog.max_overrun_cycles = 7;
   l.safe_state.emergency_stop = core::EmergencyStopReaction::kCutMotor;

@@ -146,10 +146,12 @@ TEST(RobotInCharge, TracksThePaperSweepWithinOneDegreeRms) {
 
 TEST(AssistResist, TheAssistSpringCarriesAnArmThatDoesNotMove) {
   // Nobody moves the arm: the assist spring (Kd 30 N m/rad) with the feed-forward pulls it along
-  // the target motion (qm = 55 deg, slowed to omega <= 2 rad/s); a spring lags, so the error is
-  // bounded, not small.
+  // the target motion (qm = 40 deg, inside the soft limits, slowed to omega <= 2 rad/s); a spring
+  // lags, so the error is bounded, not small. (The paper's 55 deg would drive the arm into the
+  // upper wall at 280 deg, where it bounces: the interaction reflex rightly yields there, #16.)
   RunRequest assist = paperSweep(RunMode::kAssist);
   assist.patient = app::PatientKind::kNobody;
+  assist.qm_rad = core::degToRad(40.0);
   assist.stiffness_nm_per_rad = 30.0;
   assist.omega_max_rad_s = 2.0;
   const RunResult r = runSession(assist);

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/safety/exchange_watchdog.h"
+#include "core/safety/interaction_monitor.h"
 #include "core/safety/joint_velocity_estimator.h"
 #include "core/safety/motor_thermal_budget.h"
 #include "core/safety/safe_state_sequencer.h"
@@ -205,6 +206,18 @@ TEST(SafeStateSequencer, CutDropsTheTorqueAtOnce) {
   EXPECT_FALSE(c.enable);
 }
 
+// 3 in a row, 10 skipped at once; at most 20 in any 1 s window.
+WatchdogLimits watchdogLimits() {
+  WatchdogLimits l;
+  l.max_bad_exchanges = 3;
+  l.max_overrun_cycles = 3;
+  l.max_skipped_deadlines = 10;
+  l.window_s = 1.0;
+  l.max_bad_in_window = 20;
+  l.max_overruns_in_window = 20;
+  return l;
+}
+
 CycleInput at(std::int64_t t_ns) {
   CycleInput in;
   in.loop_time_ns = t_ns;
@@ -212,7 +225,7 @@ CycleInput at(std::int64_t t_ns) {
 }
 
 TEST(ExchangeWatchdog, ReadsSkippedDeadlinesFromTheLoopTimeGaps) {
-  ExchangeWatchdog w({3, 3, 10}, kT);
+  ExchangeWatchdog w(watchdogLimits(), kT);
   SupervisorCounters c;
   EXPECT_EQ(w.assess(at(0), c), 0U);
   EXPECT_EQ(w.assess(at(1'000'000), c), 0U);
@@ -224,6 +237,116 @@ TEST(ExchangeWatchdog, ReadsSkippedDeadlinesFromTheLoopTimeGaps) {
   EXPECT_EQ(w.assess(at(19'000'000), c), faultBit(FaultCode::kCycleTiming));  // 10 skipped at once
   EXPECT_EQ(w.assess(at(19'000'000), c), faultBit(FaultCode::kCycleTiming));  // did not advance
   EXPECT_EQ(c.skipped_deadlines, 1U + 1U + 1U + 10U);
+}
+
+// A miss every other cycle never makes a run of two, but the sliding window counts it: the 21st
+// miss within one second is a watchdog fault, and not one cycle earlier (#16).
+TEST(ExchangeWatchdog, AMissEveryOtherCycleFillsTheWindow) {
+  ExchangeWatchdog w(watchdogLimits(), kT);
+  SupervisorCounters c;
+  int misses = 0;
+  for (int k = 0; k < 1000; ++k) {
+    CycleInput in = at(std::int64_t{k} * 1'000'000);
+    in.read_status = (k % 2 == 1) ? ExchangeStatus::kMissed : ExchangeStatus::kOk;
+    if (in.read_status == ExchangeStatus::kMissed) ++misses;
+    const std::uint32_t f = w.assess(in, c);
+    ASSERT_EQ(f != 0, misses > 20) << "cycle " << k << ", " << misses << " misses";
+    if (f != 0) {
+      EXPECT_EQ(f, faultBit(FaultCode::kDeviceWatchdog));
+      break;
+    }
+  }
+  EXPECT_EQ(misses, 21);
+}
+
+// Overruns one cycle apart the same way, and the window forgets: 20 misses per second, spread
+// evenly, run for ten seconds without a fault.
+TEST(ExchangeWatchdog, TheWindowSlidesAndForgetsOldOverruns) {
+  ExchangeWatchdog w(watchdogLimits(), kT);
+  SupervisorCounters c;
+  std::int64_t t = 0;
+  for (int k = 0; k < 10'000; ++k) {
+    t += (k % 50 == 49) ? 2'000'000 : 1'000'000;  // one skipped deadline every 50 cycles
+    CycleInput in = at(t);
+    in.read_status = (k % 50 == 25) ? ExchangeStatus::kLate : ExchangeStatus::kOk;
+    ASSERT_EQ(w.assess(in, c), 0U) << "cycle " << k;
+  }
+  EXPECT_EQ(c.late_exchanges, 200U);
+  EXPECT_EQ(c.skipped_deadlines, 200U);
+}
+
+// The interaction monitor (#16): 6 N m yield, 12 N m stop, 0.5 s persistence, 40 Hz filter.
+InteractionLimits interactionLimits() { return {6.0, 12.0, 0.5, 40.0}; }
+
+InteractionSample tracked(double qh_nm, double push_nm = 0.0) { return {qh_nm, push_nm, true, true, false}; }
+
+// Cycles until the first yield, or -1.
+int cyclesToYield(InteractionMonitor& m, const InteractionSample& s, int max_cycles) {
+  for (int i = 0; i < max_cycles; ++i) {
+    if (m.assess(s, true).yield_now) return i;
+  }
+  return -1;
+}
+
+TEST(InteractionMonitor, YieldsOnTheFilteredEstimateOrOnThePush) {
+  InteractionMonitor m(interactionLimits(), kT);
+  EXPECT_EQ(cyclesToYield(m, tracked(5.9), 2000), -1);  // below: never
+  const int k = cyclesToYield(m, tracked(9.0), 100);
+  // From 5.9 to 9 N m the filter (tau 4 ms) passes 6 N m within 1 ms; from rest a step of 9 N m
+  // takes ln(9/3) tau = 4.4 ms.
+  EXPECT_GE(k, 0);
+  EXPECT_LE(k, 1);
+  EXPECT_TRUE(m.yielding());
+  InteractionMonitor fresh(interactionLimits(), kT);
+  const int from_rest = cyclesToYield(fresh, tracked(9.0), 100);
+  EXPECT_GE(from_rest, 3);
+  EXPECT_LE(from_rest, 5);
+  InteractionMonitor push(interactionLimits(), kT);
+  EXPECT_EQ(cyclesToYield(push, tracked(0.0, 6.5), 10), 0);  // the push is not filtered
+}
+
+TEST(InteractionMonitor, JudgesOnlyWhileTrackingAndOutsideTheWalls) {
+  InteractionMonitor m(interactionLimits(), kT);
+  for (int i = 0; i < 500; ++i) {
+    EXPECT_FALSE(m.assess({20.0, 20.0, false, true, false}, true).stop);  // patient in charge
+  }
+  EXPECT_FALSE(m.yielding());
+  for (int i = 0; i < 500; ++i) {
+    const InteractionAssessment a = m.assess({20.0, 20.0, true, true, true}, true);  // a wall acts
+    EXPECT_FALSE(a.stop || a.yield_now);
+  }
+  EXPECT_TRUE(m.assess(tracked(20.0), true).stop);  // the filter ran: 20 N m, above the ceiling
+}
+
+TEST(InteractionMonitor, StopsWhenTheTorqueOutlastsThePersistenceAfterTheYield) {
+  InteractionMonitor m(interactionLimits(), kT);
+  ASSERT_GE(cyclesToYield(m, tracked(8.0), 100), 0);
+  int stop_at = -1;
+  for (int i = 0; i < 1000 && stop_at < 0; ++i) {
+    if (m.assess({8.0, 0.0, false, true, false}, true).stop) stop_at = i;
+  }
+  EXPECT_EQ(stop_at, 500);  // persist_s at 1 kHz, counted after the yield
+  // Below the threshold again in between: the count restarts.
+  InteractionMonitor n(interactionLimits(), kT);
+  ASSERT_GE(cyclesToYield(n, tracked(8.0), 100), 0);
+  for (int i = 0; i < 400; ++i) EXPECT_FALSE(n.assess(tracked(8.0), true).stop);
+  for (int i = 0; i < 100; ++i) (void)n.assess(tracked(0.0), true);
+  for (int i = 0; i < 400; ++i) EXPECT_FALSE(n.assess(tracked(8.0), true).stop);
+}
+
+TEST(InteractionMonitor, HoldsAfterAnInvalidSampleAndForgetsWhenNotRunning) {
+  InteractionMonitor m(interactionLimits(), kT);
+  (void)m.assess({0.0, 0.0, true, false, false}, true);  // a missed frame
+  for (unsigned i = 0; i < InteractionMonitor::kSettleCycles; ++i) {
+    const InteractionAssessment a = m.assess(tracked(80.0, 80.0), true);  // the observer's spike
+    EXPECT_FALSE(a.stop || a.yield_now) << i;
+    EXPECT_EQ(a.filtered_nm, 0.0);
+  }
+  EXPECT_TRUE(m.assess(tracked(80.0, 80.0), true).yield_now);  // then judged again
+  (void)m.assess(tracked(0.0), false);  // the supervisor left Running
+  EXPECT_FALSE(m.yielding());
+  m.release();
+  EXPECT_FALSE(m.yielding());
 }
 
 }  // namespace

@@ -408,5 +408,56 @@ TEST(SupervisorRules, PneumaticHoldLimitsAreValidated) {
   EXPECT_THROW(validate(l), std::invalid_argument);
 }
 
+// The operator's screen stopped taking telemetry while the device drove (#16): the handler tells
+// the supervisor, which latches kOperatorLease in that cycle; a reset waits for the lease.
+TEST(SupervisorRules, AnExpiredOperatorLeaseFaultsWhileDriving) {
+  SyntheticBench b;
+  b.armAndStart();
+  b.run(5, motorFrame(0.2));
+  ASSERT_EQ(b.state(), SupervisorState::kRunning);
+  b.supervisor.setOperatorLeaseExpired(true);
+  (void)b.step(motorFrame(0.2));
+  EXPECT_EQ(b.state(), SupervisorState::kFault);
+  EXPECT_EQ(b.status().fault, FaultCode::kOperatorLease);
+  b.run(300);  // the safe stop ends; the operator who presses Reset is back, so it is accepted
+  b.supervisor.setOperatorLeaseExpired(false);
+  b.run(1);
+  expectReset(b, true);
+}
+
+// The reflex (#16): a controller's estimate above the yield threshold while tracking yields, at
+// once and without a fault; above the stop ceiling it faults with kInteractionTorque.
+TEST(SupervisorRules, TheInteractionReflexYieldsThenStops) {
+  SyntheticBench b;
+  b.armAndStart();
+  const std::uint32_t yield_bit = limitBit(SafetyLimit::kInteractionYield);
+  for (int i = 0; i < 100; ++i) {  // the 40 Hz filter settles on 7 N m
+    b.supervisor.observeInteraction(7.0, 0.0, true);
+    (void)b.step(motorFrame(0.2));
+    if (b.supervisor.yielding()) break;
+  }
+  EXPECT_TRUE(b.supervisor.yielding());
+  EXPECT_NE(b.status().active_limits & yield_bit, 0U);
+  EXPECT_EQ(b.state(), SupervisorState::kRunning);
+  // Not tracking and below the threshold: nothing more happens; a resume (kStart) ends the yield.
+  for (int i = 0; i < 100; ++i) {
+    b.supervisor.observeInteraction(0.0, 0.0, false);
+    (void)b.step(motorFrame(0.2));
+  }
+  b.supervisor.request(SupervisorRequest::kStart);
+  b.supervisor.observeInteraction(0.0, 0.0, true);
+  (void)b.step(motorFrame(0.2));
+  EXPECT_FALSE(b.supervisor.yielding());
+  int k = -1;
+  for (int i = 0; i < 200 && k < 0; ++i) {
+    b.supervisor.observeInteraction(30.0, 0.0, true);
+    (void)b.step(motorFrame(0.2));
+    if (b.state() == SupervisorState::kFault) k = i;
+  }
+  EXPECT_GE(k, 0);
+  EXPECT_LE(k, 4);  // the filter crosses 12 N m of 30 in 3 cycles
+  EXPECT_EQ(b.status().fault, FaultCode::kInteractionTorque);
+}
+
 }  // namespace
 }  // namespace hybridarm::core

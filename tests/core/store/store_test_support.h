@@ -152,6 +152,7 @@ inline std::string sampleDifference(const core::TelemetrySample& a,
     HYBRIDARM_CMPD(outputs.joints[j].qm_nm)
     HYBRIDARM_CMPD(outputs.joints[j].qh_estimate_nm)
     HYBRIDARM_CMP(outputs.joints[j].phase)
+    HYBRIDARM_CMP(outputs.joints[j].qd_nm)
   }
 #undef HYBRIDARM_CMP
 #undef HYBRIDARM_CMPD

@@ -50,7 +50,7 @@ Result run(const RunRequest& request, bool over_can) {
   }
   // Both devices get the same limits: the comparison is about the bus, not the rule.
   const core::SafetyLimits limits =
-      core::sessionSafetyLimits(profile.drivenJoint(), core::DeviceKind::kSimulated, sr.safety);
+      core::sessionSafetyLimits(profile, core::DeviceKind::kSimulated, sr.safety);
   const auto handler = core::makeTherapyHandler(sr, limits, 0);
   core::SessionEventPump pump(&handler->events(), &handler->blackBox(), nullptr,
                               profile.control_period_s);

@@ -53,7 +53,7 @@ class CanFaultRig {
         r, profile_, std::string(core::defaultProfileText()), "built-in");
     plant_ = device::can::makeEmulatedCanPlant(profile_, app::makeSimulation(sr));
     therapy_ = core::makeTherapyHandler(
-        sr, core::sessionSafetyLimits(profile_.drivenJoint(), core::DeviceKind::kEmulatedCan, sr.safety),
+        sr, core::sessionSafetyLimits(profile_, core::DeviceKind::kEmulatedCan, sr.safety),
         0);
     core::ControlLoopOptions o;
     o.rate_hz = 1000.0;

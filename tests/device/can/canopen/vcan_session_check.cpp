@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
 
     // The bus is real, so the real device's rule applies: every default limit.
     const core::SafetyLimits limits =
-        core::sessionSafetyLimits(profile.drivenJoint(), core::DeviceKind::kCan, sr.safety);
+        core::sessionSafetyLimits(profile, core::DeviceKind::kCan, sr.safety);
     const auto handler = core::makeTherapyHandler(sr, limits, 0);
     core::SessionEventPump pump(&handler->events(), &handler->blackBox(), nullptr,
                                 profile.control_period_s);
