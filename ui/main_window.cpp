@@ -117,7 +117,8 @@ void MainWindow::connectPanels() {
 void MainWindow::buildMenus() {
   QMenu* session = menuBar()->addMenu(tr("&Session"));
   QAction* start = session->addAction(tr("&Start"), this, [this] {
-    if (controller_.phase() == SessionPhase::kPaused) {
+    if (controller_.phase() == SessionPhase::kPaused ||
+        controller_.phase() == SessionPhase::kYielded) {
       controller_.resume();
     } else {
       startFromPanels();

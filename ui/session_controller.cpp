@@ -4,6 +4,7 @@
 
 #include "core/control/controller_config_json.h"
 #include "core/safety/fault_code.h"
+#include "core/safety/supervisor_status.h"
 #include "core/store/session_recording.h"
 #include "core/store/store_error.h"
 #include "ui/facade_adapter.h"
@@ -149,9 +150,16 @@ std::optional<QString> SessionController::start(const SessionSetup& setup,
 std::optional<QString> SessionController::resume() {
   if (!session_) return refuse(tr("No session is open: press Start."));
   if (phase_ == SessionPhase::kFault) return refuse(tr("Reset the fault before resuming."));
-  if (phase_ != SessionPhase::kPaused) return refuse(tr("The therapy is already running."));
+  if (phase_ != SessionPhase::kPaused && phase_ != SessionPhase::kYielded) {
+    return refuse(tr("The therapy is already running."));
+  }
   if (!session_->facade().startTherapy()) return refuse(tr("The control loop is busy; try again."));
   want_drive_ = true;
+  if (phase_ == SessionPhase::kYielded) {
+    // Still Running: the phase returns to Running when the telemetry shows the yield ended.
+    note(tr("Therapy resumed after the device gave way to the patient"), core::Actor::kTherapist);
+    return std::nullopt;
+  }
   note(tr("Therapy resumed"), core::Actor::kTherapist);
   setPhase(SessionPhase::kStarting);
   return std::nullopt;
@@ -330,7 +338,25 @@ void SessionController::onStateChanged(core::SupervisorState state, core::FaultC
   }
 }
 
-void SessionController::onStatusTick() { Q_EMIT statusChanged(status()); }
+void SessionController::onStatusTick() {
+  watchYield();
+  Q_EMIT statusChanged(status());
+}
+
+void SessionController::watchYield() {
+  const core::FacadeStatus& f = adapter_.lastStatus();
+  const bool yielded = f.have_sample && f.supervisor_state == core::SupervisorState::kRunning &&
+                       (f.active_limits & core::limitBit(core::SafetyLimit::kInteractionYield)) != 0;
+  if (yielded && (phase_ == SessionPhase::kRunning || phase_ == SessionPhase::kStarting)) {
+    setPhase(SessionPhase::kYielded);
+    Q_EMIT notice(tr("The patient pushed against the exoskeleton, so it stopped pushing and now "
+                     "follows the arm. Check the patient, then press Resume or Stop."),
+                  true);
+  } else if (!yielded && phase_ == SessionPhase::kYielded &&
+             f.supervisor_state == core::SupervisorState::kRunning) {
+    setPhase(SessionPhase::kRunning);  // the resume took effect
+  }
+}
 
 void SessionController::setPhase(SessionPhase phase) {
   if (phase == phase_) return;

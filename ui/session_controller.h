@@ -36,6 +36,7 @@ enum class SessionPhase : std::uint8_t {
   kStarting,  ///< the loop runs, the supervisor arms and starts
   kRunning,   ///< the controller drives the joint
   kPaused,    ///< in session, not driving (after a reset): Resume or Stop
+  kYielded,   ///< the interaction reflex gave way to the patient (#16): Resume or Stop
   kFault,     ///< the supervisor's safe state: read the message, then Reset
   kStopping,  ///< the motor ramps down; the session then ends
 };
@@ -131,6 +132,8 @@ class SessionController : public QObject {
   void onStateChanged(core::SupervisorState state, core::FaultCode fault);
   void onEvent(const core::SupervisorEvent& event);
   void onStatusTick();
+  /// The interaction reflex's yield, read from the telemetry's limit bits: Yielded and back.
+  void watchYield();
   void scheduleFinish();
   void finishStop();
   void setPhase(SessionPhase phase);

@@ -22,6 +22,8 @@ QString phaseText(SessionPhase phase) {
       return t("Running");
     case SessionPhase::kPaused:
       return t("Paused: press Resume or Stop");
+    case SessionPhase::kYielded:
+      return t("Gave way to the patient: press Resume or Stop");
     case SessionPhase::kFault:
       return t("Stopped by a fault");
     case SessionPhase::kStopping:
@@ -67,7 +69,7 @@ TherapyControls::TherapyControls(QWidget* parent)
   layout->addWidget(banner_);
 
   connect(start_, &QPushButton::clicked, this, [this] {
-    if (phase_value_ == SessionPhase::kPaused) {
+    if (phase_value_ == SessionPhase::kPaused || phase_value_ == SessionPhase::kYielded) {
       Q_EMIT resumeClicked();
     } else {
       Q_EMIT startClicked();
@@ -131,8 +133,9 @@ void TherapyControls::buildFaultBanner() {
 void TherapyControls::setPhase(SessionPhase phase) {
   phase_value_ = phase;
   const bool open = phase != SessionPhase::kIdle;
-  start_->setText(phase == SessionPhase::kPaused ? tr("Resume") : tr("Start"));
-  start_->setEnabled(phase == SessionPhase::kIdle || phase == SessionPhase::kPaused);
+  const bool resumable = phase == SessionPhase::kPaused || phase == SessionPhase::kYielded;
+  start_->setText(resumable ? tr("Resume") : tr("Start"));
+  start_->setEnabled(phase == SessionPhase::kIdle || resumable);
   stop_->setEnabled(open && phase != SessionPhase::kStopping);
   phase_->setText(phaseText(phase));
   if (phase != SessionPhase::kFault) banner_->hide();

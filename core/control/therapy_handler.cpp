@@ -45,7 +45,11 @@ void TherapyHandler::onStart(const LoopStartInfo& /*info*/) noexcept {
 
 void TherapyHandler::onCommand(const LoopCommand& command) noexcept {
   switch (static_cast<TherapyCommand>(command.code)) {
-    case TherapyCommand::kStart: run_intent_ = true; break;
+    case TherapyCommand::kStart:
+      run_intent_ = true;
+      // While Running and yielded to the patient, Start is the therapist's resume (#16).
+      if (supervisor_.yielding()) supervisor_.request(SupervisorRequest::kStart);
+      break;
     case TherapyCommand::kStop:
       run_intent_ = false;
       supervisor_.request(SupervisorRequest::kStop);

@@ -28,6 +28,7 @@
 #include "ui/live_plot_panel.h"
 #include "ui/mode_panel.h"
 #include "ui/parameters_panel.h"
+#include "core/safety/supervisor_status.h"
 #include "ui/patient_dialog.h"
 #include "ui/plot_style.h"
 #include "ui/review_panel.h"
@@ -49,6 +50,7 @@ class TherapistSessionTest : public QObject {
   void initTestCase();
   void aSimulatedSessionEndToEnd();
   void theStopFlagActsWhileTheGuiThreadIsBusy();
+  void theDeviceGivesWayToAPatientWhoFights();
   void readableInTheDarkTheme();
   void cleanupTestCase();
 
@@ -357,6 +359,41 @@ void TherapistSessionTest::theStopFlagActsWhileTheGuiThreadIsBusy() {
   const auto sessions = testing::readStoredSession(gui_->database().path(), 0).sessions;
   QCOMPARE(sessions.size(), std::size_t{2});
   QVERIFY(sessions.back().end_reason == core::EndReason::kFault);  // stopped while in the fault
+}
+
+void TherapistSessionTest::theDeviceGivesWayToAPatientWhoFights() {
+  // Robot in charge with a patient who holds the arm where the session starts: the interaction
+  // reflex yields (#16); the window says so, offers Resume, and Resume reaches the loop.
+  MainWindow& w = gui_->window();
+  SessionController& c = gui_->controller();
+  w.tabs()->setCurrentIndex(0);
+  w.sessionBar()->setSimulatedPatient(core::SimulatedPatientKind::kResisting);
+  QRadioButton* robot = w.therapyPage()->modePanel()->button(core::ControlMode::kRobotInCharge);
+  QTest::mouseClick(robot, Qt::LeftButton, {}, QPoint(10, robot->height() / 2));
+  QTest::mouseClick(w.therapyControls()->startButton(), Qt::LeftButton);
+  QVERIFY2(c.sessionOpen(), qPrintable(w.therapyControls()->noticeText()));
+  QVERIFY2(driver_->waitForPhase(SessionPhase::kYielded, 20000),
+           qPrintable(w.therapyControls()->noticeText()));
+  QCOMPARE(w.therapyControls()->startButton()->text(), QStringLiteral("Resume"));
+  QVERIFY(w.therapyControls()->startButton()->isEnabled());
+  QVERIFY(w.therapyControls()->noticeText().contains(QStringLiteral("stopped pushing")));
+  screenshot(w, QStringLiteral("main-window-yielded.png"));
+  // Resume: at least one cycle runs without the yield (the patient may at once cause another).
+  bool resumed = false;
+  const std::uint32_t yield_bit = core::limitBit(core::SafetyLimit::kInteractionYield);
+  const auto watch = connect(&gui_->adapter(), &FacadeAdapter::telemetry, this,
+                             [&](std::span<const core::TelemetrySample> batch) {
+                               for (const auto& s : batch) {
+                                 resumed |= s.outputs.supervisor_state == core::SupervisorState::kRunning &&
+                                            (s.outputs.active_limits & yield_bit) == 0;
+                               }
+                             });
+  QTest::mouseClick(w.therapyControls()->startButton(), Qt::LeftButton);
+  QTRY_VERIFY_WITH_TIMEOUT(resumed, 5000);
+  disconnect(watch);
+  QTest::mouseClick(w.therapyControls()->stopButton(), Qt::LeftButton);
+  QVERIFY(driver_->waitForPhase(SessionPhase::kIdle, 20000));
+  w.sessionBar()->setSimulatedPatient(core::SimulatedPatientKind::kRelaxedArm);
 }
 
 void TherapistSessionTest::readableInTheDarkTheme() {
