@@ -1,4 +1,4 @@
-// Fuzzes the sample column encoder (our own deflate writer included) with arbitrary columns.
+// Fuzzes the sample column encoder (its zstd-coded byte planes included) with arbitrary columns.
 // Invariant: every column decodes bit for bit to what was encoded (the store is lossless).
 // Input: byte 0 picks the column's shape — raw 64-bit words, a running sum of small signed steps
 // (a smooth signal: prediction, shifts, runs), or doubles that are counts times a step (a

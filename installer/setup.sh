@@ -6,9 +6,9 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   qt6-base-dev libqt6svg6 qt6-svg-dev libqcustomplot-dev
-  libeigen3-dev nlohmann-json3-dev libsqlite3-dev zlib1g-dev libmd-dev
+  libeigen3-dev nlohmann-json3-dev libsqlite3-dev zlib1g-dev libzstd-dev libmd-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-numpy
+  python3 python3-numpy python3-zstandard
   xvfb xauth
   # The Debian package (installer/packaging.cmake, installer/check-package.sh): the icon rendered
   # from its SVG, man pages from --help, and the validators the package is checked with.

@@ -15,6 +15,7 @@
 #include "core/store/chunk_encoder.h"
 #include "core/store/recorder.h"
 #include "core/store/sample_chunk.h"
+#include "core/store/sample_codec.h"
 #include "core/store/session_review.h"
 #include "core/store/session_store.h"
 #include "core/store/testing/synthetic_telemetry.h"
@@ -167,6 +168,34 @@ BENCHMARK(BM_EncodeChunk)
     ->Args({0, 1})
     ->Args({1, 2})
     ->ArgNames({"truth", "threads"})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+
+// The zstd level of the byte planes (#18): one full chunk on one thread, as BM_EncodeChunk, with
+// a ColumnEncoder of the given level; the store writes kZstdLevel.
+void BM_EncodeChunkZstdLevel(benchmark::State& state) {
+  const SamplePool pool(state.range(0) != 0);
+  ChunkBuffer buffer(makeSessionChannels(std::vector<std::string>{"J2"}), kDefaultChunkSamples);
+  for (std::uint64_t i = 0; i < kDefaultChunkSamples; ++i) buffer.append(pool.at(i + 10'000));
+  ColumnEncoder encoder(static_cast<int>(state.range(1)));
+  EncodedChunk chunk;
+  std::vector<double> grid_steps;
+  for (auto _ : state) {
+    beginEncodedChunk(buffer, 0, buffer.size(), chunk);
+    grid_steps.resize(chunk.columns.size(), 0.0);
+    for (std::size_t c = 0; c < chunk.columns.size(); ++c)
+      encodeChunkColumn(buffer, c, 0, buffer.size(), encoder, chunk.columns[c], &grid_steps[c]);
+    benchmark::DoNotOptimize(chunk);
+  }
+  std::size_t bytes = 0;
+  for (const auto& c : chunk.columns) bytes += c.data.size();
+  state.counters["samples/s"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * kDefaultChunkSamples), benchmark::Counter::kIsRate);
+  state.counters["bytes/sample"] = static_cast<double>(bytes) / kDefaultChunkSamples;
+}
+BENCHMARK(BM_EncodeChunkZstdLevel)
+    ->ArgsProduct({{1, 0}, {-5, -3, -1, 1, 2, 3}})
+    ->ArgNames({"truth", "level"})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 

@@ -1,10 +1,13 @@
 # hybridarm_store: sessions in SQLite (issue #5): the schema and its migrations, the recorder that
 # drains the loop's telemetry ring, the review queries, the CSV export, and SessionRecording
 # (one session's record: events, parameter changes, faults with their black box) shared by the GUI
-# and the CLI. The sqlite3 C API and
-# zlib only: no Qt. Layout and figures: docs/storage.md.
+# and the CLI. The sqlite3 C API, libzstd (the columns' byte planes) and zlib (reads the
+# deflate columns of databases written before #18) only: no Qt. Layout and figures:
+# docs/storage.md.
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(Threads REQUIRED)
 
 add_library(hybridarm_store STATIC
@@ -14,7 +17,6 @@ add_library(hybridarm_store STATIC
   store_types.cpp
   channels.cpp
   column_transforms.cpp
-  deflate_writer.cpp
   sample_codec.cpp
   sample_chunk.cpp
   chunk_encoder.cpp
@@ -30,7 +32,7 @@ add_library(hybridarm_store STATIC
 add_library(hybridarm::store ALIAS hybridarm_store)
 target_link_libraries(hybridarm_store
   PUBLIC hybridarm_core hybridarm_rt hybridarm_safety
-  PRIVATE SQLite::SQLite3 ZLIB::ZLIB Threads::Threads hybridarm_warnings)
+  PRIVATE SQLite::SQLite3 ZLIB::ZLIB PkgConfig::ZSTD Threads::Threads hybridarm_warnings)
 
 # Deterministic synthetic telemetry for the store's tests, benchmarks and the kill-test child.
 # Not linked into any executable that ships.

@@ -1,6 +1,7 @@
 #include "core/store/sample_codec.h"
 
 #include <zlib.h>
+#include <zstd.h>
 
 #include <algorithm>
 #include <array>
@@ -12,7 +13,6 @@
 #include <string>
 
 #include "core/store/column_transforms.h"
-#include "core/store/deflate_writer.h"
 #include "core/store/store_error.h"
 
 namespace hybridarm::core {
@@ -21,11 +21,8 @@ namespace {
 using namespace codec;  // the codec's own steps
 
 constexpr std::size_t kHeaderBytes = 8;
-// Above this many bits per byte a plane is noise (the low mantissa bytes of a noisy signal):
-// Huffman coding could save at most 6 % of it, less than its code table costs, so it is stored.
-constexpr double kNoiseBitsPerByte = 7.0;
-constexpr std::size_t kMinPlaneForEstimate = 256;
-constexpr std::size_t kStoredBlockMax = 65535;
+// A zstd block header is 3 bytes; a flush per plane adds one block each beyond ZSTD_compressBound.
+constexpr std::size_t kBlockSlackBytes = 16;
 
 template <typename T>
 void appendLe(std::vector<std::uint8_t>& out, T v) {
@@ -38,21 +35,6 @@ T readLe(const std::uint8_t* p) {
   std::uint64_t v = 0;
   for (std::size_t b = 0; b < sizeof(T); ++b) v |= static_cast<std::uint64_t>(p[b]) << (8 * b);
   return static_cast<T>(v);
-}
-
-// Non-final stored blocks (RFC 1951 3.2.4), byte-aligned, so zlib's own blocks may follow.
-void appendStoredBlocks(std::vector<std::uint8_t>& out, const std::uint8_t* data,
-                        std::size_t size) {
-  while (size > 0) {
-    const std::size_t len = std::min(size, kStoredBlockMax);
-    out.push_back(0x00);  // BFINAL = 0, BTYPE = 00
-    const auto len16 = static_cast<std::uint16_t>(len);
-    appendLe(out, len16);
-    appendLe(out, static_cast<std::uint16_t>(~len16));
-    out.insert(out.end(), data, data + len);
-    data += len;
-    size -= len;
-  }
 }
 
 [[noreturn]] void corrupt(const std::string& why) {
@@ -71,7 +53,19 @@ struct ColumnDecoder::Zlib {
   z_stream s{};
 };
 
-ColumnEncoder::ColumnEncoder() : deflate_(std::make_unique<DeflateWriter>()) {}
+void ColumnEncoder::FreeContext::operator()(ZSTD_CCtx_s* c) const noexcept { ZSTD_freeCCtx(c); }
+
+void ColumnDecoder::FreeContext::operator()(ZSTD_DCtx_s* d) const noexcept { ZSTD_freeDCtx(d); }
+
+ColumnEncoder::ColumnEncoder(int zstd_level) : zstd_(ZSTD_createCCtx()) {
+  if (!zstd_) throw std::bad_alloc();
+  const std::size_t rc = ZSTD_CCtx_setParameter(zstd_.get(), ZSTD_c_compressionLevel, zstd_level);
+  if (ZSTD_isError(rc) != 0) {
+    throw StoreError(StoreErrorKind::kInvalidArgument,
+                     "zstd refuses level " + std::to_string(zstd_level) + ": " +
+                         ZSTD_getErrorName(rc));
+  }
+}
 
 ColumnEncoder::~ColumnEncoder() = default;
 
@@ -101,15 +95,9 @@ void ColumnEncoder::encodeWords(std::span<const std::uint64_t> words,
   const auto [shift, planes] = codeResiduals(k);
   planes_.resize(planes * m);
   wordsToPlanes(coded_.data() + k, m, planes, planes_.data());
-  std::size_t noise = 0;
-  if (m >= kMinPlaneForEstimate) {
-    while (noise + 1 < planes &&
-           entropyBitsPerByte(planes_.data() + noise * m, m) > kNoiseBitsPerByte)
-      ++noise;
-  }
 
   const std::uint64_t* r = residuals_.data();
-  out.push_back(grid ? kColumnFormatGrid : kColumnFormat);
+  out.push_back(columnFormat(kCodecZstd, grid ? kColumnLayoutGrid : kColumnLayoutPlain));
   out.push_back(static_cast<std::uint8_t>(k));
   out.push_back(static_cast<std::uint8_t>(shift));
   out.push_back(static_cast<std::uint8_t>(planes));
@@ -118,8 +106,7 @@ void ColumnEncoder::encodeWords(std::span<const std::uint64_t> words,
   for (std::size_t i = 0; i < k; ++i) appendLe(out, r[i]);
   for (const std::uint32_t e : exception_index_) appendLe(out, e);
   for (const std::uint32_t e : exception_index_) appendLe(out, r[e]);
-  appendStoredBlocks(out, planes_.data(), noise * m);
-  deflatePlanes(out, noise, planes, m);
+  if (planes * m > 0) compressPlanes(out, planes, m);
 }
 
 std::pair<unsigned, std::size_t> ColumnEncoder::codeResiduals(std::size_t k) {
@@ -188,13 +175,35 @@ std::pair<unsigned, std::size_t> ColumnEncoder::codeResiduals(std::size_t k) {
   return {shift, planes};
 }
 
-void ColumnEncoder::deflatePlanes(std::vector<std::uint8_t>& out, std::size_t first,
-                                  std::size_t planes, std::size_t m) {
-  // One block per plane: each plane has its own statistics and gets its own Huffman code.
-  deflate_->writePlanes(planes_.data() + first * m, planes - first, m, out);
+void ColumnEncoder::compressPlanes(std::vector<std::uint8_t>& out, std::size_t planes,
+                                   std::size_t m) {
+  ZSTD_CCtx* c = zstd_.get();
+  const auto check = [](std::size_t rc) {
+    if (ZSTD_isError(rc) != 0)
+      throw StoreError(StoreErrorKind::kDatabase, std::string("zstd: ") + ZSTD_getErrorName(rc));
+    return rc;
+  };
+  check(ZSTD_CCtx_reset(c, ZSTD_reset_session_only));
+  check(ZSTD_CCtx_setPledgedSrcSize(c, planes * m));  // the frame says its size: Python reads it
+  const std::size_t start = out.size();
+  const std::size_t capacity = ZSTD_compressBound(planes * m) + kBlockSlackBytes * planes;
+  out.resize(start + capacity);
+  ZSTD_outBuffer dst{out.data() + start, capacity, 0};
+  // A flush ends a block: each plane gets its own literal statistics (or is stored raw when it
+  // is noise), as the low mantissa bytes and the sparse high bytes of a column differ most.
+  for (std::size_t p = 0; p < planes; ++p) {
+    ZSTD_inBuffer src{planes_.data() + p * m, m, 0};
+    const ZSTD_EndDirective mode = p + 1 == planes ? ZSTD_e_end : ZSTD_e_flush;
+    while (check(ZSTD_compressStream2(c, &dst, &src, mode)) != 0) {
+      if (dst.pos == dst.size)
+        throw StoreError(StoreErrorKind::kDatabase, "zstd: the column's buffer is too small");
+    }
+  }
+  out.resize(start + dst.pos);
 }
 
-ColumnDecoder::ColumnDecoder() : z_(std::make_unique<Zlib>()) {
+ColumnDecoder::ColumnDecoder() : z_(std::make_unique<Zlib>()), zstd_(ZSTD_createDCtx()) {
+  if (!zstd_) throw std::bad_alloc();
   if (inflateInit2(&z_->s, -15) != Z_OK) throw std::bad_alloc();
 }
 
@@ -203,9 +212,12 @@ ColumnDecoder::~ColumnDecoder() { inflateEnd(&z_->s); }
 void ColumnDecoder::decode(std::span<const std::uint8_t> blob, std::size_t count,
                            std::vector<std::uint64_t>& out) {
   if (blob.size() < kHeaderBytes) corrupt("the blob is too short");
-  if (blob[0] != kColumnFormat && blob[0] != kColumnFormatGrid)
+  const std::uint8_t codec = blob[0] >> 4U;
+  const std::uint8_t layout = blob[0] & 0x0fU;
+  if ((codec != kCodecDeflate && codec != kCodecZstd) ||
+      (layout != kColumnLayoutPlain && layout != kColumnLayoutGrid))
     corrupt("unknown format " + std::to_string(blob[0]));
-  const bool grid = blob[0] == kColumnFormatGrid;
+  const bool grid = layout == kColumnLayoutGrid;
   const std::size_t header = grid ? kHeaderBytes + 8 : kHeaderBytes;
   if (blob.size() < header) corrupt("the blob is too short");
   const std::size_t k = blob[1];
@@ -225,17 +237,7 @@ void ColumnDecoder::decode(std::span<const std::uint8_t> blob, std::size_t count
   if (planes_.size() < std::max<std::size_t>(planes * m, 1))
     planes_.resize(std::max<std::size_t>(planes * m, 1));
 
-  z_stream& s = z_->s;
-  inflateReset(&s);
-  // zlib's API takes a non-const input pointer but never writes through it.
-  s.next_in = const_cast<Bytef*>(blob.data() + stream);
-  s.avail_in = toUInt(blob.size() - stream);
-  s.next_out = planes_.data();
-  s.avail_out = toUInt(std::max<std::size_t>(planes * m, 1));
-  const int rc = inflate(&s, Z_FINISH);
-  if (rc != Z_STREAM_END || s.total_out != planes * m || s.avail_in != 0) {
-    corrupt("the deflate stream does not hold " + std::to_string(count) + " values");
-  }
+  decompressPlanes(codec, blob.subspan(stream), planes * m);
 
   out.resize(count);
   for (std::size_t i = 0; i < k; ++i) out[i] = readLe<std::uint64_t>(blob.data() + header + 8 * i);
@@ -251,6 +253,36 @@ void ColumnDecoder::decode(std::span<const std::uint8_t> blob, std::size_t count
   }
   undoDifferences(out, k);
   if (grid) toGridValues(out, readLe<std::uint64_t>(blob.data() + kHeaderBytes));
+}
+
+}  // namespace hybridarm::core
+
+namespace hybridarm::core {
+
+void ColumnDecoder::decompressPlanes(std::uint8_t codec, std::span<const std::uint8_t> stream,
+                                     std::size_t size) {
+  const std::string holds = "the planes' stream does not hold " + std::to_string(size) + " bytes";
+  if (codec == kCodecZstd) {
+    if (size == 0) {
+      if (!stream.empty()) corrupt(holds);
+      return;
+    }
+    // The capacity is the expected size: a frame that says more fails instead of allocating.
+    const std::size_t rc =
+        ZSTD_decompressDCtx(zstd_.get(), planes_.data(), size, stream.data(), stream.size());
+    if (ZSTD_isError(rc) != 0) corrupt(holds + " (zstd: " + ZSTD_getErrorName(rc) + ")");
+    if (rc != size) corrupt(holds);
+    return;
+  }
+  z_stream& s = z_->s;
+  inflateReset(&s);
+  // zlib's API takes a non-const input pointer but never writes through it.
+  s.next_in = const_cast<Bytef*>(stream.data());
+  s.avail_in = toUInt(stream.size());
+  s.next_out = planes_.data();
+  s.avail_out = toUInt(std::max<std::size_t>(size, 1));
+  const int rc = inflate(&s, Z_FINISH);
+  if (rc != Z_STREAM_END || s.total_out != size || s.avail_in != 0) corrupt(holds + " (inflate)");
 }
 
 }  // namespace hybridarm::core

@@ -4,19 +4,23 @@
 /// per column for the fewest significant bits; wrapping integer arithmetic on the words, so any
 /// bit pattern round-trips). The residuals lose the s trailing zero bits they share (values on a
 /// binary grid) and are zigzag-coded; byte planes 0..p-1 of the result (byte b of every residual,
-/// least significant plane first) are deflated (raw deflate, RFC 1951, by our own block writer,
-/// deflate_writer.h; planes of noise go in stored blocks). The few residuals that would need more
-/// planes or more bits (a double changing sign, a jump) are kept whole as exceptions. A column of
-/// doubles that all are exact multiples of one step, v = k * step in IEEE double arithmetic (sensor
-/// counts times their scale: an encoder, a drive's torque or velocity), is stored as the integers k
-/// and the step (format 2), after checking every value bit for bit; the count -2^63 stands for
-/// -0.0. Blob, little-endian: [u8 format: 1, or 2 for a grid][u8 k][u8 s][u8 p][u32 e]
-///   [format 2 only: f64 step][k x u64: residuals 0..k-1]
+/// least significant plane first) are compressed. The few residuals that would need more planes
+/// or more bits (a double changing sign, a jump) are kept whole as exceptions. A column of
+/// doubles that all are exact multiples of one step, v = k * step in IEEE double arithmetic
+/// (sensor counts times their scale: an encoder, a drive's torque or velocity), is stored as the
+/// integers k and the step (layout 2), after checking every value bit for bit; the count -2^63
+/// stands for -0.0. Blob, little-endian: [u8 format][u8 k][u8 s][u8 p][u32 e]
+///   [layout 2 only: f64 step][k x u64: residuals 0..k-1]
 ///   [e x u32: sample index of each exception][e x u64: its residual]
-///   [raw deflate of p planes x (n - k) bytes: residuals k..n-1, zigzag(r >> s)].
-/// Decoding needs nothing but zlib: numpy does it in a dozen lines (docs/storage.md).
-/// Thread: an encoder or decoder object belongs to one thread; it keeps its deflate writer's or
-/// zlib's state and its buffers between calls so a recorder allocates nothing in steady state.
+///   [the planes' stream: p planes x (n - k) bytes, residuals k..n-1, zigzag(r >> s)].
+/// format = codec id x 16 + layout (1 plain, 2 grid). Codec 0 (formats 1, 2, every database
+/// written before #18): the stream is raw deflate (RFC 1951), read with zlib's inflate. Codec 1
+/// (formats 0x11, 0x12, what the encoder writes): the stream is one zstd frame with its content
+/// size, each plane flushed as a block of its own (its own statistics), and no stream at all when
+/// there are no plane bytes. Decoding needs zlib and libzstd: numpy with python3-zstandard does
+/// it in a dozen lines (docs/storage.md).
+/// Thread: an encoder or decoder object belongs to one thread; it keeps its zstd (and zlib)
+/// contexts and its buffers between calls, so a recorder allocates nothing in steady state.
 /// Throws StoreError (kCorrupt from decode for a damaged blob), std::bad_alloc.
 
 #include <cstddef>
@@ -26,18 +30,27 @@
 #include <utility>
 #include <vector>
 
-namespace hybridarm::core {
-namespace codec {
-class DeflateWriter;
-}
+struct ZSTD_CCtx_s;
+struct ZSTD_DCtx_s;
 
-inline constexpr std::uint8_t kColumnFormat = 1;
-inline constexpr std::uint8_t kColumnFormatGrid = 2;
+namespace hybridarm::core {
+
+inline constexpr std::uint8_t kColumnLayoutPlain = 1;
+inline constexpr std::uint8_t kColumnLayoutGrid = 2;
+inline constexpr std::uint8_t kCodecDeflate = 0;
+inline constexpr std::uint8_t kCodecZstd = 1;
 inline constexpr int kMaxPredictorOrder = 3;
+/// The zstd level of new columns: docs/performance.md ("Session store") has the measurement.
+inline constexpr int kZstdLevel = 1;
+
+[[nodiscard]] constexpr std::uint8_t columnFormat(std::uint8_t codec, std::uint8_t layout) {
+  return static_cast<std::uint8_t>(codec * 16 + layout);
+}
 
 class ColumnEncoder {
  public:
-  ColumnEncoder();
+  /// `zstd_level` as ZSTD_c_compressionLevel takes it (negative: faster, larger).
+  explicit ColumnEncoder(int zstd_level = kZstdLevel);
   ColumnEncoder(const ColumnEncoder&) = delete;
   ColumnEncoder& operator=(const ColumnEncoder&) = delete;
   ~ColumnEncoder();
@@ -50,15 +63,17 @@ class ColumnEncoder {
               bool doubles = false, double* grid_step = nullptr);
 
  private:
+  struct FreeContext {
+    void operator()(ZSTD_CCtx_s* c) const noexcept;
+  };
   void encodeWords(std::span<const std::uint64_t> words, std::vector<std::uint8_t>& out, bool grid,
                    double step);
   /// Shifts and zigzags residuals_[k..] into coded_, picks the planes, lists the exceptions.
   std::pair<unsigned, std::size_t> codeResiduals(std::size_t k);
-  /// Appends planes [first, planes) of planes_ as deflate blocks, the last one final.
-  void deflatePlanes(std::vector<std::uint8_t>& out, std::size_t first, std::size_t planes,
-                     std::size_t m);
+  /// Appends planes_ (`planes` of m bytes) as one zstd frame, a block per plane.
+  void compressPlanes(std::vector<std::uint8_t>& out, std::size_t planes, std::size_t m);
 
-  std::unique_ptr<codec::DeflateWriter> deflate_;
+  std::unique_ptr<ZSTD_CCtx_s, FreeContext> zstd_;
   std::vector<std::uint64_t> grid_;       // the integers k of a grid column
   std::vector<std::uint64_t> residuals_;  // the prediction residuals r
   std::vector<std::uint64_t> coded_;      // zigzag(r >> s)
@@ -80,7 +95,15 @@ class ColumnDecoder {
 
  private:
   struct Zlib;
+  struct FreeContext {
+    void operator()(ZSTD_DCtx_s* d) const noexcept;
+  };
+  /// Decompresses the planes' stream of a blob of `codec` into planes_[0, size).
+  void decompressPlanes(std::uint8_t codec, std::span<const std::uint8_t> stream,
+                        std::size_t size);
+
   std::unique_ptr<Zlib> z_;
+  std::unique_ptr<ZSTD_DCtx_s, FreeContext> zstd_;
   std::vector<std::uint8_t> planes_;
 };
 

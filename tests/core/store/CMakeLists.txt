@@ -2,24 +2,25 @@
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
 
-# python3 with numpy runs the reader snippet of docs/storage.md; the first interpreter that has
-# numpy wins (a pyenv shim on PATH may lack it while /usr/bin/python3 has python3-numpy).
+# python3 with numpy and zstandard runs the reader snippet of docs/storage.md; the first
+# interpreter that has both wins (a pyenv shim on PATH may lack them while /usr/bin/python3 has
+# python3-numpy and python3-zstandard).
 set(HYBRIDARM_PYTHON3 "")
 find_program(HYBRIDARM_PYTHON3_ON_PATH NAMES python3)
 foreach(candidate ${HYBRIDARM_PYTHON3_ON_PATH} /usr/bin/python3)
   if(NOT HYBRIDARM_PYTHON3 AND EXISTS "${candidate}")
-    execute_process(COMMAND "${candidate}" -c "import numpy" RESULT_VARIABLE numpy_rc OUTPUT_QUIET ERROR_QUIET)
+    execute_process(COMMAND "${candidate}" -c "import numpy, zstandard" RESULT_VARIABLE numpy_rc OUTPUT_QUIET ERROR_QUIET)
     if(numpy_rc EQUAL 0)
       set(HYBRIDARM_PYTHON3 "${candidate}")
     endif()
   endif()
 endforeach()
 if(NOT HYBRIDARM_PYTHON3)
-  message(STATUS "store tests: no python3 with numpy; the docs' reader snippet test will be skipped")
+  message(STATUS "store tests: no python3 with numpy and zstandard; the docs' reader snippet test will be skipped")
 endif()
 
 hybridarm_add_test(NAME core_store_test LABELS "unit;core;threads"
-  SOURCES sample_codec_test.cpp deflate_writer_test.cpp chunk_encoder_test.cpp wal_checkpointer_test.cpp
+  SOURCES sample_codec_test.cpp zlib_fixture_test.cpp chunk_encoder_test.cpp wal_checkpointer_test.cpp
           wal_write_buffer_test.cpp
           channels_test.cpp store_open_test.cpp session_store_test.cpp
           recorder_test.cpp session_review_test.cpp csv_export_test.cpp session_events_test.cpp

@@ -1,6 +1,7 @@
 #include "core/store/sample_codec.h"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <bit>
 #include <cmath>
@@ -33,7 +34,7 @@ TEST(SampleCodec, HandComputedSecondDifference) {
   std::vector<std::uint8_t> blob;
   EXPECT_EQ(roundTrip({5, 7, 9, 11}, &blob), (std::vector<std::uint64_t>{5, 7, 9, 11}));
   ASSERT_GE(blob.size(), 24U);
-  EXPECT_EQ(blob[0], kColumnFormat);
+  EXPECT_EQ(blob[0], 0x11);                             // codec 1 (zstd), layout 1 (plain)
   EXPECT_EQ(blob[1], 2);                                // order
   EXPECT_EQ(blob[2], 0);                                // shift
   EXPECT_EQ(blob[3], 0);                                // planes
@@ -68,22 +69,22 @@ TEST(SampleCodec, SensorCountsTimesAScaleAreStoredAsCounts) {
   }
   std::vector<std::uint8_t> blob;
   EXPECT_EQ(roundTrip(words, &blob, true), words);
-  EXPECT_EQ(blob[0], kColumnFormatGrid);
+  EXPECT_EQ(blob[0], columnFormat(kCodecZstd, kColumnLayoutGrid));
   EXPECT_LT(blob.size(), 4096U / 2);  // under half a byte per value: the counts move by 0 or 1
   // A -0.0 (a small negative reading rounded, in a simulation) has its own count.
   words[100] = std::bit_cast<std::uint64_t>(-0.0);
   EXPECT_EQ(roundTrip(words, &blob, true), words);
-  EXPECT_EQ(blob[0], kColumnFormatGrid);
+  EXPECT_EQ(blob[0], columnFormat(kCodecZstd, kColumnLayoutGrid));
   // One value off the grid by one ulp: stored plainly, still bit for bit.
   words[200] += 1;
   EXPECT_EQ(roundTrip(words, &blob, true), words);
-  EXPECT_EQ(blob[0], kColumnFormat);
+  EXPECT_EQ(blob[0], columnFormat(kCodecZstd, kColumnLayoutPlain));
   // Noise is no grid either.
   std::mt19937_64 rng(1);
   std::normal_distribution<double> noise;
   for (auto& w : words) w = std::bit_cast<std::uint64_t>(noise(rng));
   EXPECT_EQ(roundTrip(words, &blob, true), words);
-  EXPECT_EQ(blob[0], kColumnFormat);
+  EXPECT_EQ(blob[0], columnFormat(kCodecZstd, kColumnLayoutPlain));
 }
 
 TEST(SampleCodec, OutliersAreKeptWholeAsExceptions) {
@@ -133,7 +134,7 @@ TEST(SampleCodec, RoundTripsEveryBitPattern) {
 }
 
 TEST(SampleCodec, RoundTripsPastTheStoredBlockLimit) {
-  // 70 000 random words: each noise plane is longer than one stored deflate block (65 535 bytes).
+  // 70 000 random words: 8 noise planes of 70 000 bytes, more than one zstd block (128 KiB) in all.
   std::mt19937_64 rng(11);
   std::vector<std::uint64_t> words(70000);
   for (auto& w : words) w = rng();
@@ -156,6 +157,50 @@ TEST(SampleCodec, SmoothSignalsCompress) {
   EXPECT_LT(blob.size(), 40U);
   EXPECT_EQ(roundTrip(sine, &blob), sine);
   EXPECT_LT(blob.size(), 4096U * 8U / 2U);  // a smooth double costs well under half its 8 bytes
+}
+
+// Raw deflate (RFC 1951) of `bytes` by zlib, as the store wrote the planes before #18.
+std::vector<std::uint8_t> rawDeflate(const std::vector<std::uint8_t>& bytes) {
+  z_stream z{};
+  EXPECT_EQ(deflateInit2(&z, 6, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY), Z_OK);
+  std::vector<std::uint8_t> out(deflateBound(&z, static_cast<uLong>(bytes.size())));
+  z.next_in = const_cast<Bytef*>(bytes.data());  // zlib never writes through it
+  z.avail_in = static_cast<uInt>(bytes.size());
+  z.next_out = out.data();
+  z.avail_out = static_cast<uInt>(out.size());
+  EXPECT_EQ(deflate(&z, Z_FINISH), Z_STREAM_END);
+  out.resize(z.total_out);
+  deflateEnd(&z);
+  return out;
+}
+
+TEST(SampleCodec, DeflateColumnsOfOlderDatabasesStillDecode) {  // #18
+  // Codec 0, layout 1, order 0, no shift, one plane, no exceptions: the words 0..99 are their own
+  // residuals, zigzag(i) = 2 i, so the one plane is the bytes 0, 2, 4 ... 198.
+  std::vector<std::uint8_t> plane;
+  std::vector<std::uint64_t> words;
+  for (std::uint64_t i = 0; i < 100; ++i) {
+    words.push_back(i);
+    plane.push_back(static_cast<std::uint8_t>(2 * i));
+  }
+  std::vector<std::uint8_t> blob{columnFormat(kCodecDeflate, kColumnLayoutPlain), 0, 0, 1, 0, 0, 0, 0};
+  EXPECT_EQ(blob[0], 1);  // the format byte every database before #18 has
+  const auto stream = rawDeflate(plane);
+  blob.insert(blob.end(), stream.begin(), stream.end());
+  ColumnDecoder decoder;
+  std::vector<std::uint64_t> out;
+  decoder.decode(blob, words.size(), out);
+  EXPECT_EQ(out, words);
+}
+
+TEST(SampleCodec, ColumnsWithoutPlaneBytesHaveNoStream) {  // #18
+  // A constant column: order 1 leaves the value whole in the head and zero residuals after it,
+  // so no plane is needed and the blob is the 8-byte header and the one head word.
+  const std::vector<std::uint64_t> constant(1000, 42);
+  std::vector<std::uint8_t> blob;
+  EXPECT_EQ(roundTrip(constant, &blob), constant);
+  EXPECT_EQ(blob[3], 0);  // planes
+  EXPECT_EQ(blob.size(), 8U + 8U * blob[1]);
 }
 
 TEST(SampleCodec, DamagedBlobsAreRefused) {
@@ -186,6 +231,12 @@ TEST(SampleCodec, DamagedBlobsAreRefused) {
   auto trailing = blob;
   trailing.push_back(0);
   expect_corrupt(trailing, 300);
+  auto unknown_codec = blob;
+  unknown_codec[0] = columnFormat(2, kColumnLayoutPlain);
+  expect_corrupt(unknown_codec, 300);
+  auto deflate_header = blob;  // zstd bytes under a deflate format byte
+  deflate_header[0] = columnFormat(kCodecDeflate, kColumnLayoutPlain);
+  expect_corrupt(deflate_header, 300);
 }
 
 }  // namespace
