@@ -103,8 +103,11 @@ std::int64_t recordSamples(SessionStore& store, std::int64_t id, const SamplePoo
   return recorder.status().cpu_time_ns;
 }
 
+// Arguments: truth channels (1) or a device session (0); the new file's page size [B] (#18).
 void BM_RecorderInsert(benchmark::State& state) {
   const bool truth = state.range(0) != 0;
+  OpenOptions options;
+  options.page_size_bytes = static_cast<int>(state.range(1));
   const SamplePool pool(truth);
   const auto path = scratch("hybridarm-bench-insert.sqlite");
   constexpr std::uint64_t kSamples = 3'000'000;
@@ -114,7 +117,7 @@ void BM_RecorderInsert(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     removeDatabase(path);
-    auto store = SessionStore::open(path);
+    auto store = SessionStore::open(path, options);
     const std::int64_t id = beginSession(*store);
     const std::uintmax_t empty = databaseBytes(path);
     state.ResumeTiming();
@@ -138,9 +141,13 @@ void BM_RecorderInsert(benchmark::State& state) {
   removeDatabase(path);
 }
 BENCHMARK(BM_RecorderInsert)
-    ->Arg(1)
-    ->Arg(0)
-    ->ArgName("truth")
+    ->Args({1, 4096})
+    ->Args({0, 4096})
+    ->Args({1, 8192})
+    ->Args({1, 16384})
+    ->Args({1, 65536})
+    ->Args({0, 65536})
+    ->ArgNames({"truth", "page"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();

@@ -23,7 +23,6 @@ add_library(hybridarm_store STATIC
   session_store.cpp
   recorder.cpp
   wal_checkpointer.cpp
-  wal_write_buffer.cpp
   session_review.cpp
   sample_reader.cpp
   csv_export.cpp

@@ -14,7 +14,6 @@
 #include <string>
 
 #include "core/store/schema.h"
-#include "core/store/wal_write_buffer.h"
 #include "core/version.h"
 
 namespace hybridarm::core {
@@ -206,11 +205,13 @@ sqlite::Database openReader(const std::filesystem::path& path, const OpenOptions
   return db;
 }
 
-void configureWriter(sqlite::Database& db, const std::filesystem::path& path, bool empty) {
+// `page_size_bytes` > 0 for a new (empty) file, 0 to keep the file's own.
+void configureWriter(sqlite::Database& db, const std::filesystem::path& path,
+                     int page_size_bytes) {
   db.exec("PRAGMA foreign_keys = ON");
-  // 4 KiB pages: a blob's overflow pages are its own, so about half a page is lost per large
-  // column blob; 4 KiB measured smallest (96 B/sample against 107 with 16 KiB pages, same speed).
-  if (empty) db.exec("PRAGMA page_size = 4096");
+  // The page size is the file's for good once a table exists; why 4 KiB: OpenOptions.
+  if (page_size_bytes > 0)
+    db.exec(("PRAGMA page_size = " + std::to_string(page_size_bytes)).c_str());
   try {
     sqlite::Statement wal(db, "PRAGMA journal_mode = WAL");
     if (!wal.step() || wal.columnText(0) != "wal") {
@@ -223,8 +224,9 @@ void configureWriter(sqlite::Database& db, const std::filesystem::path& path, bo
     }
     throw;
   }
-  // FULL: every commit reaches the disk, so a power cut loses at most the last commit window.
-  // The WAL write buffer depends on it too: it writes out at the commit's sync of the WAL.
+  // FULL: every commit syncs the WAL, so a power cut loses at most the last commit window
+  // (docs/storage.md). NORMAL would sync only at checkpoints: a power cut could then take
+  // commits that had returned, which the promise does not allow.
   db.exec("PRAGMA synchronous = FULL");
 }
 
@@ -352,6 +354,12 @@ OpenedDatabase openStoreDatabase(const std::filesystem::path& path, const OpenOp
     out.db = openReader(path, options);
     return out;
   }
+  const int page = options.page_size_bytes;
+  if (page < 512 || page > 65536 || (page & (page - 1)) != 0) {
+    throw StoreError(StoreErrorKind::kInvalidArgument,
+                     "a page size of " + std::to_string(page) +
+                         " bytes: SQLite takes a power of two from 512 to 65536");
+  }
   std::error_code ec;
   const bool exists = std::filesystem::exists(path, ec);
   if (exists && !std::filesystem::is_regular_file(path, ec)) {
@@ -360,10 +368,7 @@ OpenedDatabase openStoreDatabase(const std::filesystem::path& path, const OpenOp
   if (!exists) out.created = createEmptyFile(path);
   checkWritable(path);
 
-  // The WAL write buffer gathers the WAL's frames into few writes (wal_write_buffer.h); it
-  // relies on the synchronous = FULL that configureWriter() sets.
-  sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_FULLMUTEX,
-                      walWriteBufferVfs());
+  sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_FULLMUTEX);
   // Until the file is accepted, closing must not checkpoint a WAL into it.
   setCheckpointOnClose(db, false);
   setBusyTimeout(db, options.busy_timeout_ms);
@@ -374,7 +379,7 @@ OpenedDatabase openStoreDatabase(const std::filesystem::path& path, const OpenOp
   const Content content = validate(db, path, options);
   out.lock = WriterLock(path);
   setCheckpointOnClose(db, true);
-  configureWriter(db, path, content == Content::kEmpty);
+  configureWriter(db, path, content == Content::kEmpty ? options.page_size_bytes : 0);
   migrate(db, path);
   out.db = std::move(db);
   return out;

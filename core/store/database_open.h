@@ -25,6 +25,10 @@ struct OpenOptions {
   OpenMode mode = OpenMode::kReadWrite;
   bool quick_check = true;     ///< PRAGMA quick_check before accepting the file
   int busy_timeout_ms = 2000;  ///< how long to wait for a lock held by another connection
+  /// SQLite page size of a file the writer creates, a power of two in [512, 65536] (kReadWrite
+  /// only; an existing file keeps its own). 4 KiB: each column blob's last overflow page is its
+  /// own, so larger pages lose more per blob, and they were not faster (docs/performance.md).
+  int page_size_bytes = 4096;
 };
 
 /// flock(LOCK_EX) on a sidecar file, released when the object dies. Empty when not held.

@@ -14,7 +14,6 @@
 #include "core/store/schema.h"
 #include "core/store/session_review.h"
 #include "core/store/session_store.h"
-#include "core/store/wal_write_buffer.h"
 #include "tests/core/store/store_test_support.h"
 
 namespace hybridarm::core {
@@ -85,10 +84,9 @@ TEST(StoreOpen, CreatesTheFileWithMode0600WhateverTheUmask) {
   EXPECT_FALSE(again->created());
 }
 
-// The writer's connection goes through the WAL write buffer, which writes a commit's frames out
-// at the commit's sync of the WAL: with synchronous below FULL a commit would not sync, and other
-// connections would be told of frames still in the buffer (wal_write_buffer.h).
-TEST(StoreOpen, TheWriterRunsSynchronousFullThroughTheWalWriteBuffer) {
+// The crash promise (docs/storage.md): a commit that returned survives a power cut, which in WAL
+// mode takes synchronous = FULL; and the writer is SQLite's own unix VFS (#18).
+TEST(StoreOpen, TheWriterRunsWalWithSynchronousFullOnTheDefaultVfs) {
   TempDir dir;
   const auto path = dir.file("sync.sqlite");
   auto store = SessionStore::open(path);
@@ -98,8 +96,33 @@ TEST(StoreOpen, TheWriterRunsSynchronousFullThroughTheWalWriteBuffer) {
     ASSERT_EQ(sqlite3_file_control(db.handle(), "main", SQLITE_FCNTL_VFS_POINTER, &vfs),
               SQLITE_OK);
     ASSERT_NE(vfs, nullptr);
-    EXPECT_STREQ(vfs->zName, walWriteBufferVfs());
+    EXPECT_EQ(vfs, sqlite3_vfs_find(nullptr));
   });
+}
+
+TEST(StoreOpen, ANewFileTakesThePageSizeAskedForAndABadOneIsRefused) {  // #18
+  TempDir dir;
+  OpenOptions big;
+  big.page_size_bytes = 16384;
+  const auto path = dir.file("pages.sqlite");
+  (void)SessionStore::open(path, big);
+  {
+    sqlite::Database db(path.string(), SQLITE_OPEN_READONLY);
+    EXPECT_EQ(db.queryInt("PRAGMA page_size"), 16384);
+  }
+  (void)SessionStore::open(path);  // an existing file keeps its pages
+  {
+    sqlite::Database db(path.string(), SQLITE_OPEN_READONLY);
+    EXPECT_EQ(db.queryInt("PRAGMA page_size"), 16384);
+  }
+  for (const int bad : {0, 1000, 256, 131072}) {
+    OpenOptions o;
+    o.page_size_bytes = bad;
+    const auto e = refusal([&] { (void)SessionStore::open(dir.file("bad.sqlite"), o); });
+    EXPECT_EQ(e.kind(), StoreErrorKind::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("power of two"), std::string::npos) << e.what();
+    EXPECT_FALSE(fs::exists(dir.file("bad.sqlite")));
+  }
 }
 
 TEST(StoreOpen, MissingDirectoryIsNamed) {
