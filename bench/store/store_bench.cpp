@@ -216,7 +216,12 @@ void BM_DecodeChunk(benchmark::State& state) {
   ColumnDecoder decoder;
   std::vector<std::uint64_t> words;
   for (auto _ : state) {
-    for (const auto& c : chunk.columns) decoder.decode(c.data, kDefaultChunkSamples, words);
+    for (const auto& c : chunk.columns) {
+      // A repeated column is read as the one it repeats (channel index = position here).
+      const int same = sameColumnAs(c.data);
+      const auto& blob = same < 0 ? c.data : chunk.columns[static_cast<std::size_t>(same)].data;
+      decoder.decode(blob, kDefaultChunkSamples, words);
+    }
     benchmark::DoNotOptimize(words);
   }
   state.counters["samples/s"] = benchmark::Counter(

@@ -122,8 +122,18 @@ void encodeChunkColumn(const ChunkBuffer& buffer, std::size_t c, std::size_t fro
   out.data.clear();
   const auto words = buffer.column(c).subspan(from, to - from);
   const ChannelType type = buffer.channels()[c].type;
-  encoder.encode(words, out.data, type == ChannelType::kF64, grid_step);
   columnRange(type, words, out);
+  // The lowest earlier column with the same words, whichever thread encodes it: the blobs do
+  // not depend on the order the columns are taken in, and the one referred to is never itself
+  // a reference. Most columns differ in their first word, so the search costs little.
+  for (std::size_t j = 0; j < c; ++j) {
+    const auto other = buffer.column(j).subspan(from, to - from);
+    if (std::equal(words.begin(), words.end(), other.begin())) {
+      appendSameColumn(out.data, buffer.channels()[j].index);
+      return;
+    }
+  }
+  encoder.encode(words, out.data, type == ChannelType::kF64, grid_step);
 }
 
 void encodeSamples(std::span<const TelemetrySample> samples,

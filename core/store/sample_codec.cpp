@@ -53,6 +53,22 @@ struct ColumnDecoder::Zlib {
   z_stream s{};
 };
 
+void appendSameColumn(std::vector<std::uint8_t>& out, int channel_index) {
+  if (channel_index < 0 || channel_index > 0xffff) {
+    throw StoreError(StoreErrorKind::kInvalidArgument,
+                     "channel index " + std::to_string(channel_index) + " is outside 0..65535");
+  }
+  out.push_back(columnFormat(kCodecZstd, kColumnLayoutSame));
+  appendLe(out, static_cast<std::uint16_t>(channel_index));
+}
+
+int sameColumnAs(std::span<const std::uint8_t> blob) {
+  if (blob.empty() || (blob[0] & 0x0fU) != kColumnLayoutSame) return -1;
+  if (blob[0] != columnFormat(kCodecZstd, kColumnLayoutSame) || blob.size() != 3)
+    corrupt("a repeated column's blob is not 3 bytes of format 0x13");
+  return readLe<std::uint16_t>(blob.data() + 1);
+}
+
 void ColumnEncoder::FreeContext::operator()(ZSTD_CCtx_s* c) const noexcept { ZSTD_freeCCtx(c); }
 
 void ColumnDecoder::FreeContext::operator()(ZSTD_DCtx_s* d) const noexcept { ZSTD_freeDCtx(d); }
@@ -214,6 +230,8 @@ void ColumnDecoder::decode(std::span<const std::uint8_t> blob, std::size_t count
   if (blob.size() < kHeaderBytes) corrupt("the blob is too short");
   const std::uint8_t codec = blob[0] >> 4U;
   const std::uint8_t layout = blob[0] & 0x0fU;
+  if (layout == kColumnLayoutSame)
+    corrupt("the column repeats channel " + std::to_string(sameColumnAs(blob)) + " of its chunk");
   if ((codec != kCodecDeflate && codec != kCodecZstd) ||
       (layout != kColumnLayoutPlain && layout != kColumnLayoutGrid))
     corrupt("unknown format " + std::to_string(blob[0]));

@@ -17,8 +17,11 @@
 /// written before #18): the stream is raw deflate (RFC 1951), read with zlib's inflate. Codec 1
 /// (formats 0x11, 0x12, what the encoder writes): the stream is one zstd frame with its content
 /// size, each plane flushed as a block of its own (its own statistics), and no stream at all when
-/// there are no plane bytes. Decoding needs zlib and libzstd: numpy with python3-zstandard does
-/// it in a dozen lines (docs/storage.md).
+/// there are no plane bytes. A chunk column whose words are those of an earlier column of the
+/// same chunk, bit for bit (a command that repeats a controller output, antagonist valve
+/// openings), is stored as [u8 0x13][u16 channel_index of that column] (layout 3; never in a
+/// black box, never a chain). Decoding needs zlib and libzstd: numpy with python3-zstandard does
+/// it in a few dozen lines (docs/storage.md).
 /// Thread: an encoder or decoder object belongs to one thread; it keeps its zstd (and zlib)
 /// contexts and its buffers between calls, so a recorder allocates nothing in steady state.
 /// Throws StoreError (kCorrupt from decode for a damaged blob), std::bad_alloc.
@@ -37,6 +40,7 @@ namespace hybridarm::core {
 
 inline constexpr std::uint8_t kColumnLayoutPlain = 1;
 inline constexpr std::uint8_t kColumnLayoutGrid = 2;
+inline constexpr std::uint8_t kColumnLayoutSame = 3;
 inline constexpr std::uint8_t kCodecDeflate = 0;
 inline constexpr std::uint8_t kCodecZstd = 1;
 inline constexpr int kMaxPredictorOrder = 3;
@@ -46,6 +50,12 @@ inline constexpr int kZstdLevel = 1;
 [[nodiscard]] constexpr std::uint8_t columnFormat(std::uint8_t codec, std::uint8_t layout) {
   return static_cast<std::uint8_t>(codec * 16 + layout);
 }
+
+/// Appends the layout-3 blob: the same words as the chunk's column of `channel_index`.
+void appendSameColumn(std::vector<std::uint8_t>& out, int channel_index);
+/// The channel_index a layout-3 blob repeats, or -1 for a blob of its own. Throws StoreError
+/// kCorrupt for a layout-3 blob of the wrong size.
+[[nodiscard]] int sameColumnAs(std::span<const std::uint8_t> blob);
 
 class ColumnEncoder {
  public:
@@ -89,7 +99,8 @@ class ColumnDecoder {
   ~ColumnDecoder();
 
   /// Decodes a blob holding `count` words into `out` (resized to count). Throws StoreError
-  /// kCorrupt when the blob is not a valid encoding of `count` words.
+  /// kCorrupt when the blob is not a valid encoding of `count` words, and for a layout-3 blob
+  /// (the caller decodes the column it names: sameColumnAs()).
   void decode(std::span<const std::uint8_t> blob, std::size_t count,
               std::vector<std::uint64_t>& out);
 

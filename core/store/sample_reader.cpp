@@ -78,22 +78,51 @@ class ChunkCursor {
 
   void decode(std::size_t k, ColumnDecoder& decoder, std::vector<std::uint64_t>& out) {
     if (with_data_) {
-      decoder.decode(columns_[k]->columnBlob(3), header_info_.count, out);
+      const auto blob = columns_[k]->columnBlob(3);
+      const int same = sameColumnAs(blob);
+      if (same < 0) {
+        decoder.decode(blob, header_info_.count, out);
+      } else {
+        decodeStored(same, channels_[k].index, decoder, out);
+      }
       return;
     }
+    decodeStored(channels_[k].index, channels_[k].index + 1, decoder, out);
+  }
+
+ private:
+  // Decodes the current chunk's column of `channel_index`, following a layout-3 blob to the
+  // column it repeats, which must lie below `below` (no loop in a damaged file).
+  void decodeStored(int channel_index, int below, ColumnDecoder& decoder,
+                    std::vector<std::uint64_t>& out) {
     auto& st = db_.cached(
         "SELECT data FROM chunk_column WHERE session_id = ?1 AND channel_index = ?2 AND "
         "chunk_index = ?3");
-    st.bind(1, session_id_)
-        .bind(2, static_cast<std::int64_t>(channels_[k].index))
-        .bind(3, header_info_.index);
-    if (!st.step())
-      throw StoreError(StoreErrorKind::kCorrupt, db_.path() + ": a chunk row vanished");
+    for (;;) {
+      if (channel_index >= below) {
+        throw StoreError(StoreErrorKind::kCorrupt,
+                         db_.path() + ": a column of chunk " + std::to_string(header_info_.index) +
+                             " repeats channel " + std::to_string(channel_index) +
+                             ", which is not an earlier one");
+      }
+      st.bind(1, session_id_).bind(2, static_cast<std::int64_t>(channel_index));
+      st.bind(3, header_info_.index);
+      if (!st.step()) {
+        st.reset();
+        throw StoreError(StoreErrorKind::kCorrupt,
+                         db_.path() + ": chunk " + std::to_string(header_info_.index) +
+                             " lacks the column of channel " + std::to_string(channel_index));
+      }
+      const int same = sameColumnAs(st.columnBlob(0));
+      if (same < 0) break;
+      below = channel_index;
+      channel_index = same;
+      st.reset();
+    }
     decoder.decode(st.columnBlob(0), header_info_.count, out);
     st.reset();
   }
 
- private:
   sqlite::Database& db_;
   std::int64_t session_id_;
   const std::vector<SessionChannel>& channels_;

@@ -57,11 +57,42 @@ TEST(ChunkEncoder, EncodedColumnsDecodeToTheBuffer) {
   std::vector<std::uint64_t> words;
   ASSERT_EQ(chunk.columns.size(), a.channels().size());
   for (std::size_t c = 0; c < chunk.columns.size(); ++c) {
-    decoder.decode(chunk.columns[c].data, a.size(), words);
+    const int same = sameColumnAs(chunk.columns[c].data);
+    ASSERT_LT(same, static_cast<int>(c));  // a reference names an earlier column
+    const auto& stored = chunk.columns[same < 0 ? c : static_cast<std::size_t>(same)].data;
+    ASSERT_LT(sameColumnAs(stored), 0) << "a chain of references at " << a.channels()[c].name;
+    decoder.decode(stored, a.size(), words);
     const auto column = a.column(c);
     EXPECT_TRUE(std::equal(words.begin(), words.end(), column.begin(), column.end()))
         << a.channels()[c].name;
   }
+}
+
+// #18: the antagonist valve of bundle b opens as bundle a's exhaust, and the drive is commanded
+// the controller's Qm: those columns repeat an earlier one and are stored as 3-byte references.
+TEST(ChunkEncoder, AColumnThatRepeatsAnEarlierOneIsAReference) {
+  const ChunkBuffer a = syntheticChunk(4096, 0);
+  ChunkEncoder encoder(1);
+  EncodedChunk chunk;
+  encoder.encode(a, chunk);
+  const auto& channels = a.channels();
+  const auto at = [&](const std::string& name) {
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      if (channels[c].name == name) return c;
+    }
+    throw std::runtime_error("no channel " + name);
+  };
+  const auto expect_same = [&](const std::string& name, const std::string& as) {
+    const auto& blob = chunk.columns[at(name)].data;
+    EXPECT_EQ(blob.size(), 3U) << name;
+    EXPECT_EQ(sameColumnAs(blob), channels[at(as)].index) << name;
+    EXPECT_EQ(chunk.columns[at(name)].vmax, chunk.columns[at(as)].vmax) << name;
+  };
+  expect_same("J2.cmd.b.inlet", "J2.cmd.a.exhaust");
+  expect_same("J2.cmd.b.exhaust", "J2.cmd.a.inlet");
+  expect_same("J2.Qm", "J2.cmd.motor_torque");
+  EXPECT_LT(sameColumnAs(chunk.columns[at("J2.Qe")].data), 0);  // differs: a blob of its own
+  EXPECT_GT(chunk.columns[at("J2.Qe")].data.size(), 3U);
 }
 
 TEST(ChunkEncoder, ARangeShorterThanAHelpersWorthIsEncodedHere) {

@@ -1,11 +1,14 @@
 #include "core/store/session_review.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <cmath>
 #include <limits>
 
 #include "core/store/recorder.h"
+#include "core/store/sample_codec.h"
+#include "core/store/sqlite_db.h"
 #include "core/store/testing/synthetic_telemetry.h"
 #include "tests/core/store/store_test_support.h"
 
@@ -168,6 +171,47 @@ TEST_F(ReviewTest, DecimatedMinMaxMatchesBruteForce) {
   }
   EXPECT_THROW((void)review->loadDecimated(s3_, names, {}, 0), StoreError);
   EXPECT_TRUE(review->loadDecimated(s1_, names, {}, 10)[0].count.empty());
+}
+
+// #18: a column stored as a repeat of an earlier one reads as that one; a reference that points
+// at itself or a later column (a damaged file) is refused, not followed.
+TEST_F(ReviewTest, ARepeatedColumnReadsAsTheOneItRepeatsAndABadReferenceIsRefused) {
+  testing::SyntheticTelemetry synth;
+  std::vector<TelemetrySample> samples;
+  for (std::uint64_t i = 0; i < 2000; ++i) samples.push_back(synth.sample(i));
+  record(*store_, s3_, samples);
+  store_.reset();
+  const std::vector<std::string> names{"J2.cmd.a.exhaust", "J2.cmd.b.inlet"};
+  int index = -1;
+  {
+    auto review = SessionReview::open(path_);
+    const RawSeries raw = review->loadRaw(s3_, names);
+    ASSERT_EQ(raw.channels.size(), 2U);
+    ASSERT_EQ(raw.channels[1].words.size(), samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      ASSERT_TRUE(test::sameBits(raw.channels[1].value(i),
+                                 samples[i].command.joints[0].bundle_b.inlet_opening));
+    }
+    index = raw.channels[1].channel.index;
+  }
+  {
+    sqlite::Database db(path_.string(), SQLITE_OPEN_READWRITE);
+    std::vector<std::uint8_t> itself;
+    appendSameColumn(itself, index);
+    sqlite::Statement st(db,
+                         "UPDATE chunk_column SET data = ?1 WHERE session_id = ?2 AND "
+                         "channel_index = ?3");
+    st.bindBlob(1, itself).bind(2, s3_).bind(3, static_cast<std::int64_t>(index));
+    st.run();
+  }
+  auto review = SessionReview::open(path_);
+  try {
+    (void)review->loadRaw(s3_, names);
+    ADD_FAILURE() << "a column that repeats itself was read";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not an earlier one"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -162,9 +162,10 @@ TEST(ZlibFixture, AWriterKeepsTheOldColumnsAndAddsZstdOnes) {  // #18
   {
     sqlite::Database db(path.string(), SQLITE_OPEN_READONLY);
     EXPECT_EQ(db.queryInt("PRAGMA user_version"), kSchemaVersion);
-    // The new session's columns are codec 1 (zstd): formats 0x11 and 0x12, none of 1 or 2.
+    // The new session's columns are codec 1 (zstd): formats 0x11 and 0x12, and 0x13 for a
+    // column that repeats an earlier one; none of 1 or 2.
     EXPECT_EQ(db.queryInt("SELECT count(*) FROM chunk_column WHERE session_id <> 1 AND "
-                          "hex(substr(data, 1, 1)) NOT IN ('11', '12')"),
+                          "hex(substr(data, 1, 1)) NOT IN ('11', '12', '13')"),
               0);
     EXPECT_GT(db.queryInt("SELECT count(*) FROM chunk_column WHERE session_id <> 1"), 0);
   }
