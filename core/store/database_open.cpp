@@ -206,8 +206,7 @@ sqlite::Database openReader(const std::filesystem::path& path, const OpenOptions
 }
 
 // `page_size_bytes` > 0 for a new (empty) file, 0 to keep the file's own.
-void configureWriter(sqlite::Database& db, const std::filesystem::path& path,
-                     int page_size_bytes) {
+void configureWriter(sqlite::Database& db, const std::filesystem::path& path, int page_size_bytes) {
   db.exec("PRAGMA foreign_keys = ON");
   // The page size is the file's for good once a table exists; why 4 KiB: OpenOptions.
   if (page_size_bytes > 0)

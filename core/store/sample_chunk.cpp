@@ -58,7 +58,12 @@ ChunkBuffer::ChunkBuffer(std::vector<SessionChannel> channels, std::size_t capac
     : channels_(std::move(channels)),
       capacity_(capacity == 0 ? 1 : capacity),
       stride_(capacity_ + 8),
-      words_(channels_.size() * stride_) {
+      words_((capacity <= kMaxStoredSamples ? channels_.size() : 0) * stride_) {
+  if (capacity > kMaxStoredSamples) {
+    throw StoreError(StoreErrorKind::kInvalidArgument,
+                     "a chunk holds at most " + std::to_string(kMaxStoredSamples) +
+                         " samples, not " + std::to_string(capacity));
+  }
   bool has_cycle = false;
   bool has_time = false;
   for (std::size_t c = 0; c < channels_.size(); ++c) {

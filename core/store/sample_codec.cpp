@@ -77,9 +77,9 @@ ColumnEncoder::ColumnEncoder(int zstd_level) : zstd_(ZSTD_createCCtx()) {
   if (!zstd_) throw std::bad_alloc();
   const std::size_t rc = ZSTD_CCtx_setParameter(zstd_.get(), ZSTD_c_compressionLevel, zstd_level);
   if (ZSTD_isError(rc) != 0) {
-    throw StoreError(StoreErrorKind::kInvalidArgument,
-                     "zstd refuses level " + std::to_string(zstd_level) + ": " +
-                         ZSTD_getErrorName(rc));
+    throw StoreError(
+        StoreErrorKind::kInvalidArgument,
+        "zstd refuses level " + std::to_string(zstd_level) + ": " + ZSTD_getErrorName(rc));
   }
 }
 
@@ -87,8 +87,10 @@ ColumnEncoder::~ColumnEncoder() = default;
 
 void ColumnEncoder::encode(std::span<const std::uint64_t> words, std::vector<std::uint8_t>& out,
                            bool doubles, double* grid_step) {
-  if (words.size() > std::numeric_limits<std::uint32_t>::max()) {
-    throw StoreError(StoreErrorKind::kInvalidArgument, "a column holds at most 2^32 - 1 values");
+  if (words.size() > kMaxStoredSamples) {
+    throw StoreError(StoreErrorKind::kInvalidArgument,
+                     "a column holds at most " + std::to_string(kMaxStoredSamples) +
+                         " values, not " + std::to_string(words.size()));
   }
   const double step =
       doubles ? findGrid(words, grid_, grid_step != nullptr ? *grid_step : 0.0) : 0.0;
@@ -227,6 +229,10 @@ ColumnDecoder::~ColumnDecoder() { inflateEnd(&z_->s); }
 
 void ColumnDecoder::decode(std::span<const std::uint8_t> blob, std::size_t count,
                            std::vector<std::uint64_t>& out) {
+  if (count > kMaxStoredSamples) {
+    corrupt("it is said to hold " + std::to_string(count) + " values, more than the " +
+            std::to_string(kMaxStoredSamples) + " a column may hold");
+  }
   if (blob.size() < kHeaderBytes) corrupt("the blob is too short");
   const std::uint8_t codec = blob[0] >> 4U;
   const std::uint8_t layout = blob[0] & 0x0fU;

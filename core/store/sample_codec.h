@@ -44,6 +44,10 @@ inline constexpr std::uint8_t kColumnLayoutSame = 3;
 inline constexpr std::uint8_t kCodecDeflate = 0;
 inline constexpr std::uint8_t kCodecZstd = 1;
 inline constexpr int kMaxPredictorOrder = 3;
+/// Samples of a chunk or a black box at most (8 chunks of kDefaultChunkSamples; a 2.5 s black
+/// box at 20 kHz). The writer refuses more, and a reader refuses a larger sample_count as damaged
+/// before it allocates for it: a forged count must not make it allocate gigabytes (#18).
+inline constexpr std::size_t kMaxStoredSamples = 65536;
 /// The zstd level of new columns: docs/performance.md ("Session store") has the measurement.
 inline constexpr int kZstdLevel = 1;
 
@@ -110,8 +114,7 @@ class ColumnDecoder {
     void operator()(ZSTD_DCtx_s* d) const noexcept;
   };
   /// Decompresses the planes' stream of a blob of `codec` into planes_[0, size).
-  void decompressPlanes(std::uint8_t codec, std::span<const std::uint8_t> stream,
-                        std::size_t size);
+  void decompressPlanes(std::uint8_t codec, std::span<const std::uint8_t> stream, std::size_t size);
 
   std::unique_ptr<Zlib> z_;
   std::unique_ptr<ZSTD_DCtx_s, FreeContext> zstd_;

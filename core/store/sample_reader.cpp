@@ -55,8 +55,16 @@ class ChunkCursor {
 
   bool next() {
     if (!header_ || !header_->step()) return false;
-    header_info_ = {header_->columnInt(0), static_cast<std::size_t>(header_->columnInt(1)),
-                    header_->columnInt(2), header_->columnInt(3)};
+    const std::int64_t count = header_->columnInt(1);
+    if (count <= 0 || static_cast<std::uint64_t>(count) > kMaxStoredSamples) {  // #18
+      throw StoreError(StoreErrorKind::kCorrupt,
+                       db_.path() + ": chunk " + std::to_string(header_->columnInt(0)) +
+                           " of session " + std::to_string(session_id_) + " says it holds " +
+                           std::to_string(count) + " samples; at most " +
+                           std::to_string(kMaxStoredSamples) + " are stored");
+    }
+    header_info_ = {header_->columnInt(0), static_cast<std::size_t>(count), header_->columnInt(2),
+                    header_->columnInt(3)};
     for (std::size_t k = 0; k < columns_.size(); ++k) {
       if (!columns_[k]->step() || columns_[k]->columnInt(0) != header_info_.index) {
         throw StoreError(StoreErrorKind::kCorrupt,

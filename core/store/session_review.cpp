@@ -194,9 +194,16 @@ std::vector<RecordedBlackBox> SessionReview::blackBoxes(std::int64_t session_id)
         "SELECT id, event_id, sample_count FROM black_box WHERE session_id = ?1 ORDER BY event_id");
     st.bind(1, session_id);
     while (st.step()) {
-      boxes.emplace_back(st.columnInt(0), static_cast<std::size_t>(st.columnInt(2)));
-      out.push_back(RecordedBlackBox{st.columnInt(1), std::vector<TelemetrySample>(
-                                                  static_cast<std::size_t>(st.columnInt(2)))});
+      const std::int64_t count = st.columnInt(2);
+      if (count < 0 || static_cast<std::uint64_t>(count) > kMaxStoredSamples) {  // #18
+        throw StoreError(StoreErrorKind::kCorrupt,
+                         db_.path() + ": black box " + std::to_string(st.columnInt(0)) +
+                             " says it holds " + std::to_string(count) + " samples; at most " +
+                             std::to_string(kMaxStoredSamples) + " are stored");
+      }
+      boxes.emplace_back(st.columnInt(0), static_cast<std::size_t>(count));
+      out.push_back(
+          RecordedBlackBox{st.columnInt(1), std::vector<TelemetrySample>(boxes.back().second)});
     }
   }
   ColumnDecoder decoder;

@@ -217,6 +217,10 @@ std::int64_t SessionStore::logEvent(std::int64_t session_id, const SessionEvent&
 std::int64_t SessionStore::logFault(std::int64_t session_id, const SessionEvent& event,
                                     std::span<const TelemetrySample> black_box) {
   if (event.kind != EventKind::kFault) invalid("a black box comes with a fault event");
+  if (black_box.size() > kMaxStoredSamples) {
+    invalid("a black box holds at most " + std::to_string(kMaxStoredSamples) + " samples, not " +
+            std::to_string(black_box.size()));
+  }
   std::lock_guard lock(mutex_);
   const std::vector<SessionChannel> channels = readSessionChannels(db_, session_id);
   ColumnEncoder encoder;

@@ -133,10 +133,11 @@ TEST(SampleCodec, RoundTripsEveryBitPattern) {
   EXPECT_EQ(roundTrip(specials), specials);
 }
 
-TEST(SampleCodec, RoundTripsPastTheStoredBlockLimit) {
-  // 70 000 random words: 8 noise planes of 70 000 bytes, more than one zstd block (128 KiB) in all.
+TEST(SampleCodec, RoundTripsTheLongestColumnOverSeveralZstdBlocks) {
+  // kMaxStoredSamples random words: 8 noise planes of 65 536 bytes, 512 KiB where a zstd block
+  // holds 128 KiB.
   std::mt19937_64 rng(11);
-  std::vector<std::uint64_t> words(70000);
+  std::vector<std::uint64_t> words(kMaxStoredSamples);
   for (auto& w : words) w = rng();
   EXPECT_EQ(roundTrip(words), words);
 }
@@ -183,7 +184,8 @@ TEST(SampleCodec, DeflateColumnsOfOlderDatabasesStillDecode) {  // #18
     words.push_back(i);
     plane.push_back(static_cast<std::uint8_t>(2 * i));
   }
-  std::vector<std::uint8_t> blob{columnFormat(kCodecDeflate, kColumnLayoutPlain), 0, 0, 1, 0, 0, 0, 0};
+  std::vector<std::uint8_t> blob{
+      columnFormat(kCodecDeflate, kColumnLayoutPlain), 0, 0, 1, 0, 0, 0, 0};
   EXPECT_EQ(blob[0], 1);  // the format byte every database before #18 has
   const auto stream = rawDeflate(plane);
   blob.insert(blob.end(), stream.begin(), stream.end());
@@ -201,6 +203,23 @@ TEST(SampleCodec, ColumnsWithoutPlaneBytesHaveNoStream) {  // #18
   EXPECT_EQ(roundTrip(constant, &blob), constant);
   EXPECT_EQ(blob[3], 0);  // planes
   EXPECT_EQ(blob.size(), 8U + 8U * blob[1]);
+}
+
+TEST(SampleCodec, ACountAboveTheLimitIsRefusedBeforeDecoding) {  // #18
+  ColumnEncoder encoder;
+  std::vector<std::uint8_t> blob;
+  encoder.encode(std::vector<std::uint64_t>(1000, 42), blob);
+  ColumnDecoder decoder;
+  std::vector<std::uint64_t> out;
+  try {
+    decoder.decode(blob, std::size_t{1} << 40, out);
+    ADD_FAILURE() << "a count of 2^40 was accepted";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt) << e.what();
+  }
+  EXPECT_TRUE(out.empty());  // nothing was allocated for it
+  const std::vector<std::uint64_t> too_long(kMaxStoredSamples + 1, 1);
+  EXPECT_THROW(encoder.encode(too_long, blob), StoreError);
 }
 
 TEST(SampleCodec, DamagedBlobsAreRefused) {

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/store/recorder.h"
+#include "core/store/sample_chunk.h"
 #include "core/store/sample_codec.h"
 #include "core/store/sqlite_db.h"
 #include "core/store/testing/synthetic_telemetry.h"
@@ -212,6 +213,59 @@ TEST_F(ReviewTest, ARepeatedColumnReadsAsTheOneItRepeatsAndABadReferenceIsRefuse
     EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt) << e.what();
     EXPECT_NE(std::string(e.what()).find("not an earlier one"), std::string::npos) << e.what();
   }
+}
+
+// #18: a forged sample_count (a damaged or hostile file) is refused before anything is allocated
+// for it; 2^40 samples would be terabytes, and the OOM kill would take the control loop along.
+TEST_F(ReviewTest, AForgedSampleCountIsRefusedBeforeAnyAllocation) {
+  testing::SyntheticTelemetry synth;
+  std::vector<TelemetrySample> samples;
+  for (std::uint64_t i = 0; i < 300; ++i) samples.push_back(synth.sample(i));
+  record(*store_, s3_, samples);
+  SessionEvent fault{0, 1, EventKind::kFault, 7, "velocity limit", Actor::kSupervisor, ""};
+  (void)store_->logFault(s3_, fault, std::span(samples).first(100));
+  store_.reset();
+  {
+    sqlite::Database db(path_.string(), SQLITE_OPEN_READWRITE);
+    db.exec("UPDATE sample_chunk SET sample_count = 1099511627776");
+    db.exec("UPDATE black_box SET sample_count = 1099511627776");
+  }
+  auto review = SessionReview::open(path_);
+  const auto expect_refused = [](const auto& f, const char* what) {
+    try {
+      f();
+      ADD_FAILURE() << what << ": a forged count was accepted";
+    } catch (const StoreError& e) {
+      EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt) << what << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("says it holds 1099511627776 samples"),
+                std::string::npos)
+          << what << ": " << e.what();
+    }
+  };
+  const std::vector<std::string> q{"J2.q"};
+  expect_refused([&] { (void)review->loadRaw(s3_, q); }, "loadRaw");
+  expect_refused([&] { (void)review->loadSamples(s3_); }, "loadSamples");
+  expect_refused(
+      [&] {
+        (void)review->loadDecimated(s3_, q, {0, 1'000'000'000}, 10);
+      },
+      "loadDecimated");
+  expect_refused([&] { (void)review->blackBoxes(s3_); }, "blackBoxes");
+}
+
+TEST_F(ReviewTest, AWriterRefusesABlackBoxOrChunkLongerThanAReaderAccepts) {  // #18
+  std::vector<TelemetrySample> box(kMaxStoredSamples + 1);
+  SessionEvent fault{0, 1, EventKind::kFault, 7, "velocity limit", Actor::kSupervisor, ""};
+  try {
+    (void)store_->logFault(s3_, fault, box);
+    ADD_FAILURE() << "a black box of " << box.size() << " samples was written";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.kind(), StoreErrorKind::kInvalidArgument) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most 65536"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(
+      ChunkBuffer(makeSessionChannels(std::vector<std::string>{"J2"}), kMaxStoredSamples + 1),
+      StoreError);
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include <array>
-#include <vector>
 #include <cstring>
+#include <vector>
 
 #include "core/store/database_open.h"
 #include "core/store/schema.h"
@@ -93,8 +93,7 @@ TEST(StoreOpen, TheWriterRunsWalWithSynchronousFullOnTheDefaultVfs) {
   store->withDatabase([](sqlite::Database& db) {
     EXPECT_EQ(db.queryInt("PRAGMA synchronous"), 2);  // FULL
     sqlite3_vfs* vfs = nullptr;
-    ASSERT_EQ(sqlite3_file_control(db.handle(), "main", SQLITE_FCNTL_VFS_POINTER, &vfs),
-              SQLITE_OK);
+    ASSERT_EQ(sqlite3_file_control(db.handle(), "main", SQLITE_FCNTL_VFS_POINTER, &vfs), SQLITE_OK);
     ASSERT_NE(vfs, nullptr);
     EXPECT_EQ(vfs, sqlite3_vfs_find(nullptr));
   });

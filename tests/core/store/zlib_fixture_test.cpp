@@ -49,12 +49,12 @@ std::uint64_t fnv1a(std::uint64_t h, std::uint64_t word) {
 constexpr std::uint64_t kFnvBasis = 1469598103934665603ULL;
 
 std::filesystem::path fixtureCopy(const test::TempDir& dir) {
-  const auto from =
-      std::filesystem::path(HYBRIDARM_SOURCE_DIR) / "tests/core/store/fixtures/zlib_session_v2.sqlite";
+  const auto from = std::filesystem::path(HYBRIDARM_SOURCE_DIR) /
+                    "tests/core/store/fixtures/zlib_session_v2.sqlite";
   const auto to = dir.file("fixture.sqlite");
   std::filesystem::copy_file(from, to);
-  std::filesystem::permissions(to, std::filesystem::perms::owner_read |
-                                       std::filesystem::perms::owner_write);
+  std::filesystem::permissions(
+      to, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
   return to;
 }
 
@@ -67,8 +67,7 @@ std::string formatsOf(const std::filesystem::path& path) {
                        "SELECT data FROM chunk_column UNION ALL SELECT data FROM black_box_column)"
                        " GROUP BY 1 ORDER BY 1");
   while (st.step())
-    out += (out.empty() ? "" : " ") + st.columnText(0) + ":" +
-           std::to_string(st.columnInt(1));
+    out += (out.empty() ? "" : " ") + st.columnText(0) + ":" + std::to_string(st.columnInt(1));
   return out;
 }
 
