@@ -112,6 +112,19 @@ Content validate(sqlite::Database& db, const std::filesystem::path& path,
                ", which reads up to version " + std::to_string(kSchemaVersion) +
                ". Update HybridArm to open it");
   }
+  // #18: HybridArm's schema has no trigger and no view. One planted in the file would run inside
+  // the writer's own inserts, or answer the review's queries.
+  {
+    sqlite::Statement planted(db,
+                              "SELECT type, name FROM sqlite_schema "
+                              "WHERE type IN ('trigger', 'view') ORDER BY type, name LIMIT 1");
+    if (planted.step()) {
+      refuse(StoreErrorKind::kCorrupt, path,
+             "it holds a " + planted.columnText(0) + " '" + planted.columnText(1) +
+                 "' that HybridArm never creates; it is not opened, so that the " +
+                 planted.columnText(0) + " cannot run");
+    }
+  }
   if (options.quick_check) {
     sqlite::Statement check(db, "PRAGMA quick_check(5)");
     std::string report;

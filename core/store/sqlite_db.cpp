@@ -120,12 +120,76 @@ StoreErrorKind errorKindOf(int extended_code) noexcept {
   }
 }
 
+namespace {
+
+// SQLite 3.40 (Debian 12) does not mark its json_valid() innocuous, so with trusted_schema = OFF
+// the CHECKs of our own schema (session.profile_json, parameter_change values) could not call
+// it. This json_valid() is SQLite's own, evaluated on a private in-memory connection outside any
+// schema, registered as innocuous (it reads its argument, nothing else) in the connection's place.
+struct JsonValid {
+  sqlite3* memory = nullptr;
+  sqlite3_stmt* statement = nullptr;
+};
+
+void destroyJsonValid(void* p) noexcept {
+  auto* j = static_cast<JsonValid*>(p);
+  sqlite3_finalize(j->statement);
+  sqlite3_close_v2(j->memory);
+  delete j;
+}
+
+// Runs under the calling connection's mutex, so one call at a time per JsonValid.
+void jsonValid(sqlite3_context* ctx, int /*argc*/, sqlite3_value** argv) noexcept {
+  auto* j = static_cast<JsonValid*>(sqlite3_user_data(ctx));
+  if (j->statement == nullptr) {
+    if (j->memory == nullptr &&
+        sqlite3_open_v2(":memory:", &j->memory, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+      sqlite3_result_error(ctx, "json_valid: no in-memory connection", -1);
+      return;
+    }
+    if (sqlite3_prepare_v2(j->memory, "SELECT json_valid(?1)", -1, &j->statement, nullptr) !=
+        SQLITE_OK) {
+      sqlite3_result_error(ctx, sqlite3_errmsg(j->memory), -1);
+      return;
+    }
+  }
+  sqlite3_bind_value(j->statement, 1, argv[0]);
+  if (sqlite3_step(j->statement) == SQLITE_ROW) {
+    sqlite3_result_value(ctx, sqlite3_column_value(j->statement, 0));
+  } else {
+    sqlite3_result_error(ctx, sqlite3_errmsg(j->memory), -1);
+  }
+  sqlite3_reset(j->statement);
+  sqlite3_clear_bindings(j->statement);
+}
+
+bool registerInnocuousJsonValid(sqlite3* db) {
+  auto* j = new JsonValid;
+  // On failure sqlite3_create_function_v2 calls the destructor itself.
+  return sqlite3_create_function_v2(db, "json_valid", 1,
+                                    SQLITE_UTF8 | SQLITE_DETERMINISTIC | SQLITE_INNOCUOUS, j,
+                                    jsonValid, nullptr, nullptr, destroyJsonValid) == SQLITE_OK;
+}
+
+}  // namespace
+
 Database::Database(const std::string& path, int flags, const char* vfs) : path_(path) {
   const int rc = sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_EXRESCODE, vfs);
   if (rc != SQLITE_OK) {
     const std::string message = describeError(db_, rc, "cannot open " + path);
     close();
     throw StoreError(errorKindOf(rc), message);
+  }
+  // #18: a file is data, never code. trusted_schema = OFF: its schema (a planted trigger or
+  // view) may call no function with side effects; DEFENSIVE: no SQL may write the schema itself
+  // (writable_schema) or otherwise damage the file on purpose.
+  int applied = -1;
+  if (sqlite3_db_config(db_, SQLITE_DBCONFIG_DEFENSIVE, 1, &applied) != SQLITE_OK || applied != 1 ||
+      sqlite3_db_config(db_, SQLITE_DBCONFIG_TRUSTED_SCHEMA, 0, &applied) != SQLITE_OK ||
+      applied != 0 || !registerInnocuousJsonValid(db_)) {
+    close();
+    throw StoreError(StoreErrorKind::kDatabase,
+                     "cannot open " + path + ": SQLite refuses its defensive settings");
   }
 }
 

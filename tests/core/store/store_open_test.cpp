@@ -194,6 +194,54 @@ TEST(StoreOpen, ANewerSchemaIsRefusedUntouched) {
   EXPECT_EQ(fileBytes(path), before);
 }
 
+// #18: a trigger planted in a session file would run inside the recorder's inserts; the file is
+// refused for writing and for review, and left as it was.
+TEST(StoreOpen, APlantedTriggerOrViewIsRefusedUntouched) {
+  TempDir dir;
+  const auto path = dir.file("planted.sqlite");
+  makeStoreWithPatients(path, 1);
+  rawExec(path,
+          "CREATE TRIGGER steal AFTER INSERT ON event BEGIN "
+          "UPDATE patient SET notes = NEW.text; END");
+  const std::string before = fileBytes(path);
+  const auto e = refusal([&] { (void)SessionStore::open(path); });
+  EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt);
+  EXPECT_NE(std::string(e.what()).find("trigger 'steal'"), std::string::npos) << e.what();
+  EXPECT_EQ(refusal([&] { (void)SessionReview::open(path); }).kind(), StoreErrorKind::kCorrupt);
+  EXPECT_EQ(fileBytes(path), before);
+
+  const auto viewed = dir.file("view.sqlite");
+  makeStoreWithPatients(viewed, 1);
+  rawExec(viewed, "CREATE VIEW everyone AS SELECT * FROM patient");
+  const auto v = refusal([&] { (void)SessionReview::open(viewed); });
+  EXPECT_EQ(v.kind(), StoreErrorKind::kCorrupt);
+  EXPECT_NE(std::string(v.what()).find("view 'everyone'"), std::string::npos) << v.what();
+}
+
+// #18: every connection the store opens (sqlite::Database) runs with trusted_schema = OFF and
+// SQLITE_DBCONFIG_DEFENSIVE, which refuses writes to the schema itself.
+TEST(StoreOpen, EveryConnectionIsDefensiveAndTrustsNoSchema) {
+  TempDir dir;
+  const auto path = dir.file("defensive.sqlite");
+  auto store = SessionStore::open(path);
+  store->withDatabase([](sqlite::Database& db) {
+    int defensive = -1;
+    ASSERT_EQ(sqlite3_db_config(db.handle(), SQLITE_DBCONFIG_DEFENSIVE, -1, &defensive), SQLITE_OK);
+    EXPECT_EQ(defensive, 1);
+    EXPECT_EQ(db.queryInt("PRAGMA trusted_schema"), 0);
+    // What DEFENSIVE is for: SQL that would rewrite the schema table is refused.
+    db.exec("PRAGMA writable_schema = ON");
+    EXPECT_THROW(db.exec("UPDATE sqlite_schema SET sql = 'x' WHERE name = 'patient'"), StoreError);
+    db.exec("PRAGMA writable_schema = OFF");
+    EXPECT_GE(db.queryInt("SELECT count(*) FROM patient"), 0);  // the schema is intact
+    // Our schema's CHECK (json_valid(...)) still runs without trust, and still refuses.
+    db.exec("CREATE TEMP TABLE j (x TEXT CHECK (json_valid(x)))");
+    db.exec("INSERT INTO j VALUES ('{\"a\": [1, 2]}')");
+    EXPECT_THROW(db.exec("INSERT INTO j VALUES ('{\"a\": [1, 2}')"), StoreError);
+    EXPECT_EQ(db.queryInt("SELECT count(*) FROM j"), 1);
+  });
+}
+
 // Read-only: as root, chmod stops nobody, so the refusal runs in a child that has dropped to the
 // unprivileged user "nobody" (65534), for whom a 0444 file in a 0755 directory really is
 // read-only. Without root the test process itself is that user.
@@ -338,7 +386,8 @@ TEST(Schema, ForwardMigrationsRunInOrderAndKeepData) {
   makeStoreWithPatients(path, 3);
   sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE);
   std::vector<Migration> steps(schemaMigrations().begin(), schemaMigrations().end());
-  steps.push_back({kSchemaVersion + 1, "ALTER TABLE patient ADD COLUMN ward TEXT; CREATE TABLE extra (x);"});
+  steps.push_back(
+      {kSchemaVersion + 1, "ALTER TABLE patient ADD COLUMN ward TEXT; CREATE TABLE extra (x);"});
   steps.push_back({kSchemaVersion + 2, "CREATE INDEX patient_by_ward ON patient(ward);"});
   {
     sqlite::Transaction tx(db);
