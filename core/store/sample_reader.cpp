@@ -230,9 +230,20 @@ void accumulate(DecimatedSeries& d, const std::vector<std::size_t>& bucket_of,
   }
 }
 
-SessionChannel findAxis(const std::vector<SessionChannel>& all, std::string_view name) {
+// The time or cycle channel, which every read relies on: present, of its one dtype, and so
+// bound to this build's sample layout (#18: a loop_time stored as another dtype was dropped
+// from the known channels, and loadSamples then searched past the end of its list for it).
+SessionChannel findAxis(const std::vector<SessionChannel>& all, std::string_view name,
+                        ChannelType type) {
   for (const SessionChannel& c : all) {
-    if (c.name == name) return c;
+    if (c.name != name) continue;
+    if (c.type != type || !c.known) {
+      throw StoreError(StoreErrorKind::kCorrupt, "the session's '" + std::string(name) +
+                                                     "' channel has dtype " +
+                                                     std::string(dtypeName(c.type)) + ", not " +
+                                                     std::string(dtypeName(type)));
+    }
+    return c;
   }
   throw StoreError(StoreErrorKind::kCorrupt,
                    "the session has no '" + std::string(name) + "' channel");
@@ -244,7 +255,8 @@ void SessionReview::forEachChunk(std::int64_t session_id, std::span<const std::s
                                  TimeRange range,
                                  const std::function<void(const RawSeries&)>& consume) {
   const std::vector<SessionChannel> all = readSessionChannels(db_, session_id);
-  std::vector<SessionChannel> cols{findAxis(all, kTimeChannel), findAxis(all, "cycle")};
+  std::vector<SessionChannel> cols{findAxis(all, kTimeChannel, ChannelType::kI64),
+                                   findAxis(all, "cycle", ChannelType::kU64)};
   const std::vector<SessionChannel> wanted = select(session_id, names);
   cols.insert(cols.end(), wanted.begin(), wanted.end());
   ChunkCursor cursor(db_, session_id, cols, range, true);
@@ -327,7 +339,7 @@ std::vector<DecimatedSeries> SessionReview::loadDecimated(std::int64_t session_i
     d.max.assign(buckets, kNaN);
     d.count.assign(buckets, 0);
   }
-  std::vector<SessionChannel> cols{findAxis(all, kTimeChannel)};
+  std::vector<SessionChannel> cols{findAxis(all, kTimeChannel, ChannelType::kI64)};
   cols.insert(cols.end(), wanted.begin(), wanted.end());
   // Few buckets: most chunks fall inside one and only their min/max is read, so blobs are fetched
   // one by one when needed. Many buckets: nearly every chunk is decoded, read in one scan.
@@ -370,7 +382,7 @@ std::vector<DecimatedSeries> SessionReview::loadDecimated(std::int64_t session_i
 
 std::vector<TelemetrySample> SessionReview::loadSamples(std::int64_t session_id, TimeRange range) {
   std::vector<SessionChannel> cols = readSessionChannels(db_, session_id);
-  const SessionChannel time = findAxis(cols, kTimeChannel);
+  const SessionChannel time = findAxis(cols, kTimeChannel, ChannelType::kI64);
   std::erase_if(cols, [](const SessionChannel& c) { return !c.known; });
   ChunkCursor cursor(db_, session_id, cols, range, true);
   ColumnDecoder decoder;

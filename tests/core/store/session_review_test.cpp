@@ -268,5 +268,39 @@ TEST_F(ReviewTest, AWriterRefusesABlackBoxOrChunkLongerThanAReaderAccepts) {  //
       StoreError);
 }
 
+// #18: loop_time stored with another dtype is no time axis; loadSamples used to search past the
+// end of its channel list for it. Every read that needs the axis refuses the session instead.
+TEST_F(ReviewTest, ALoopTimeOfAnotherDtypeIsRefused) {
+  testing::SyntheticTelemetry synth;
+  std::vector<TelemetrySample> samples;
+  for (std::uint64_t i = 0; i < 300; ++i) samples.push_back(synth.sample(i));
+  record(*store_, s3_, samples);
+  store_.reset();
+  {
+    sqlite::Database db(path_.string(), SQLITE_OPEN_READWRITE);
+    db.exec("UPDATE session_channel SET dtype = 'f8' WHERE name = 'loop_time'");
+  }
+  auto review = SessionReview::open(path_);
+  const auto expect_refused = [](const auto& f, const char* what) {
+    try {
+      f();
+      ADD_FAILURE() << what << ": read with a loop_time of dtype f8";
+    } catch (const StoreError& e) {
+      EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt) << what << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("'loop_time' channel has dtype f8, not i8"),
+                std::string::npos)
+          << what << ": " << e.what();
+    }
+  };
+  const std::vector<std::string> q{"J2.q"};
+  expect_refused([&] { (void)review->loadSamples(s3_); }, "loadSamples");
+  expect_refused([&] { (void)review->loadRaw(s3_, q); }, "loadRaw");
+  expect_refused(
+      [&] {
+        (void)review->loadDecimated(s3_, q, {0, 1'000'000'000}, 10);
+      },
+      "loadDecimated");
+}
+
 }  // namespace
 }  // namespace hybridarm::core
