@@ -15,15 +15,46 @@ namespace {
 
 constexpr std::int64_t kNsPerSecond = 1'000'000'000;
 
+// A spreadsheet runs a cell that starts with one of these as a formula (CSV injection): '=', '+',
+// '-', '@', and tab or carriage return, which some strip before they look (#18).
+bool startsLikeAFormula(std::string_view text) {
+  return !text.empty() && std::string_view("=+-@\t\r").find(text.front()) != std::string_view::npos;
+}
+
+bool isNumber(std::string_view text) {
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return !text.empty() && ec == std::errc() && end == text.data() + text.size();
+}
+
+// RFC 4180 quoting; a cell that would start like a formula and is no number gets a leading
+// apostrophe, inside quotes: a spreadsheet shows it as text (quotes alone do not stop it).
 std::string csvField(std::string_view text) {
-  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
-  std::string quoted = "\"";
+  const bool formula = startsLikeAFormula(text) && !isNumber(text);
+  if (!formula && text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string quoted = formula ? "\"'" : "\"";
   for (const char c : text) {
     if (c == '"') quoted += '"';
     quoted += c;
   }
   quoted += '"';
   return quoted;
+}
+
+// Free text in a '#' comment line: a spreadsheet splits the line at its commas too, so a line
+// break becomes a space and every piece after a comma that would start like a formula gets the
+// apostrophe.
+std::string commentText(std::string_view text) {
+  std::string out;
+  bool cell_start = false;
+  for (const char c : text) {
+    const char d = c == '\r' || c == '\n' ? ' ' : c;
+    if (cell_start && startsLikeAFormula(std::string_view(&d, 1))) out += '\'';
+    out += d;
+    cell_start = d == ',';
+  }
+  return out;
 }
 
 // Shortest round-trip form: std::to_chars reads back to the same double, bit for bit.
@@ -49,23 +80,24 @@ void writeComments(SessionReview& review, const SessionDetails& d, const CsvExpo
   const SessionSummary& s = d.summary;
   const auto patient = review.patient(s.patient_id);
   out << "# HybridArm session " << s.id << "\n";
-  out << "# patient: " << s.patient_code;
+  out << "# patient: " << commentText(s.patient_code);
   if (!options.pseudonymize && patient && !patient->info.name.empty())
-    out << " (" << patient->info.name << ")";
+    out << " (" << commentText(patient->info.name) << ")";
   if (patient && patient->info.birth_year) out << ", born " << *patient->info.birth_year;
   if (patient) out << ", affected side " << toString(patient->info.affected_side);
   out << "\n";
-  if (!options.pseudonymize) out << "# therapist: " << s.therapist << "\n";
+  if (!options.pseudonymize) out << "# therapist: " << commentText(s.therapist) << "\n";
   out << "# started: " << formatUnixNs(s.started_unix_ns);
   if (s.ended_unix_ns) out << ", ended: " << formatUnixNs(*s.ended_unix_ns);
   out << ", end reason: " << (s.end_reason ? toString(*s.end_reason) : std::string_view("open"))
       << "\n";
-  if (!s.incomplete_reason.empty()) out << "# incomplete: " << s.incomplete_reason << "\n";
+  if (!s.incomplete_reason.empty())
+    out << "# incomplete: " << commentText(s.incomplete_reason) << "\n";
   out << "# samples written " << s.samples_written << ", dropped " << s.samples_dropped << ", lost "
       << s.samples_lost << "\n";
-  out << "# device " << s.device_kind << " (" << s.device_name << "), profile " << s.profile_name
-      << ", mode " << s.mode << ", " << s.rate_hz << " Hz, HybridArm " << s.software_version
-      << "\n";
+  out << "# device " << commentText(s.device_kind) << " (" << commentText(s.device_name)
+      << "), profile " << commentText(s.profile_name) << ", mode " << commentText(s.mode) << ", "
+      << s.rate_hz << " Hz, HybridArm " << commentText(s.software_version) << "\n";
   out << "# t [s] = loop_time / 1e9 (the control loop's clock since the session's first cycle); "
          "SI units, pressures kPa gauge, angles rad\n";
 }

@@ -7,7 +7,8 @@
 /// exactly. Units are the store's (SI, kPa gauge, angles in rad): nothing is converted at export.
 /// The events file lists events and parameter changes in time order. With pseudonymize, names
 /// (patient, therapist, actors) and free text (patient notes, therapist notes) are left out;
-/// the patient's pseudonymous code stays.
+/// the patient's pseudonymous code stays. No text cell starts like a spreadsheet formula (= + - @,
+/// tab, CR) unless it is a number: such a cell is quoted behind an apostrophe (#18).
 /// Thread: the review's. Throws StoreError (kNotFound for an unknown session or channel) and
 /// std::ios_base::failure if the stream fails with exceptions enabled.
 

@@ -198,5 +198,89 @@ TEST_F(CsvExportTest, TheCsvReaderFromTheResearchersGuideMatchesTheDatabase) {
   EXPECT_EQ(r.out, "OK " + std::to_string(review_->channels(id_).size()) + " 3000\n") << r.err;
 }
 
+// The cells of one CSV line as a spreadsheet reads them (RFC 4180: quotes only at a cell's start).
+std::vector<std::string> spreadsheetCells(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  bool at_start = true;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        out.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        out.back() += c;
+      }
+    } else if (c == ',') {
+      out.emplace_back();
+      at_start = true;
+      continue;
+    } else if (c == '"' && at_start) {
+      quoted = true;
+    } else {
+      out.back() += c;
+    }
+    at_start = false;
+  }
+  return out;
+}
+
+bool looksLikeANumber(const std::string& cell) {
+  double v = 0.0;
+  const char* first = cell.data() + (!cell.empty() && cell[0] == '+' ? 1 : 0);
+  const auto [end, ec] = std::from_chars(first, cell.data() + cell.size(), v);
+  return ec == std::errc() && end == cell.data() + cell.size();
+}
+
+// #18: names and free text typed by anyone end up in a spreadsheet; none of them may start a cell
+// with = + - @ (a formula) unless it is a number, and the text itself is kept.
+TEST_F(CsvExportTest, NoCellStartsLikeAFormulaUnlessItIsANumber) {
+  PatientInfo p;
+  p.code = "P-0002";
+  p.name = "=HYPERLINK(\"http://x.example\",\"x\"),@SUM(1)";
+  p.affected_side = AffectedSide::kRight;
+  auto info = test::sessionInfoFor(store_->createPatient(p));
+  info.therapist = "@Dr,=Evil\n=cmd|' /C calc'!A0";
+  info.device_name = "sim,+1+1";
+  const std::int64_t id = store_->beginSession(info);
+  store_->logEvent(id, {0, 5, EventKind::kNote, std::nullopt, "=1+1", Actor::kTherapist, "-x"});
+  store_->logParameterChange(id, {0, 6, "+gain", "-1.5", R"("=2+2")", Actor::kTherapist, "@me"});
+  store_->endSession(id, EndReason::kCompleted, info.started_unix_ns + 1);
+  review_ = SessionReview::open(path_);
+  std::ostringstream samples;
+  std::ostringstream events;
+  CsvExportOptions o;
+  o.channels = {"J2.q"};
+  exportSamplesCsv(*review_, id, o, samples);
+  exportEventsCsv(*review_, id, {}, events);
+  const std::string all = samples.str() + events.str();
+  std::istringstream in(all);
+  std::size_t lines = 0;
+  for (std::string line; std::getline(in, line); ++lines) {
+    for (const std::string& cell : spreadsheetCells(line)) {
+      if (!cell.empty() && std::string_view("=+-@").find(cell[0]) != std::string_view::npos) {
+        EXPECT_TRUE(looksLikeANumber(cell)) << "cell '" << cell << "' in line: " << line;
+      }
+    }
+  }
+  EXPECT_GE(lines, 10U);
+  // The text is all there, behind its apostrophe, and a negative number stays a number.
+  // Mid-cell, as the name in "# patient: P-0002 (=HYPERLINK..." or the therapist's second line
+  // joined with a space, they stay as typed: no spreadsheet runs them.
+  for (const char* kept : {"'=1+1", "'-x", "'+gain", "'@me", "'@SUM(1)", "'=Evil", "'+1+1",
+                           "(=HYPERLINK", "'=Evil =cmd"}) {
+    EXPECT_NE(all.find(kept), std::string::npos) << kept;
+  }
+  const auto rows = dataLines(events.str());
+  ASSERT_EQ(rows.size(), 3U);
+  const auto change = spreadsheetCells(rows[2]);
+  ASSERT_EQ(change.size(), 9U);
+  EXPECT_EQ(change[5], "-1.5");
+  EXPECT_EQ(change[6], R"("=2+2")");  // a JSON string: the cell starts with its quote
+}
+
 }  // namespace
 }  // namespace hybridarm::core
