@@ -13,10 +13,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/rt/spsc_ring.h"
+#include "core/store/csv_export.h"
 #include "core/store/recorder.h"
 #include "core/store/schema.h"
 #include "core/store/session_review.h"
@@ -24,6 +26,7 @@
 #include "core/store/sqlite_db.h"
 #include "core/store/testing/synthetic_telemetry.h"
 #include "tests/core/store/store_test_support.h"
+#include "tests/support/run_process.h"
 
 #include <sqlite3.h>
 
@@ -174,6 +177,48 @@ TEST(ZlibFixture, AWriterKeepsTheOldColumnsAndAddsZstdOnes) {  // #18
   ASSERT_EQ(back.size(), 2000U);
   for (std::size_t i = 0; i < back.size(); ++i)
     ASSERT_EQ(test::sampleDifference(back[i], synth.sample(i)), "") << "sample " << i;
+}
+
+// The Python reader that docs/storage.md gives researchers reads both codecs: the fixture's
+// deflate session and a zstd session recorded into the same file, each against our CSV export.
+TEST(ZlibFixture, ThePythonReaderFromTheDocsReadsDeflateAndZstdSessions) {  // #18
+  const std::string python = HYBRIDARM_PYTHON3;
+  if (python.empty()) GTEST_SKIP() << "no python3 with numpy and zstandard at configure time";
+  test::TempDir dir;
+  const auto path = fixtureCopy(dir);
+  std::int64_t added = 0;
+  {
+    auto store = SessionStore::open(path);
+    added = test::beginTestSession(*store, "P-0002");
+    testing::SyntheticTelemetry synth;
+    SpscRing<TelemetrySample> ring(4096);
+    Recorder recorder(*store, added, ring);
+    recorder.start();
+    for (std::uint64_t i = 0; i < 1500; ++i) ASSERT_TRUE(ring.push(synth.sample(i)));
+    recorder.stop();
+  }
+  const std::string docs = test::fileBytes(std::string(HYBRIDARM_SOURCE_DIR) + "/docs/storage.md");
+  const std::string marker = "<!-- snippet: read_channel -->\n```python\n";
+  const auto begin = docs.find(marker);
+  ASSERT_NE(begin, std::string::npos) << "docs/storage.md lost its reader snippet";
+  const auto end = docs.find("```", begin + marker.size());
+  const auto snippet = dir.file("read_channel.py");
+  test::writeBytes(snippet, docs.substr(begin + marker.size(), end - begin - marker.size()));
+  auto review = SessionReview::open(path);
+  for (const auto& [id, rows] : {std::pair<std::int64_t, std::size_t>{1, kFixtureSamples},
+                                 std::pair<std::int64_t, std::size_t>{added, 1500}}) {
+    std::ostringstream csv_text;
+    exportSamplesCsv(*review, id, {}, csv_text);
+    const auto csv = dir.file("samples-" + std::to_string(id) + ".csv");
+    test::writeBytes(csv, csv_text.str());
+    const auto r = test::runProcess(
+        {python, std::string(HYBRIDARM_SOURCE_DIR) + "/tests/core/store/python_reader_check.py",
+         snippet.string(), path.string(), std::to_string(id), csv.string()});
+    ASSERT_EQ(r.exit_code, 0) << "session " << id << ": " << r.out << r.err;
+    EXPECT_EQ(r.out, "OK " + std::to_string(review->channels(id).size()) + " " +
+                         std::to_string(rows) + "\n")
+        << r.err;
+  }
 }
 
 }  // namespace
