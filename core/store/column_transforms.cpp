@@ -10,8 +10,9 @@ namespace hybridarm::core::codec {
 namespace {
 
 constexpr std::size_t kExceptionBytes = 12;  // u32 index + u64 residual
-// What a byte of a plane costs after deflate, against an exception's 12 raw bytes: a plane is
-// dropped when fewer than about 2 % of the residuals need it.
+// What a byte of a plane costs once coded, against an exception's 12 raw bytes: a plane is
+// dropped when fewer than about 2 % of the residuals need it (calibrated with deflate before
+// #18 and kept for zstd).
 constexpr double kPlaneByteCost = 0.25;
 
 }  // namespace
@@ -183,27 +184,6 @@ double findGrid(std::span<const std::uint64_t> words, std::vector<std::uint64_t>
     if (step > 0.0 && onGrid(words, step, k_out.data())) return step;
   }
   return 0.0;
-}
-
-double entropyBitsPerByte(const std::uint8_t* p, std::size_t m) noexcept {
-  // Four histograms: runs of one byte value would otherwise wait on their own increments.
-  std::array<std::array<std::uint32_t, 256>, 4> histograms{};
-  std::size_t i = 0;
-  for (; i + 4 <= m; i += 4) {
-    ++histograms[0][p[i]];
-    ++histograms[1][p[i + 1]];
-    ++histograms[2][p[i + 2]];
-    ++histograms[3][p[i + 3]];
-  }
-  for (; i < m; ++i) ++histograms[0][p[i]];
-  double sum = 0.0;
-  for (std::size_t v = 0; v < 256; ++v) {
-    const std::uint32_t c =
-        histograms[0][v] + histograms[1][v] + histograms[2][v] + histograms[3][v];
-    if (c != 0) sum += static_cast<double>(c) * std::log2(static_cast<double>(c));
-  }
-  const auto n = static_cast<double>(m);
-  return std::log2(n) - sum / n;
 }
 
 namespace {

@@ -56,9 +56,6 @@ void undoDifferences(std::vector<std::uint64_t>& words, std::size_t k) noexcept;
 /// Counts back to the doubles' bit patterns, in place.
 void toGridValues(std::vector<std::uint64_t>& words, std::uint64_t step_bits) noexcept;
 
-/// Shannon entropy of a byte string [bits per byte], from its histogram.
-[[nodiscard]] double entropyBitsPerByte(const std::uint8_t* p, std::size_t m) noexcept;
-
 /// Byte planes [0, planes) of m words (plane b holds byte b of every word), and back (the
 /// higher bytes zero).
 void wordsToPlanes(const std::uint64_t* words, std::size_t m, std::size_t planes,
