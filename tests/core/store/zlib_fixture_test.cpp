@@ -4,10 +4,10 @@
 // fixtures/zlib_session_v2.sqlite was written by the store at commit f96b54b (schema version 2,
 // the current one then; that code could not write a version 1 file with samples), every column
 // coded with codec 0 (raw deflate): one patient; session 1 of SyntheticTelemetry's default
-// options (1 kHz, joint J2, truth channels, seed 1), cycles 0..2999 through the Recorder (its
-// 250 ms pieces and one sealed chunk), a note at 1.0 s, a parameter change at 1.5 s, a fault at
-// 2.999 s with a black box of cycles 2900..2999, ended as a fault. The checksums below were
-// computed with that code's decoder when the file was written.
+// options (1 kHz, joint J2, truth channels, seed 1), cycles 0..2999 through the Recorder (one
+// chunk row of 3000 samples, written when it stopped), a note at 1.0 s, a parameter change at
+// 1.5 s, a fault at 2.999 s with a black box of cycles 2900..2999, ended as a fault. The
+// checksums below were computed with that code's decoder when the file was written.
 
 #include <gtest/gtest.h>
 
