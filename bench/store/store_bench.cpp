@@ -15,6 +15,7 @@
 #include "core/store/chunk_encoder.h"
 #include "core/store/recorder.h"
 #include "core/store/sample_chunk.h"
+#include "core/store/sample_codec.h"
 #include "core/store/session_review.h"
 #include "core/store/session_store.h"
 #include "core/store/testing/synthetic_telemetry.h"
@@ -102,8 +103,11 @@ std::int64_t recordSamples(SessionStore& store, std::int64_t id, const SamplePoo
   return recorder.status().cpu_time_ns;
 }
 
+// Arguments: truth channels (1) or a device session (0); the new file's page size [B] (#18).
 void BM_RecorderInsert(benchmark::State& state) {
   const bool truth = state.range(0) != 0;
+  OpenOptions options;
+  options.page_size_bytes = static_cast<int>(state.range(1));
   const SamplePool pool(truth);
   const auto path = scratch("hybridarm-bench-insert.sqlite");
   constexpr std::uint64_t kSamples = 3'000'000;
@@ -113,7 +117,7 @@ void BM_RecorderInsert(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     removeDatabase(path);
-    auto store = SessionStore::open(path);
+    auto store = SessionStore::open(path, options);
     const std::int64_t id = beginSession(*store);
     const std::uintmax_t empty = databaseBytes(path);
     state.ResumeTiming();
@@ -137,9 +141,13 @@ void BM_RecorderInsert(benchmark::State& state) {
   removeDatabase(path);
 }
 BENCHMARK(BM_RecorderInsert)
-    ->Arg(1)
-    ->Arg(0)
-    ->ArgName("truth")
+    ->Args({1, 4096})
+    ->Args({0, 4096})
+    ->Args({1, 8192})
+    ->Args({1, 16384})
+    ->Args({1, 65536})
+    ->Args({0, 65536})
+    ->ArgNames({"truth", "page"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();
@@ -170,6 +178,34 @@ BENCHMARK(BM_EncodeChunk)
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
+// The zstd level of the byte planes (#18): one full chunk on one thread, as BM_EncodeChunk, with
+// a ColumnEncoder of the given level; the store writes kZstdLevel.
+void BM_EncodeChunkZstdLevel(benchmark::State& state) {
+  const SamplePool pool(state.range(0) != 0);
+  ChunkBuffer buffer(makeSessionChannels(std::vector<std::string>{"J2"}), kDefaultChunkSamples);
+  for (std::uint64_t i = 0; i < kDefaultChunkSamples; ++i) buffer.append(pool.at(i + 10'000));
+  ColumnEncoder encoder(static_cast<int>(state.range(1)));
+  EncodedChunk chunk;
+  std::vector<double> grid_steps;
+  for (auto _ : state) {
+    beginEncodedChunk(buffer, 0, buffer.size(), chunk);
+    grid_steps.resize(chunk.columns.size(), 0.0);
+    for (std::size_t c = 0; c < chunk.columns.size(); ++c)
+      encodeChunkColumn(buffer, c, 0, buffer.size(), encoder, chunk.columns[c], &grid_steps[c]);
+    benchmark::DoNotOptimize(chunk);
+  }
+  std::size_t bytes = 0;
+  for (const auto& c : chunk.columns) bytes += c.data.size();
+  state.counters["samples/s"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * kDefaultChunkSamples), benchmark::Counter::kIsRate);
+  state.counters["bytes/sample"] = static_cast<double>(bytes) / kDefaultChunkSamples;
+}
+BENCHMARK(BM_EncodeChunkZstdLevel)
+    ->ArgsProduct({{1, 0}, {-5, -3, -1, 1, 2, 3}})
+    ->ArgNames({"truth", "level"})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+
 void BM_DecodeChunk(benchmark::State& state) {
   const SamplePool pool(true);
   ChunkBuffer buffer(makeSessionChannels(std::vector<std::string>{"J2"}), kDefaultChunkSamples);
@@ -180,7 +216,12 @@ void BM_DecodeChunk(benchmark::State& state) {
   ColumnDecoder decoder;
   std::vector<std::uint64_t> words;
   for (auto _ : state) {
-    for (const auto& c : chunk.columns) decoder.decode(c.data, kDefaultChunkSamples, words);
+    for (const auto& c : chunk.columns) {
+      // A repeated column is read as the one it repeats (channel index = position here).
+      const int same = sameColumnAs(c.data);
+      const auto& blob = same < 0 ? c.data : chunk.columns[static_cast<std::size_t>(same)].data;
+      decoder.decode(blob, kDefaultChunkSamples, words);
+    }
     benchmark::DoNotOptimize(words);
   }
   state.counters["samples/s"] = benchmark::Counter(

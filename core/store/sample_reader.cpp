@@ -55,8 +55,16 @@ class ChunkCursor {
 
   bool next() {
     if (!header_ || !header_->step()) return false;
-    header_info_ = {header_->columnInt(0), static_cast<std::size_t>(header_->columnInt(1)),
-                    header_->columnInt(2), header_->columnInt(3)};
+    const std::int64_t count = header_->columnInt(1);
+    if (count <= 0 || static_cast<std::uint64_t>(count) > kMaxStoredSamples) {  // #18
+      throw StoreError(StoreErrorKind::kCorrupt,
+                       db_.path() + ": chunk " + std::to_string(header_->columnInt(0)) +
+                           " of session " + std::to_string(session_id_) + " says it holds " +
+                           std::to_string(count) + " samples; at most " +
+                           std::to_string(kMaxStoredSamples) + " are stored");
+    }
+    header_info_ = {header_->columnInt(0), static_cast<std::size_t>(count), header_->columnInt(2),
+                    header_->columnInt(3)};
     for (std::size_t k = 0; k < columns_.size(); ++k) {
       if (!columns_[k]->step() || columns_[k]->columnInt(0) != header_info_.index) {
         throw StoreError(StoreErrorKind::kCorrupt,
@@ -78,22 +86,51 @@ class ChunkCursor {
 
   void decode(std::size_t k, ColumnDecoder& decoder, std::vector<std::uint64_t>& out) {
     if (with_data_) {
-      decoder.decode(columns_[k]->columnBlob(3), header_info_.count, out);
+      const auto blob = columns_[k]->columnBlob(3);
+      const int same = sameColumnAs(blob);
+      if (same < 0) {
+        decoder.decode(blob, header_info_.count, out);
+      } else {
+        decodeStored(same, channels_[k].index, decoder, out);
+      }
       return;
     }
+    decodeStored(channels_[k].index, channels_[k].index + 1, decoder, out);
+  }
+
+ private:
+  // Decodes the current chunk's column of `channel_index`, following a layout-3 blob to the
+  // column it repeats, which must lie below `below` (no loop in a damaged file).
+  void decodeStored(int channel_index, int below, ColumnDecoder& decoder,
+                    std::vector<std::uint64_t>& out) {
     auto& st = db_.cached(
         "SELECT data FROM chunk_column WHERE session_id = ?1 AND channel_index = ?2 AND "
         "chunk_index = ?3");
-    st.bind(1, session_id_)
-        .bind(2, static_cast<std::int64_t>(channels_[k].index))
-        .bind(3, header_info_.index);
-    if (!st.step())
-      throw StoreError(StoreErrorKind::kCorrupt, db_.path() + ": a chunk row vanished");
+    for (;;) {
+      if (channel_index >= below) {
+        throw StoreError(StoreErrorKind::kCorrupt,
+                         db_.path() + ": a column of chunk " + std::to_string(header_info_.index) +
+                             " repeats channel " + std::to_string(channel_index) +
+                             ", which is not an earlier one");
+      }
+      st.bind(1, session_id_).bind(2, static_cast<std::int64_t>(channel_index));
+      st.bind(3, header_info_.index);
+      if (!st.step()) {
+        st.reset();
+        throw StoreError(StoreErrorKind::kCorrupt,
+                         db_.path() + ": chunk " + std::to_string(header_info_.index) +
+                             " lacks the column of channel " + std::to_string(channel_index));
+      }
+      const int same = sameColumnAs(st.columnBlob(0));
+      if (same < 0) break;
+      below = channel_index;
+      channel_index = same;
+      st.reset();
+    }
     decoder.decode(st.columnBlob(0), header_info_.count, out);
     st.reset();
   }
 
- private:
   sqlite::Database& db_;
   std::int64_t session_id_;
   const std::vector<SessionChannel>& channels_;
@@ -193,9 +230,20 @@ void accumulate(DecimatedSeries& d, const std::vector<std::size_t>& bucket_of,
   }
 }
 
-SessionChannel findAxis(const std::vector<SessionChannel>& all, std::string_view name) {
+// The time or cycle channel, which every read relies on: present, of its one dtype, and so
+// bound to this build's sample layout (#18: a loop_time stored as another dtype was dropped
+// from the known channels, and loadSamples then searched past the end of its list for it).
+SessionChannel findAxis(const std::vector<SessionChannel>& all, std::string_view name,
+                        ChannelType type) {
   for (const SessionChannel& c : all) {
-    if (c.name == name) return c;
+    if (c.name != name) continue;
+    if (c.type != type || !c.known) {
+      throw StoreError(StoreErrorKind::kCorrupt, "the session's '" + std::string(name) +
+                                                     "' channel has dtype " +
+                                                     std::string(dtypeName(c.type)) + ", not " +
+                                                     std::string(dtypeName(type)));
+    }
+    return c;
   }
   throw StoreError(StoreErrorKind::kCorrupt,
                    "the session has no '" + std::string(name) + "' channel");
@@ -207,7 +255,8 @@ void SessionReview::forEachChunk(std::int64_t session_id, std::span<const std::s
                                  TimeRange range,
                                  const std::function<void(const RawSeries&)>& consume) {
   const std::vector<SessionChannel> all = readSessionChannels(db_, session_id);
-  std::vector<SessionChannel> cols{findAxis(all, kTimeChannel), findAxis(all, "cycle")};
+  std::vector<SessionChannel> cols{findAxis(all, kTimeChannel, ChannelType::kI64),
+                                   findAxis(all, "cycle", ChannelType::kU64)};
   const std::vector<SessionChannel> wanted = select(session_id, names);
   cols.insert(cols.end(), wanted.begin(), wanted.end());
   ChunkCursor cursor(db_, session_id, cols, range, true);
@@ -290,7 +339,7 @@ std::vector<DecimatedSeries> SessionReview::loadDecimated(std::int64_t session_i
     d.max.assign(buckets, kNaN);
     d.count.assign(buckets, 0);
   }
-  std::vector<SessionChannel> cols{findAxis(all, kTimeChannel)};
+  std::vector<SessionChannel> cols{findAxis(all, kTimeChannel, ChannelType::kI64)};
   cols.insert(cols.end(), wanted.begin(), wanted.end());
   // Few buckets: most chunks fall inside one and only their min/max is read, so blobs are fetched
   // one by one when needed. Many buckets: nearly every chunk is decoded, read in one scan.
@@ -333,7 +382,7 @@ std::vector<DecimatedSeries> SessionReview::loadDecimated(std::int64_t session_i
 
 std::vector<TelemetrySample> SessionReview::loadSamples(std::int64_t session_id, TimeRange range) {
   std::vector<SessionChannel> cols = readSessionChannels(db_, session_id);
-  const SessionChannel time = findAxis(cols, kTimeChannel);
+  const SessionChannel time = findAxis(cols, kTimeChannel, ChannelType::kI64);
   std::erase_if(cols, [](const SessionChannel& c) { return !c.known; });
   ChunkCursor cursor(db_, session_id, cols, range, true);
   ColumnDecoder decoder;

@@ -1,11 +1,15 @@
 #include "core/store/session_review.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <cmath>
 #include <limits>
 
 #include "core/store/recorder.h"
+#include "core/store/sample_chunk.h"
+#include "core/store/sample_codec.h"
+#include "core/store/sqlite_db.h"
 #include "core/store/testing/synthetic_telemetry.h"
 #include "tests/core/store/store_test_support.h"
 
@@ -168,6 +172,134 @@ TEST_F(ReviewTest, DecimatedMinMaxMatchesBruteForce) {
   }
   EXPECT_THROW((void)review->loadDecimated(s3_, names, {}, 0), StoreError);
   EXPECT_TRUE(review->loadDecimated(s1_, names, {}, 10)[0].count.empty());
+}
+
+// #18: a column stored as a repeat of an earlier one reads as that one; a reference that points
+// at itself or a later column (a damaged file) is refused, not followed.
+TEST_F(ReviewTest, ARepeatedColumnReadsAsTheOneItRepeatsAndABadReferenceIsRefused) {
+  testing::SyntheticTelemetry synth;
+  std::vector<TelemetrySample> samples;
+  for (std::uint64_t i = 0; i < 2000; ++i) samples.push_back(synth.sample(i));
+  record(*store_, s3_, samples);
+  store_.reset();
+  const std::vector<std::string> names{"J2.cmd.a.exhaust", "J2.cmd.b.inlet"};
+  int index = -1;
+  {
+    auto review = SessionReview::open(path_);
+    const RawSeries raw = review->loadRaw(s3_, names);
+    ASSERT_EQ(raw.channels.size(), 2U);
+    ASSERT_EQ(raw.channels[1].words.size(), samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      ASSERT_TRUE(test::sameBits(raw.channels[1].value(i),
+                                 samples[i].command.joints[0].bundle_b.inlet_opening));
+    }
+    index = raw.channels[1].channel.index;
+  }
+  {
+    sqlite::Database db(path_.string(), SQLITE_OPEN_READWRITE);
+    std::vector<std::uint8_t> itself;
+    appendSameColumn(itself, index);
+    sqlite::Statement st(db,
+                         "UPDATE chunk_column SET data = ?1 WHERE session_id = ?2 AND "
+                         "channel_index = ?3");
+    st.bindBlob(1, itself).bind(2, s3_).bind(3, static_cast<std::int64_t>(index));
+    st.run();
+  }
+  auto review = SessionReview::open(path_);
+  try {
+    (void)review->loadRaw(s3_, names);
+    ADD_FAILURE() << "a column that repeats itself was read";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not an earlier one"), std::string::npos) << e.what();
+  }
+}
+
+// #18: a forged sample_count (a damaged or hostile file) is refused before anything is allocated
+// for it; 2^40 samples would be terabytes, and the OOM kill would take the control loop along.
+TEST_F(ReviewTest, AForgedSampleCountIsRefusedBeforeAnyAllocation) {
+  testing::SyntheticTelemetry synth;
+  std::vector<TelemetrySample> samples;
+  for (std::uint64_t i = 0; i < 300; ++i) samples.push_back(synth.sample(i));
+  record(*store_, s3_, samples);
+  SessionEvent fault{0, 1, EventKind::kFault, 7, "velocity limit", Actor::kSupervisor, ""};
+  (void)store_->logFault(s3_, fault, std::span(samples).first(100));
+  store_.reset();
+  {
+    sqlite::Database db(path_.string(), SQLITE_OPEN_READWRITE);
+    db.exec("UPDATE sample_chunk SET sample_count = 1099511627776");
+    db.exec("UPDATE black_box SET sample_count = 1099511627776");
+  }
+  auto review = SessionReview::open(path_);
+  const auto expect_refused = [](const auto& f, const char* what) {
+    try {
+      f();
+      ADD_FAILURE() << what << ": a forged count was accepted";
+    } catch (const StoreError& e) {
+      EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt) << what << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("says it holds 1099511627776 samples"),
+                std::string::npos)
+          << what << ": " << e.what();
+    }
+  };
+  const std::vector<std::string> q{"J2.q"};
+  expect_refused([&] { (void)review->loadRaw(s3_, q); }, "loadRaw");
+  expect_refused([&] { (void)review->loadSamples(s3_); }, "loadSamples");
+  expect_refused(
+      [&] {
+        (void)review->loadDecimated(s3_, q, {0, 1'000'000'000}, 10);
+      },
+      "loadDecimated");
+  expect_refused([&] { (void)review->blackBoxes(s3_); }, "blackBoxes");
+}
+
+TEST_F(ReviewTest, AWriterRefusesABlackBoxOrChunkLongerThanAReaderAccepts) {  // #18
+  std::vector<TelemetrySample> box(kMaxStoredSamples + 1);
+  SessionEvent fault{0, 1, EventKind::kFault, 7, "velocity limit", Actor::kSupervisor, ""};
+  try {
+    (void)store_->logFault(s3_, fault, box);
+    ADD_FAILURE() << "a black box of " << box.size() << " samples was written";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.kind(), StoreErrorKind::kInvalidArgument) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most 65536"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(
+      ChunkBuffer(makeSessionChannels(std::vector<std::string>{"J2"}), kMaxStoredSamples + 1),
+      StoreError);
+}
+
+// #18: loop_time stored with another dtype is no time axis; loadSamples used to search past the
+// end of its channel list for it. Every read that needs the axis refuses the session instead.
+TEST_F(ReviewTest, ALoopTimeOfAnotherDtypeIsRefused) {
+  testing::SyntheticTelemetry synth;
+  std::vector<TelemetrySample> samples;
+  for (std::uint64_t i = 0; i < 300; ++i) samples.push_back(synth.sample(i));
+  record(*store_, s3_, samples);
+  store_.reset();
+  {
+    sqlite::Database db(path_.string(), SQLITE_OPEN_READWRITE);
+    db.exec("UPDATE session_channel SET dtype = 'f8' WHERE name = 'loop_time'");
+  }
+  auto review = SessionReview::open(path_);
+  const auto expect_refused = [](const auto& f, const char* what) {
+    try {
+      f();
+      ADD_FAILURE() << what << ": read with a loop_time of dtype f8";
+    } catch (const StoreError& e) {
+      EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt) << what << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("'loop_time' channel has dtype f8, not i8"),
+                std::string::npos)
+          << what << ": " << e.what();
+    }
+  };
+  const std::vector<std::string> q{"J2.q"};
+  expect_refused([&] { (void)review->loadSamples(s3_); }, "loadSamples");
+  expect_refused([&] { (void)review->loadRaw(s3_, q); }, "loadRaw");
+  expect_refused(
+      [&] {
+        (void)review->loadDecimated(s3_, q, {0, 1'000'000'000}, 10);
+      },
+      "loadDecimated");
 }
 
 }  // namespace

@@ -7,14 +7,13 @@
 #include <unistd.h>
 
 #include <array>
-#include <vector>
 #include <cstring>
+#include <vector>
 
 #include "core/store/database_open.h"
 #include "core/store/schema.h"
 #include "core/store/session_review.h"
 #include "core/store/session_store.h"
-#include "core/store/wal_write_buffer.h"
 #include "tests/core/store/store_test_support.h"
 
 namespace hybridarm::core {
@@ -85,21 +84,44 @@ TEST(StoreOpen, CreatesTheFileWithMode0600WhateverTheUmask) {
   EXPECT_FALSE(again->created());
 }
 
-// The writer's connection goes through the WAL write buffer, which writes a commit's frames out
-// at the commit's sync of the WAL: with synchronous below FULL a commit would not sync, and other
-// connections would be told of frames still in the buffer (wal_write_buffer.h).
-TEST(StoreOpen, TheWriterRunsSynchronousFullThroughTheWalWriteBuffer) {
+// The crash promise (docs/storage.md): a commit that returned survives a power cut, which in WAL
+// mode takes synchronous = FULL; and the writer is SQLite's own unix VFS (#18).
+TEST(StoreOpen, TheWriterRunsWalWithSynchronousFullOnTheDefaultVfs) {
   TempDir dir;
   const auto path = dir.file("sync.sqlite");
   auto store = SessionStore::open(path);
   store->withDatabase([](sqlite::Database& db) {
     EXPECT_EQ(db.queryInt("PRAGMA synchronous"), 2);  // FULL
     sqlite3_vfs* vfs = nullptr;
-    ASSERT_EQ(sqlite3_file_control(db.handle(), "main", SQLITE_FCNTL_VFS_POINTER, &vfs),
-              SQLITE_OK);
+    ASSERT_EQ(sqlite3_file_control(db.handle(), "main", SQLITE_FCNTL_VFS_POINTER, &vfs), SQLITE_OK);
     ASSERT_NE(vfs, nullptr);
-    EXPECT_STREQ(vfs->zName, walWriteBufferVfs());
+    EXPECT_EQ(vfs, sqlite3_vfs_find(nullptr));
   });
+}
+
+TEST(StoreOpen, ANewFileTakesThePageSizeAskedForAndABadOneIsRefused) {  // #18
+  TempDir dir;
+  OpenOptions big;
+  big.page_size_bytes = 16384;
+  const auto path = dir.file("pages.sqlite");
+  (void)SessionStore::open(path, big);
+  {
+    sqlite::Database db(path.string(), SQLITE_OPEN_READONLY);
+    EXPECT_EQ(db.queryInt("PRAGMA page_size"), 16384);
+  }
+  (void)SessionStore::open(path);  // an existing file keeps its pages
+  {
+    sqlite::Database db(path.string(), SQLITE_OPEN_READONLY);
+    EXPECT_EQ(db.queryInt("PRAGMA page_size"), 16384);
+  }
+  for (const int bad : {0, 1000, 256, 131072}) {
+    OpenOptions o;
+    o.page_size_bytes = bad;
+    const auto e = refusal([&] { (void)SessionStore::open(dir.file("bad.sqlite"), o); });
+    EXPECT_EQ(e.kind(), StoreErrorKind::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("power of two"), std::string::npos) << e.what();
+    EXPECT_FALSE(fs::exists(dir.file("bad.sqlite")));
+  }
 }
 
 TEST(StoreOpen, MissingDirectoryIsNamed) {
@@ -170,6 +192,54 @@ TEST(StoreOpen, ANewerSchemaIsRefusedUntouched) {
   EXPECT_NE(std::string(e.what()).find("newer HybridArm"), std::string::npos) << e.what();
   EXPECT_EQ(refusal([&] { (void)SessionReview::open(path); }).kind(), StoreErrorKind::kNewerSchema);
   EXPECT_EQ(fileBytes(path), before);
+}
+
+// #18: a trigger planted in a session file would run inside the recorder's inserts; the file is
+// refused for writing and for review, and left as it was.
+TEST(StoreOpen, APlantedTriggerOrViewIsRefusedUntouched) {
+  TempDir dir;
+  const auto path = dir.file("planted.sqlite");
+  makeStoreWithPatients(path, 1);
+  rawExec(path,
+          "CREATE TRIGGER steal AFTER INSERT ON event BEGIN "
+          "UPDATE patient SET notes = NEW.text; END");
+  const std::string before = fileBytes(path);
+  const auto e = refusal([&] { (void)SessionStore::open(path); });
+  EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt);
+  EXPECT_NE(std::string(e.what()).find("trigger 'steal'"), std::string::npos) << e.what();
+  EXPECT_EQ(refusal([&] { (void)SessionReview::open(path); }).kind(), StoreErrorKind::kCorrupt);
+  EXPECT_EQ(fileBytes(path), before);
+
+  const auto viewed = dir.file("view.sqlite");
+  makeStoreWithPatients(viewed, 1);
+  rawExec(viewed, "CREATE VIEW everyone AS SELECT * FROM patient");
+  const auto v = refusal([&] { (void)SessionReview::open(viewed); });
+  EXPECT_EQ(v.kind(), StoreErrorKind::kCorrupt);
+  EXPECT_NE(std::string(v.what()).find("view 'everyone'"), std::string::npos) << v.what();
+}
+
+// #18: every connection the store opens (sqlite::Database) runs with trusted_schema = OFF and
+// SQLITE_DBCONFIG_DEFENSIVE, which refuses writes to the schema itself.
+TEST(StoreOpen, EveryConnectionIsDefensiveAndTrustsNoSchema) {
+  TempDir dir;
+  const auto path = dir.file("defensive.sqlite");
+  auto store = SessionStore::open(path);
+  store->withDatabase([](sqlite::Database& db) {
+    int defensive = -1;
+    ASSERT_EQ(sqlite3_db_config(db.handle(), SQLITE_DBCONFIG_DEFENSIVE, -1, &defensive), SQLITE_OK);
+    EXPECT_EQ(defensive, 1);
+    EXPECT_EQ(db.queryInt("PRAGMA trusted_schema"), 0);
+    // What DEFENSIVE is for: SQL that would rewrite the schema table is refused.
+    db.exec("PRAGMA writable_schema = ON");
+    EXPECT_THROW(db.exec("UPDATE sqlite_schema SET sql = 'x' WHERE name = 'patient'"), StoreError);
+    db.exec("PRAGMA writable_schema = OFF");
+    EXPECT_GE(db.queryInt("SELECT count(*) FROM patient"), 0);  // the schema is intact
+    // Our schema's CHECK (json_valid(...)) still runs without trust, and still refuses.
+    db.exec("CREATE TEMP TABLE j (x TEXT CHECK (json_valid(x)))");
+    db.exec("INSERT INTO j VALUES ('{\"a\": [1, 2]}')");
+    EXPECT_THROW(db.exec("INSERT INTO j VALUES ('{\"a\": [1, 2}')"), StoreError);
+    EXPECT_EQ(db.queryInt("SELECT count(*) FROM j"), 1);
+  });
 }
 
 // Read-only: as root, chmod stops nobody, so the refusal runs in a child that has dropped to the
@@ -316,7 +386,8 @@ TEST(Schema, ForwardMigrationsRunInOrderAndKeepData) {
   makeStoreWithPatients(path, 3);
   sqlite::Database db(path.string(), SQLITE_OPEN_READWRITE);
   std::vector<Migration> steps(schemaMigrations().begin(), schemaMigrations().end());
-  steps.push_back({kSchemaVersion + 1, "ALTER TABLE patient ADD COLUMN ward TEXT; CREATE TABLE extra (x);"});
+  steps.push_back(
+      {kSchemaVersion + 1, "ALTER TABLE patient ADD COLUMN ward TEXT; CREATE TABLE extra (x);"});
   steps.push_back({kSchemaVersion + 2, "CREATE INDEX patient_by_ward ON patient(ward);"});
   {
     sqlite::Transaction tx(db);
