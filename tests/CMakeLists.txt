@@ -32,3 +32,10 @@ endif()
 
 get_property(thread_tests GLOBAL PROPERTY HYBRIDARM_THREAD_TEST_TARGETS)
 add_custom_target(hybridarm_thread_tests DEPENDS ${thread_tests})
+
+# docs/safety.md names the test of every hazard; each named test must exist (#16).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME safety_traceability_test
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-safety-traceability.py
+                 ${PROJECT_SOURCE_DIR}/docs/safety.md ${PROJECT_BINARY_DIR})
+set_tests_properties(safety_traceability_test PROPERTIES LABELS "docs" TIMEOUT 300)

@@ -31,6 +31,11 @@ struct JointSensors {
   double motor_velocity_rad_s = 0.0;    ///< the drive's velocity actual value, at the motor axis
   DriveState drive_state = DriveState::kDisabled;
   std::uint32_t drive_error_code = 0;   ///< the drive's error code when in kFault (0 otherwise)
+  /// The drive's position actual value (CiA 402 0x6064) at the motor axis [rad], counted from the
+  /// drive's power-up: the joint encoder's cross-check through the gear ratios (#16). Only when
+  /// motor_position_valid: a device that does not report it leaves the check off.
+  double motor_position_rad = 0.0;
+  bool motor_position_valid = false;
 };
 
 /// What a simulation knows and a real device does not: the exact state and the interaction
@@ -52,6 +57,9 @@ struct SensorFrame {
   std::uint64_t sequence = 0;      ///< increments by one per exchange
   std::size_t joint_count = 0;
   std::array<JointSensors, kMaxJoints> joints{};
+  /// The hardware e-stop contact (the pneumatic node's input, #16): true while it is pressed or
+  /// its circuit is open. The supervisor faults in the same cycle; a reset needs it released.
+  bool emergency_stop_contact = false;
   bool truth_valid = false;        ///< true only for a simulated plant
   std::array<JointTruth, kMaxJoints> truth{};
 };

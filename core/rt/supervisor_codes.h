@@ -35,7 +35,7 @@ enum class FaultCode : std::uint8_t {
   // Added in #16, after the others so that recorded codes keep their meaning.
   kInteractionTorque,  ///< the patient pushed against the device beyond its reflex's stop
   kOperatorLease,      ///< the operator's screen stopped taking telemetry while the device drove
-  kPositionDisagreement,  ///< the joint encoder and the motor's position disagree (detail: 1 frozen)
+  kPositionDisagreement,  ///< the joint encoder and the drive's motor position (0x6064) disagree
 };
 
 inline constexpr std::size_t kFaultCodeCount = 20;

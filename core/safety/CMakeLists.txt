@@ -1,6 +1,7 @@
 # hybridarm_safety: the safety supervisor (issue 4, section 2; docs/safety.md). Core types only:
 # the models, the plant interface and the loop's CycleInput/TelemetrySample.
 add_library(hybridarm_safety STATIC
+  encoder_cross_check.cpp
   fault_code.cpp
   interaction_monitor.cpp
   safety_limits.cpp

@@ -14,7 +14,8 @@ namespace {
 // The operator's lease too: a screen that stops while nothing moves harms no one.
 constexpr std::uint32_t kMotionConditions = faultBit(FaultCode::kJointHardLimit) |
                                             faultBit(FaultCode::kJointOverspeed) |
-                                            faultBit(FaultCode::kOperatorLease);
+                                            faultBit(FaultCode::kOperatorLease) |
+                                            faultBit(FaultCode::kPositionDisagreement);
 // The controller's command, rule 16 (a bundle that does not hold) and the interaction reflex
 // judge the controller's work: only while it drives.
 constexpr std::uint32_t kControllerCondition = faultBit(FaultCode::kControllerOutput) |
@@ -76,7 +77,8 @@ SafetySupervisor::SafetySupervisor(const JointProfile& joint, const SafetyLimits
       gear_ratio_(joint.params.drive_train.gearRatio()),
       safe_(limits.safe_state, limits.torque.motor_peak_nm, period_s),
       hold_(limits.pneumatic_hold, period_s),
-      interaction_(limits.interaction, period_s) {
+      interaction_(limits.interaction, period_s),
+      encoders_(joint.params.drive_train.gearRatio(), limits.plausibility.position_disagreement_rad) {
   status_.phase = safe_.phase();
 }
 
@@ -104,7 +106,10 @@ void SafetySupervisor::apply(const CycleInput& in, CommandFrame& cmd) noexcept {
 }
 
 std::uint32_t SafetySupervisor::evaluate(const CycleInput& in, const CommandFrame& cmd) noexcept {
-  std::uint32_t c = in.emergency_stop ? faultBit(FaultCode::kEmergencyStop) : 0U;
+  // The loop's flag (the GUI, the keys) or the device's own contact (#16): either is the e-stop,
+  // and a reset needs both released. A frame that did not arrive keeps the last contact known.
+  const bool contact = in.sensors != nullptr && in.sensors->emergency_stop_contact;
+  std::uint32_t c = (in.emergency_stop || contact) ? faultBit(FaultCode::kEmergencyStop) : 0U;
   c |= exchange_.assess(in, status_.counters);
   const bool commanded =
       sent_enable_ && std::abs(sent_torque_nm_) >= limits_.plausibility.frozen_torque_nm;
@@ -122,6 +127,7 @@ std::uint32_t SafetySupervisor::evaluate(const CycleInput& in, const CommandFram
     drive_velocity_rad_s_ = drive_velocity_fresh_ ? s.motor_velocity_rad_s / gear_ratio_ : 0.0;
     drive_detail_ = 0;
     c |= drive_.assess(s, sent_enable_, drive_detail_);
+    if (a.fresh && encoders_.assess(s)) c |= faultBit(FaultCode::kPositionDisagreement);
     if (std::isfinite(s.pa_kpa)) raw_pa_kpa_ = s.pa_kpa;
     if (std::isfinite(s.pb_kpa)) raw_pb_kpa_ = s.pb_kpa;
     measured_torque_nm_ = std::isfinite(s.motor_torque_actual_nm) ? s.motor_torque_actual_nm : 0.0;
@@ -274,6 +280,7 @@ void SafetySupervisor::acceptArm(std::uint32_t blocking) noexcept {
     reject(SupervisorRequest::kArm, RejectReason::kSensorsNotSettled);
   } else {
     safe_.setGoal(SafeStateGoal::kHold);
+    encoders_.rezero();  // the drive counts from its power-up; the arm may have moved since
     changeState(SupervisorState::kReady, SupervisorRequest::kArm);
   }
 }

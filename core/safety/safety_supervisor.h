@@ -26,6 +26,7 @@
 #include "core/profile/device_profile.h"
 #include "core/rt/cycle_handler.h"
 #include "core/safety/command_limiter.h"
+#include "core/safety/encoder_cross_check.h"
 #include "core/safety/exchange_watchdog.h"
 #include "core/safety/interaction_monitor.h"
 #include "core/safety/motor_thermal_budget.h"
@@ -109,6 +110,7 @@ class SafetySupervisor {
   PneumaticHoldMonitor hold_;
   std::uint32_t hold_detail_ = 0;  // the bundle rule 16 found
   InteractionMonitor interaction_;
+  EncoderCrossCheck encoders_;
   double observed_qh_nm_ = 0.0;    // observeInteraction(), for this cycle
   double observed_push_nm_ = 0.0;
   bool observed_tracking_ = false;

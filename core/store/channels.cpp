@@ -161,6 +161,16 @@ constexpr std::array kChannels{
                sizeof(JointControllerOutputs::phase), "the controller's phase; 0 when idle"),
     jointField("Qd", "N m", T::kF64, kOutputJoints + offsetof(JointControllerOutputs, qd_nm), kJo,
                sizeof(double), "Qd (4), the impedance torque toward the target"),
+    // Added in #16, after the others so that older sessions keep their column order.
+    jointField("motor_position", "rad", T::kF64,
+               kSensorJoints + offsetof(JointSensors, motor_position_rad), kJs, sizeof(double),
+               "the drive's position actual value (0x6064) at the motor axis, from power-up"),
+    jointField("motor_position_valid", "-", T::kU64,
+               kSensorJoints + offsetof(JointSensors, motor_position_valid), kJs,
+               sizeof(JointSensors::motor_position_valid), "1: the device reports motor_position"),
+    sampleField("estop_contact", "-", T::kU64, kSensors + offsetof(SensorFrame, emergency_stop_contact),
+                sizeof(SensorFrame::emergency_stop_contact),
+                "1: the hardware e-stop contact was pressed or open"),
 };
 
 void checkJointNames(std::span<const std::string> joint_names) {

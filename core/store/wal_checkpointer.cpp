@@ -68,9 +68,14 @@ void WalCheckpointer::checkpoint() noexcept {
 }
 
 void WalCheckpointer::threadMain() noexcept {
+  // The checkpoint that follows the stop request is the last one: it runs after the writer's
+  // last commit, also when the request came while an earlier checkpoint was copying (that one
+  // may have begun before the last commits: the old loop then ended without a final copy).
   std::unique_lock lock(mutex_);
-  while (!stopping_) {
+  bool last = false;
+  while (!last) {
     wake_.wait_for(lock, interval_, [this] { return stopping_; });
+    last = stopping_;
     lock.unlock();
     checkpoint();
     cpu_time_ns_.store(threadCpuNs());

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -264,6 +265,12 @@ void SimulatedPlant::sampleFrame() noexcept {
     sens.pb_kpa = sensors_.pressureKpa(pb_kpa);
     sens.motor_torque_actual_nm = j.drive.torqueNm();
     sens.motor_velocity_rad_s = j.dynamics.gearRatio() * j.state.qd_rad_s;
+    // The motor's own encoder (0x6064), 4096 lines x 4 at the motor axis, origin at q = 0: the
+    // simulated belt is rigid, so it agrees with the joint encoder through the gear ratio.
+    constexpr double kMotorCountRad = 2.0 * std::numbers::pi / 16384.0;
+    sens.motor_position_rad =
+        std::round(j.dynamics.gearRatio() * j.state.q_rad / kMotorCountRad) * kMotorCountRad;
+    sens.motor_position_valid = true;
     sens.drive_state = j.drive.state();
     sens.drive_error_code = 0;
     auto& truth = frame_.truth[i];

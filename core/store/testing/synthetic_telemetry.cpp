@@ -14,6 +14,7 @@ constexpr double kPressureLsbKpa = 0.25;
 constexpr double kPressureNoiseKpa = 0.3;
 constexpr double kDriveTorqueLsbNm = 0.128e-3;     // 1/1000 of the rated torque
 constexpr double kDriveVelocityLsb = kTwoPi / 60;  // 1 rpm
+constexpr double kMotorEncoderLsbRad = kTwoPi / 16384.0;  // 4096 counts x 4
 constexpr double kGearRatio = 50.0;
 constexpr double kLeverM = 0.012;
 
@@ -82,6 +83,8 @@ TelemetrySample SyntheticTelemetry::sample(std::uint64_t cycle) const noexcept {
     js.pb_kpa = pb_read;
     js.motor_torque_actual_nm = quantise(motor_torque, kDriveTorqueLsbNm);
     js.motor_velocity_rad_s = quantise(qd * kGearRatio, kDriveVelocityLsb);
+    js.motor_position_rad = quantise(q * kGearRatio, kMotorEncoderLsbRad);
+    js.motor_position_valid = true;
     js.drive_state = DriveState::kEnabled;
     if (options_.truth) {
       JointTruth& jt = s.sensors.truth[j];
@@ -133,6 +136,7 @@ TelemetrySample randomSample(std::mt19937_64& rng, std::size_t joints) noexcept 
   s.sensors.sequence = rng();
   s.sensors.joint_count = static_cast<std::size_t>(rng());
   s.sensors.truth_valid = flag();
+  s.sensors.emergency_stop_contact = flag();
   s.command.sequence = rng();
   s.command.joint_count = static_cast<std::size_t>(rng());
   // Any byte: the codec must keep whatever a damaged or future handler puts into the field.
@@ -148,6 +152,8 @@ TelemetrySample randomSample(std::mt19937_64& rng, std::size_t joints) noexcept 
     js.motor_velocity_rad_s = bits();
     js.drive_state = static_cast<DriveState>(pick(4));
     js.drive_error_code = static_cast<std::uint32_t>(rng());
+    js.motor_position_rad = bits();
+    js.motor_position_valid = flag();
     JointTruth& jt = s.sensors.truth[j];
     jt.q_rad = bits();
     jt.qd_rad_s = bits();

@@ -37,6 +37,10 @@ class FaultyPlant final : public Plant {
       // The link repeats the last frame's readings while its header (sequence, time) advances.
       out.joints = last_.joints;
     }
+    if (angle_freeze_from >= 0 && i >= angle_freeze_from) {
+      out.joints[0].q_rad = last_.joints[0].q_rad;  // the joint encoder alone stops
+    }
+    out.emergency_stop_contact = contact_from >= 0 && i >= contact_from;
     if (nan_from >= 0 && i >= nan_from)
       out.joints[0].q_rad = std::numeric_limits<double>::quiet_NaN();
     last_ = out;
@@ -46,6 +50,8 @@ class FaultyPlant final : public Plant {
 
   std::int64_t nan_from = -1;
   std::int64_t freeze_from = -1;
+  std::int64_t angle_freeze_from = -1;
+  std::int64_t contact_from = -1;  ///< the device's e-stop contact pressed from this read on
   std::int64_t missed_from = -1;
 
  private:

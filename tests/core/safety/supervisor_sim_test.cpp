@@ -3,6 +3,8 @@
 // Cycle i of the loop is row i of the log and read i of the plant decorator.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 
@@ -183,6 +185,55 @@ TEST(SimSupervisor, AFrozenFrameFaultsOnTheHundredthIdenticalFrame) {
   // Frames 300, 301, ... repeat frame 299: the 100th identical one is frame 399.
   EXPECT_EQ(rig.find(faulted), 399U);
   EXPECT_EQ(rig.status().fault, FaultCode::kSensorFrozen);
+}
+
+// One position sensor is not trusted alone (#16): the joint encoder freezes while the arm rises
+// towards the upper end; the drive's motor position keeps counting, and the cross-check faults
+// when they disagree by 2 deg for 5 frames, long before the arm reaches the hard limit. The
+// frozen-frame rule would not: the pressures still change.
+TEST(SimSupervisor, AFrozenAngleAloneFaultsOnTheMotorPositionBeforeTheHardLimit) {
+  SimRig rig;
+  constantTorque(rig, 0.3);  // 5.3 N m at the joint: the arm accelerates upwards
+  rig.armAndStart();
+  rig.faulty.angle_freeze_from = 200;
+  rig.run(3000);
+  const std::size_t fault = rig.find(faulted);
+  ASSERT_LT(fault, rig.rows().size());
+  EXPECT_EQ(rig.rows()[fault].fault, FaultCode::kPositionDisagreement);
+  const double frozen_q = rig.rows()[199].q_rad;
+  const double moved_deg = (rig.rows()[fault].q_rad - frozen_q) / kDeg;
+  std::printf("[figures] frozen angle: fault %zu cycles after the freeze, the arm %.2f deg on, %.1f deg "
+              "before the hard limit\n",
+              fault - 199, moved_deg, (rig.limits().range.hard_max_rad - rig.rows()[fault].q_rad) / kDeg);
+  EXPECT_GT(moved_deg, 2.0);   // the 2 deg limit
+  EXPECT_LT(moved_deg, 3.5);   // plus at most 5 frames of motion (2.91 measured)
+  EXPECT_LT(rig.rows()[fault].q_rad, rig.limits().range.hard_max_rad);
+  // Nothing moves the arm after the stop beyond the hard limit either.
+  EXPECT_LT(maxOf(rig, fault, rig.rows().size(), [](const CycleRow& r) { return r.q_rad; }),
+            rig.limits().range.hard_max_rad);
+}
+
+// The hardware contact (#16): reported in the frame, it faults in the same cycle as the flag does,
+// and a reset waits until it is released.
+TEST(SimSupervisor, TheDevicesEmergencyStopContactFaultsInItsCycle) {
+  SimRig rig;
+  slowRise(rig);
+  rig.run(100);
+  rig.faulty.contact_from = static_cast<std::int64_t>(rig.rows().size());
+  const std::size_t pressed = rig.rows().size();
+  rig.run(2500);
+  const std::size_t fault = rig.find(faulted);
+  ASSERT_LT(fault, rig.rows().size());
+  EXPECT_EQ(fault, pressed);
+  EXPECT_EQ(rig.rows()[fault].fault, FaultCode::kEmergencyStop);
+  rig.request(SupervisorRequest::kReset);
+  rig.run(1);
+  EXPECT_EQ(rig.status().state, SupervisorState::kFault);  // still pressed
+  rig.faulty.contact_from = -1;
+  rig.run(1);
+  rig.request(SupervisorRequest::kReset);
+  rig.run(1);
+  EXPECT_EQ(rig.status().state, SupervisorState::kDisabled);
 }
 
 TEST(SimSupervisor, MissedReadsTripTheWatchdogOnTheThirdAndTheTorqueRampsOut) {

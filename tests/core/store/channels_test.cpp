@@ -20,8 +20,9 @@ TEST(Channels, TelemetrySampleHasNotGrownSinceTheTableWasWritten) {
   // A new field in TelemetrySample (core/rt/telemetry_sample.h) must become a channel: add it to
   // core/store/channels.cpp, docs/storage.md and sampleDifference() in store_test_support.h, then
   // update this size. (#5: researchers read every sample, so no field may be left out.)
-  // 1096 since #15: the state and fault codes became one-byte enums; 1128 since #16: Qd.
-  EXPECT_EQ(sizeof(TelemetrySample), 1128U);
+  // 1096 since #15: the state and fault codes became one-byte enums; 1192 since #16: Qd, the
+  // motor position (0x6064) and the device's e-stop contact.
+  EXPECT_EQ(sizeof(TelemetrySample), 1192U);
 }
 
 TEST(Channels, EveryFieldOfEveryJointRoundTripsThroughItsWord) {

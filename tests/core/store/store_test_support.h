@@ -114,6 +114,7 @@ inline std::string sampleDifference(const core::TelemetrySample& a,
   HYBRIDARM_CMP(sensors.sequence)
   HYBRIDARM_CMP(sensors.joint_count)
   HYBRIDARM_CMP(sensors.truth_valid)
+  HYBRIDARM_CMP(sensors.emergency_stop_contact)
   HYBRIDARM_CMP(command.sequence)
   HYBRIDARM_CMP(command.joint_count)
   HYBRIDARM_CMP(outputs.supervisor_state)
@@ -153,6 +154,8 @@ inline std::string sampleDifference(const core::TelemetrySample& a,
     HYBRIDARM_CMPD(outputs.joints[j].qh_estimate_nm)
     HYBRIDARM_CMP(outputs.joints[j].phase)
     HYBRIDARM_CMP(outputs.joints[j].qd_nm)
+    HYBRIDARM_CMPD(sensors.joints[j].motor_position_rad)
+    HYBRIDARM_CMP(sensors.joints[j].motor_position_valid)
   }
 #undef HYBRIDARM_CMP
 #undef HYBRIDARM_CMPD

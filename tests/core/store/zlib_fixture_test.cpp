@@ -33,6 +33,17 @@
 namespace hybridarm::core {
 namespace {
 
+/// The synthetic sample as the fixture recorded it: the fields added since (#16: the motor
+/// position, the device's e-stop contact) were not channels then and read back as their defaults.
+TelemetrySample asInTheFixture(TelemetrySample s) {
+  s.sensors.emergency_stop_contact = false;
+  for (auto& j : s.sensors.joints) {
+    j.motor_position_rad = 0.0;
+    j.motor_position_valid = false;
+  }
+  return s;
+}
+
 constexpr std::size_t kFixtureSamples = 3000;
 constexpr std::size_t kFixtureBlackBoxFirst = 2900;
 // Recorded from the file with the deflate-era decoder (FNV-1a 64 of the decoded words).
@@ -114,12 +125,13 @@ void expectFixtureSession(SessionReview& review) {
   const auto samples = review.loadSamples(1);
   ASSERT_EQ(samples.size(), kFixtureSamples);
   for (std::size_t i = 0; i < samples.size(); ++i)
-    ASSERT_EQ(test::sampleDifference(samples[i], synth.sample(i)), "") << "sample " << i;
+    ASSERT_EQ(test::sampleDifference(samples[i], asInTheFixture(synth.sample(i))), "") << "sample " << i;
   const auto boxes = review.blackBoxes(1);
   ASSERT_EQ(boxes.size(), 1U);
   ASSERT_EQ(boxes[0].samples.size(), kFixtureSamples - kFixtureBlackBoxFirst);
   for (std::size_t i = 0; i < boxes[0].samples.size(); ++i) {
-    ASSERT_EQ(test::sampleDifference(boxes[0].samples[i], synth.sample(kFixtureBlackBoxFirst + i)),
+    ASSERT_EQ(test::sampleDifference(boxes[0].samples[i],
+                                     asInTheFixture(synth.sample(kFixtureBlackBoxFirst + i))),
               "")
         << "black box sample " << i;
   }
