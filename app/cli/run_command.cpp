@@ -3,6 +3,8 @@
 // runs it to its duration; the figures come from its telemetry.
 #include <nlohmann/json.hpp>
 
+#include <atomic>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -20,6 +22,37 @@
 
 namespace hybridarm::app {
 namespace {
+
+// Ctrl-C and SIGTERM (a shutdown) end the run as Stop does (#16): the loop winds down with the
+// supervisor's stop ramp, the device gets its safe frame, and the record closes as stopped.
+std::atomic<bool> g_stop_signal{false};
+std::atomic<int> g_signal_number{0};
+extern "C" void onStopSignal(int signal_number) {
+  g_signal_number.store(signal_number);
+  g_stop_signal.store(true);
+}
+
+/// Installs the handlers for the run, and restores the default ones when it ends.
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction a {};
+    a.sa_handler = onStopSignal;
+    sigemptyset(&a.sa_mask);
+    sigaction(SIGINT, &a, &old_int_);
+    sigaction(SIGTERM, &a, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
 
 void addOption(QCommandLineParser& p, const char* name, const char* help, const char* value = nullptr,
                const char* fallback = nullptr) {
@@ -328,8 +361,15 @@ int runRunCommand(const QStringList& args) {
   const core::RangeLimits& free_range = session->limits().range;
   core::ControlFiguresAccumulator figures(session->drivenJointIndex(), free_range.soft_min_rad,
                                           free_range.soft_max_rad);
-  const core::HeadlessRunSummary summary =
-      session->run([&](const core::TelemetrySample& s) { figures.add(s); });
+  core::HeadlessRunSummary summary;
+  {
+    const StopSignals stop_signals;
+    summary = session->run([&](const core::TelemetrySample& s) { figures.add(s); }, &g_stop_signal);
+  }
+  if (summary.cancelled) {
+    std::fprintf(stderr, "hybridarm-cli run: stopped by %s: the device was brought to rest and the record closed\n",
+                 g_signal_number.load() == SIGTERM ? "SIGTERM" : "SIGINT");
+  }
   for (const std::string& e : session->plantReport().errors) {
     std::fprintf(stderr, "hybridarm-cli run: %s\n", e.c_str());
   }

@@ -158,6 +158,18 @@ void TherapyHandler::publish(const CycleInput& in, const CommandFrame& out, cons
   black_box_.record(record_, status);
 }
 
+bool TherapyHandler::readyToEnd() noexcept {
+  run_intent_ = false;
+  const SupervisorState state = supervisor_.state();
+  if (state == SupervisorState::kRunning) {
+    supervisor_.request(SupervisorRequest::kStop);  // taken in the next cycle's apply()
+    return false;
+  }
+  if (state == SupervisorState::kStopping) return false;
+  const SafeStatePhase phase = supervisor_.status().phase;
+  return phase != SafeStatePhase::kBrake && phase != SafeStatePhase::kRamp;
+}
+
 void TherapyHandler::onStop() noexcept {
   run_intent_ = false;
   driving_ = false;

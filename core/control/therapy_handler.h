@@ -69,6 +69,9 @@ class TherapyHandler final : public CycleHandler {
   void onStart(const LoopStartInfo& info) noexcept override;
   void onCommand(const LoopCommand& command) noexcept override;
   void onCycle(const CycleInput& in, CommandFrame& out, ControllerOutputs& outputs) noexcept override;
+  /// The session ends: a Running device is stopped by the supervisor's stop (brake, ramp,
+  /// hold); ready once it holds (Ready, Disabled, or a fault past its ramp).
+  bool readyToEnd() noexcept override;
   void onStop() noexcept override;
 
   /// The supervisor, for status reads on the loop's thread (tests on the simulated clock).

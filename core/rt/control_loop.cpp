@@ -132,9 +132,33 @@ void ControlLoop::stop() noexcept {
     thread_.join();
     releaseRealtimeSetup();
   } else if (session_open_) {
+    // A runCycles() session winds down on the simulated clock in the caller's thread, as the
+    // loop thread does at its end (the caller may have done so already with windDown()).
+    while (!windDownOnce(std::numeric_limits<std::uint64_t>::max())) {
+    }
     endSession();
     session_open_ = false;
   }
+}
+
+bool ControlLoop::windDown(std::uint64_t n) {
+  if (thread_.joinable()) {
+    throw std::logic_error("ControlLoop::windDown: the loop thread winds down by itself at stop()");
+  }
+  return !session_open_ || windDownOnce(n);
+}
+
+bool ControlLoop::windDownOnce(std::uint64_t n) noexcept {
+  stop_requested_.store(true, std::memory_order_release);
+  std::uint64_t done = 0;
+  bool more = shouldContinue();  // each call spends one cycle of the budget
+  while (more && done < n) {
+    sim_time_ns_ = runCycle({sim_time_ns_, monotonicNowNs(), 0, false});
+    ++done;
+    more = shouldContinue();
+  }
+  stop_requested_.store(false, std::memory_order_release);
+  return !more;
 }
 
 void ControlLoop::runCycles(std::uint64_t n) {
@@ -255,6 +279,11 @@ void ControlLoop::releaseRealtimeSetup() noexcept {
 
 void ControlLoop::beginSession(bool simulated_clock) noexcept {
   cycle_index_ = 0;
+  winding_down_ = false;
+  wind_down_left_ = 0;
+  wind_down_cycles_ = static_cast<std::uint64_t>(
+      std::llround(std::max(0.0, options_.wind_down_s) * static_cast<double>(kNsPerSecond) /
+                   static_cast<double>(period_ns_)));
   sim_time_ns_ = 0;
   origin_ns_ = 0;
   last_write_status_ = ExchangeStatus::kOk;
@@ -269,9 +298,21 @@ void ControlLoop::beginSession(bool simulated_clock) noexcept {
 
 void ControlLoop::endSession() noexcept { handler_.onStop(); }
 
-bool ControlLoop::shouldContinue() const noexcept {
-  return !stop_requested_.load(std::memory_order_acquire) &&
-         (options_.max_cycles == 0 || cycle_index_ < options_.max_cycles);
+bool ControlLoop::ending() const noexcept {
+  return stop_requested_.load(std::memory_order_acquire) ||
+         (options_.max_cycles != 0 && cycle_index_ >= options_.max_cycles);
+}
+
+bool ControlLoop::shouldContinue() noexcept {
+  if (!ending()) return true;
+  // The session is over: the handler brings the device to rest within the budget (#16).
+  if (!winding_down_) {
+    winding_down_ = true;
+    wind_down_left_ = wind_down_cycles_;
+  }
+  if (wind_down_left_ == 0 || handler_.readyToEnd()) return false;
+  --wind_down_left_;
+  return true;
 }
 
 void ControlLoop::runRealtimeCycles() noexcept {

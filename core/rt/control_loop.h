@@ -51,6 +51,10 @@ struct ControlLoopOptions {
   std::size_t command_queue_capacity = 256;  ///< rounded up to a power of two
   std::size_t max_commands_per_cycle = 8;    ///< bounds the cycle's time under a command flood
   std::uint64_t max_cycles = 0;  ///< start(): the thread ends after this many cycles; 0: stop()
+  /// At the end of a session (stop(), max_cycles) the loop runs on until the handler is
+  /// readyToEnd(), at most this long: every orderly exit ramps and leaves the device with its
+  /// safe frame (#16). Covers the supervisor's brake (2 s) and ramp (0.2 s).
+  double wind_down_s = 3.0;
 };
 
 class ControlLoop {
@@ -72,6 +76,10 @@ class ControlLoop {
   /// session (the first call opens one and calls onStart()). Throws std::logic_error while the
   /// loop thread exists.
   void runCycles(std::uint64_t n);
+  /// The end of a runCycles() session in steps: runs at most n cycles of the wind-down stop()
+  /// would run (ControlLoopOptions::wind_down_s); true once it is over, so that a caller can drain
+  /// the telemetry rings between steps. Throws std::logic_error while the loop thread exists.
+  bool windDown(std::uint64_t n);
   /// runCycles(round(seconds * rate_hz)).
   void runFor(double seconds);
 
@@ -112,7 +120,9 @@ class ControlLoop {
   void endSession() noexcept;
   void runRealtimeCycles() noexcept;
   void runSimulatedCycles(std::uint64_t n, bool on_loop_thread) noexcept;
-  [[nodiscard]] bool shouldContinue() const noexcept;
+  [[nodiscard]] bool shouldContinue() noexcept;
+  bool windDownOnce(std::uint64_t n) noexcept;
+  [[nodiscard]] bool ending() const noexcept;
   /// One cycle; returns the deadline of the next one on the loop clock.
   std::int64_t runCycle(const CycleTiming& timing) noexcept;
   /// Completes the sample, pushes it to both rings, updates the counters and histograms.
@@ -143,6 +153,9 @@ class ControlLoop {
   // as the cycle's sensor and command buffers, so publishing it copies nothing twice.
   TelemetrySample sample_;
   std::uint64_t cycle_index_ = 0;
+  std::uint64_t wind_down_cycles_ = 0;  // the budget, from wind_down_s
+  std::uint64_t wind_down_left_ = 0;
+  bool winding_down_ = false;
   std::int64_t sim_time_ns_ = 0;
   std::int64_t origin_ns_ = 0;
   ExchangeStatus last_write_status_ = ExchangeStatus::kOk;

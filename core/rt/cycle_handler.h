@@ -49,6 +49,12 @@ class CycleHandler {
   /// whatever the handler leaves untouched is safe.
   virtual void onCycle(const CycleInput& in, CommandFrame& out,
                        ControllerOutputs& outputs) noexcept = 0;
+  /// The session is ending (ControlLoop::stop(), the loop's max_cycles, #16): called before each
+  /// further cycle until it returns true or ControlLoopOptions::wind_down_s has passed. Bring the
+  /// device to its safe state (a stop ramp) and return true once the frame last sent is safe
+  /// (the drive disabled, the valves holding): it is the last the device gets. The default, for
+  /// a handler whose every frame is safe: at once.
+  virtual bool readyToEnd() noexcept { return true; }
   /// After the last cycle of a session.
   virtual void onStop() noexcept {}
 };

@@ -105,6 +105,15 @@ HeadlessRunSummary runLoopHeadless(ControlLoop& loop, const HeadlessRunHooks& op
       done += n;
       drain(ring, buffer, summary.telemetry, options);
     }
+    // The session's end, cancelled or not: the stop ramp (#16), in chunks the rings can hold.
+    for (bool over = false; !over;) {
+      while (options.wait_for_recorder && recorder.sizeApprox() + chunk > recorder.capacity() &&
+             !cancelled(options)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+      over = loop.windDown(chunk);
+      drain(ring, buffer, summary.telemetry, options);
+    }
   }
   summary.cancelled = cancelled(options) && loop.cycles() < total;
   loop.stop();

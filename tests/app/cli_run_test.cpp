@@ -30,11 +30,14 @@ TEST(RunCommand, RobotInChargeFiguresAsJson) {
                              "--json", "--seed", "3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["cycles"], 7000);
+  // 7 s of therapy, then the stop that ends every session (#16): the arm is at rest, so it takes
+  // a few cycles; it brakes and ramps within ControlLoopOptions::wind_down_s.
+  EXPECT_GE(j["cycles"].get<int>(), 7000);
+  EXPECT_LT(j["cycles"].get<int>(), 7000 + 3000);
   EXPECT_LE(j["rms_tracking_error_deg"].get<double>(), 1.0);
   EXPECT_LE(j["peak_motor_torque_nm"].get<double>(), 0.7866);
   EXPECT_EQ(j["faults"], 0);
-  EXPECT_EQ(j["final_state"], "running");
+  EXPECT_EQ(j["final_state"], "ready");  // stopped: the device holds the arm
 }
 
 // The transparency figure the acceptance is judged on, Qh between the soft limits, is printed
@@ -51,7 +54,7 @@ TEST(RunCommand, PatientInChargePrintsQhInsideTheSoftLimits) {
   EXPECT_NEAR(j["free_range_max_deg"].get<double>(), 280.0, 1e-9);
   const auto free = j["free_range_samples"].get<std::int64_t>();
   EXPECT_GT(free, 1000);
-  EXPECT_LT(free, 4000);  // the sweep reached the walls, whose samples are not in the figure
+  EXPECT_LT(free, j["cycles"].get<std::int64_t>());  // the walls' samples are not in the figure
   EXPECT_GT(j["peak_qh_free_nm"].get<double>(), 0.0);
   EXPECT_LT(j["peak_qh_free_nm"].get<double>(), j["peak_qh_nm"].get<double>());
   EXPECT_LT(j["rms_qh_free_nm"].get<double>(), j["rms_qh_nm"].get<double>());
@@ -77,7 +80,9 @@ TEST(RunCommand, RecordsTheSessionSoThatSessionsShowsAndExportsIt) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["recorded_session_id"], 1);
-  EXPECT_EQ(j["samples_written"], 2000);
+  const auto cycles = j["cycles"].get<std::size_t>();  // 2 s, then the stop: 2144 cycles
+  EXPECT_GE(cycles, 2000U);
+  EXPECT_EQ(j["samples_written"].get<std::size_t>(), cycles);
   EXPECT_EQ(j["samples_dropped"], 0);
   EXPECT_EQ(j["recording_incomplete"], false);
 
@@ -96,7 +101,7 @@ TEST(RunCommand, RecordsTheSessionSoThatSessionsShowsAndExportsIt) {
   while (std::getline(in, line)) {
     if (!line.empty() && (std::isdigit(static_cast<unsigned char>(line[0])) != 0 || line[0] == '-')) ++rows;
   }
-  EXPECT_EQ(rows, 2000U) << "one CSV row per control cycle";
+  EXPECT_EQ(rows, cycles) << "one CSV row per control cycle";
 
   // A database that cannot be opened is refused before the session runs.
   const auto bad = runProcess({HYBRIDARM_CLI, "run", "--duration", "1", "--db", (dir / "no" / "such" / "x.sqlite").string()});
@@ -117,9 +122,9 @@ TEST(RunCommand, TheEmulatedCanPathGivesTheSimulationsFigures) {
   const auto sim = run("sim");
   const auto can = run("can-emulated");
   EXPECT_EQ(can["plant"], "can-emulated");
-  EXPECT_EQ(can["cycles"], 7000);
+  EXPECT_EQ(can["cycles"], sim["cycles"]);  // 7 s, then the same stop
   EXPECT_EQ(can["faults"], 0);
-  EXPECT_EQ(can["final_state"], "running");
+  EXPECT_EQ(can["final_state"], "ready");
   EXPECT_LE(can["rms_tracking_error_deg"].get<double>(), 1.0);
   EXPECT_LE(can["peak_tracking_error_deg"].get<double>(), 3.0);
   EXPECT_LE(can["peak_motor_torque_nm"].get<double>(), 0.7866);
@@ -163,4 +168,38 @@ TEST(RunCommand, BadArgumentsAreUsageErrors) {
 }
 
 }  // namespace
+// Ctrl-C ends a run as Stop does (#16): the stop ramp, the safe frame, a record closed as stopped.
+// `timeout` sends SIGINT after 2 s of a 60 s real-time run and passes the exit status on.
+TEST(RunCommand, CtrlCStopsTheRunAndClosesTheRecord) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hybridarm-run-sigint-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
+  const std::string db = (dir / "s.sqlite").string();
+  const auto r = runProcess({"/usr/bin/timeout", "--preserve-status", "-s", "INT", "2", HYBRIDARM_CLI, "run", "--realtime",
+                             "--mode", "robot", "--duration", "60", "--qm", "10", "--omega-max", "2", "--json",
+                             "--db", db, "--patient-code", "P-8"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("stopped by SIGINT"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["cycles"].get<int>(), 30000);
+  EXPECT_NE(j["final_state"], "running");
+  const auto show = runProcess({HYBRIDARM_CLI, "sessions", "show", "1", "--db", db});
+  ASSERT_EQ(show.exit_code, 0) << show.err;
+  EXPECT_NE(show.out.find("stopped"), std::string::npos) << show.out;
+  // The last recorded command is the safe frame: the drive disabled.
+  const std::string csv = (dir / "s.csv").string();
+  const auto exported =
+      runProcess({HYBRIDARM_CLI, "sessions", "export", "1", "--db", db, "--channels", "J2.cmd.enable", "--csv", csv});
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  std::ifstream in(csv);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])) != 0) last = line;
+  }
+  EXPECT_EQ(last.substr(last.find(',') + 1), "0") << last;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace hybridarm

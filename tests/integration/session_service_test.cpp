@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <stdexcept>
@@ -176,8 +178,10 @@ TEST(SessionService, AllDevicesRunAtTheProfilesPeriodAndAnotherPeriodIsRefused) 
   const auto s = TherapySession::open(r, plants);
   EXPECT_EQ(s->periodSeconds(), 2e-3);
   const auto summary = s->run({});
-  EXPECT_EQ(summary.loop.cycles, 250U);  // 0.5 s at 500 Hz
-  EXPECT_NEAR(summary.loop_time_s, 0.5, 1e-12);
+  // 0.5 s at 500 Hz, then the stop that ends every session (#16), within its wind-down.
+  EXPECT_GE(summary.loop.cycles, 250U);
+  EXPECT_LT(summary.loop.cycles, 250U + 1500U);
+  EXPECT_NEAR(summary.loop_time_s, static_cast<double>(summary.loop.cycles) * 2e-3, 1e-12);
 
   r.device = DeviceKind::kCan;
   r.clock = core::ClockMode::kRealtime;  // the real device's clock; the session never runs
@@ -235,12 +239,13 @@ TEST(SessionService, TheRecordSaysWhatRanWithWhichLimitsAndProfile) {
   Recorded db;
   app::DevicePlantFactory plants;
   const auto s = TherapySession::open(robotRequest(db.store.get(), db.patient), plants);
-  s->run({});
+  const auto run = s->run({});
   const auto review = db.review();
   const core::SessionDetails d = review->session(s->sessionId());
   EXPECT_EQ(d.summary.end_reason, core::EndReason::kCompleted);
   EXPECT_EQ(d.summary.mode, "robot_in_charge");
-  EXPECT_EQ(d.summary.samples_written, 500);
+  EXPECT_GE(d.summary.samples_written, 500);  // the duration, then the stop
+  EXPECT_EQ(d.summary.samples_written, static_cast<std::int64_t>(run.loop.cycles));
   EXPECT_EQ(d.profile_sha256, core::profileSha256(core::defaultProfileText()));
   EXPECT_EQ(d.safety_limits_json, core::safetyLimitsJsonText(s->limits()));
   const nlohmann::json p = nlohmann::json::parse(d.parameters_json);
@@ -340,4 +345,34 @@ TEST(SessionService, APassiveSessionRunsTheDrivesOffAndHasNoFacade) {
 }
 
 }  // namespace
+// Every orderly end ramps (#16): a session that ends while the robot moves the arm is stopped by
+// the supervisor (brake, ramp, hold) before the loop ends, so the last frame the device gets has
+// the drive disabled and every valve closed, and the arm is at rest.
+TEST(SessionService, TheEndOfADurationStopsTheDeviceAndLeavesTheSafeFrame) {
+  SessionRequest r = robotRequest();
+  r.duration_s = 2.5;  // mid-sweep: the arm moves at the end
+  app::DevicePlantFactory plants;
+  const auto s = TherapySession::open(r, plants);
+  core::TelemetrySample last{};
+  double speed_at_duration = 0.0;
+  const auto summary = s->run([&](const core::TelemetrySample& t) {
+    if (t.cycle == 2499) speed_at_duration = std::abs(t.sensors.truth[0].qd_rad_s);
+    last = t;
+  });
+  std::printf("[figures] the stop after the duration: %llu cycles, from %.2f rad/s to %.3f rad/s\n",
+              static_cast<unsigned long long>(summary.loop.cycles - 2500), speed_at_duration,
+              std::abs(last.sensors.truth[0].qd_rad_s));
+  EXPECT_GT(speed_at_duration, 0.1);
+  EXPECT_GT(summary.loop.cycles, 2500U);
+  EXPECT_LE(summary.loop.cycles, 2500U + 3000U);
+  EXPECT_EQ(s->finalState(), core::SupervisorState::kReady);
+  EXPECT_FALSE(last.command.joints[0].enable);
+  EXPECT_EQ(last.command.joints[0].motor_torque_nm, 0.0);
+  for (const core::BundleCommand* b : {&last.command.joints[0].bundle_a, &last.command.joints[0].bundle_b}) {
+    EXPECT_EQ(b->inlet_opening, 0.0);
+    EXPECT_EQ(b->exhaust_opening, 0.0);
+  }
+  EXPECT_LT(std::abs(last.sensors.truth[0].qd_rad_s), 0.06);  // the brake's "stopped"
+}
+
 }  // namespace hybridarm
