@@ -23,7 +23,7 @@ if(HYBRIDARM_BUILD_CLI)
   set_source_files_properties(cli/can_command.cpp PROPERTIES COMPILE_DEFINITIONS QT_NO_KEYWORDS)
   # Qt Core for the command line; Widgets only through hybridarm_figures, for `reproduce`.
   target_link_libraries(hybridarm-cli PRIVATE hybridarm_figures hybridarm_app_common
-                        hybridarm_app_session hybridarm_store hybridarm_warnings)
+                        hybridarm_app_session hybridarm_store hybridarm_store_hdf5 hybridarm_warnings)
   install(TARGETS hybridarm-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

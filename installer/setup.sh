@@ -9,6 +9,8 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libsqlite3-dev zlib1g-dev libzstd-dev libmd-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-zstandard
+  # The HDF5 export (core/store/hdf5_export.cpp) and its h5py test.
+  libhdf5-dev python3-h5py
   xvfb xauth
   # The Debian package (installer/packaging.cmake, installer/check-package.sh): the icon rendered
   # from its SVG, man pages from --help, and the validators the package is checked with.

@@ -12,6 +12,8 @@
 #include "app/cli/cli_support.h"
 #include "app/common/profile_option.h"
 #include "core/store/csv_export.h"
+#include "core/store/file_permissions.h"
+#include "core/store/hdf5_export.h"
 #include "core/store/session_review.h"
 
 namespace hybridarm::app {
@@ -23,6 +25,8 @@ constexpr const char* kSessionsUsage =
     "       hybridarm-cli sessions show ID [--db FILE]\n"
     "       hybridarm-cli sessions export ID --csv FILE [--channels A,B,...] [--events FILE]\n"
     "                                   [--pseudonymize] [--db FILE]\n"
+    "       hybridarm-cli sessions export ID --hdf5 FILE [--channels A,B,...] [--pseudonymize]\n"
+    "                                   [--db FILE]\n"
     "Times are UTC. Default database: ";
 
 QCommandLineOption dbOption() {
@@ -178,11 +182,12 @@ int showSession(const QStringList& args) {
   std::printf("  device       %s (%s), profile %s, %.0f Hz, mode %s\n", s.device_kind.c_str(),
               s.device_name.c_str(), s.profile_name.c_str(), s.rate_hz, s.mode.c_str());
   std::printf("  software     HybridArm %s\n", s.software_version.c_str());
-  std::printf("  profile hash %s\n", d.profile_sha256.empty() ? "- (recorded before schema 2)"
-                                                             : ("sha256 " + d.profile_sha256).c_str());
+  std::printf("  profile hash %s\n", d.profile_sha256.empty()
+                                         ? "- (recorded before schema 2)"
+                                         : ("sha256 " + d.profile_sha256).c_str());
   std::printf("  parameters   %s\n", d.parameters_json.c_str());
   std::printf("  limits       %s\n", d.safety_limits_json.empty() ? "- (recorded before schema 2)"
-                                                               : d.safety_limits_json.c_str());
+                                                                  : d.safety_limits_json.c_str());
   const auto channels = review->channels(id);
   std::printf("channels (%zu)\n", channels.size());
   for (const auto& c : channels) {
@@ -211,27 +216,91 @@ int showSession(const QStringList& args) {
   return kExitOk;
 }
 
-int exportSession(const QStringList& args) {
-  QCommandLineParser parser;
-  parser.setApplicationDescription(QStringLiteral(
-      "Exports a session's samples as CSV: units in the header, SI values written losslessly "
-      "(angles in rad, pressures in kPa gauge); see docs/storage.md."));
+/// Writes one CSV file through `write`; false (and a message) when the stream failed.
+template <typename Write>
+bool writeCsvFile(const QString& path, const char* option, Write&& write, std::uint64_t& rows) {
+  const std::string file = path.toStdString();
+  core::createPrivateFile(file);
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out)
+    throw UsageError(std::string("--") + option + ": cannot open '" + file + "' for writing");
+  rows = write(out);
+  out.close();
+  if (!out) {
+    std::fprintf(stderr, "hybridarm-cli sessions export: error while writing %s\n", file.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool exportCsv(core::SessionReview& review, std::int64_t id, const QCommandLineParser& parser,
+               const core::CsvExportOptions& options) {
+  const QString csv_path = parser.value(QStringLiteral("csv"));
+  std::uint64_t rows = 0;
+  if (!writeCsvFile(
+          csv_path, "csv",
+          [&](std::ostream& out) { return core::exportSamplesCsv(review, id, options, out); },
+          rows))
+    return false;
+  std::printf("wrote %llu samples of session %lld to %s\n", static_cast<unsigned long long>(rows),
+              static_cast<long long>(id), qPrintable(csv_path));
+  if (!parser.isSet(QStringLiteral("events"))) return true;
+  const QString events_path = parser.value(QStringLiteral("events"));
+  if (!writeCsvFile(
+          events_path, "events",
+          [&](std::ostream& out) { return core::exportEventsCsv(review, id, options, out); }, rows))
+    return false;
+  std::printf("wrote %llu events and parameter changes to %s\n",
+              static_cast<unsigned long long>(rows), qPrintable(events_path));
+  return true;
+}
+
+void exportHdf5(core::SessionReview& review, std::int64_t id, const QString& path,
+                const core::CsvExportOptions& csv_options) {
+  core::Hdf5ExportOptions options;
+  options.channels = csv_options.channels;
+  options.pseudonymize = csv_options.pseudonymize;
+  options.range = csv_options.range;
+  const core::Hdf5ExportResult r = core::exportSessionHdf5(review, id, options, path.toStdString());
+  std::printf("wrote %llu samples, %llu events and %llu parameter changes of session %lld to %s\n",
+              static_cast<unsigned long long>(r.samples), static_cast<unsigned long long>(r.events),
+              static_cast<unsigned long long>(r.parameter_changes), static_cast<long long>(id),
+              qPrintable(path));
+}
+
+void addExportOptions(QCommandLineParser& parser) {
   parser.addHelpOption();
   parser.addOption(dbOption());
   parser.addOption({QStringLiteral("csv"), QStringLiteral("The samples file to write."),
+                    QStringLiteral("FILE")});
+  parser.addOption({QStringLiteral("hdf5"),
+                    QStringLiteral("Write the whole session (channels, metadata, events, parameter "
+                                   "changes) as HDF5 to FILE."),
                     QStringLiteral("FILE")});
   parser.addOption({QStringLiteral("channels"),
                     QStringLiteral("Comma-separated channel names (default: all)."),
                     QStringLiteral("A,B,...")});
   parser.addOption({QStringLiteral("events"),
-                    QStringLiteral("Also write events and parameter changes to FILE."),
+                    QStringLiteral("With --csv: also write events and parameter changes to FILE."),
                     QStringLiteral("FILE")});
   parser.addOption(
       {QStringLiteral("pseudonymize"),
        QStringLiteral("Leave out names (patient, therapist, authors) and free-text notes.")});
+}
+
+int exportSession(const QStringList& args) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral(
+      "Exports a session's samples as CSV or the whole session as HDF5: units with every "
+      "channel, SI values written losslessly (angles in rad, pressures in kPa gauge); see "
+      "docs/storage.md."));
+  addExportOptions(parser);
   std::int64_t id = 0;
   if (!parseWithId(parser, args, id)) return kExitOk;
-  if (!parser.isSet(QStringLiteral("csv"))) throw UsageError("--csv FILE is required");
+  const bool csv = parser.isSet(QStringLiteral("csv"));
+  const bool hdf5 = parser.isSet(QStringLiteral("hdf5"));
+  if (!csv && !hdf5) throw UsageError("--csv FILE or --hdf5 FILE is required");
+  if (parser.isSet(QStringLiteral("events")) && !csv) throw UsageError("--events needs --csv FILE");
   core::CsvExportOptions options;
   options.pseudonymize = parser.isSet(QStringLiteral("pseudonymize"));
   if (parser.isSet(QStringLiteral("channels"))) {
@@ -243,34 +312,8 @@ int exportSession(const QStringList& args) {
   }
   const auto review = openReview(databaseOf(parser));
   (void)review->session(id);  // an unknown session fails before any file is created
-
-  const QString csv_path = parser.value(QStringLiteral("csv"));
-  std::ofstream csv(csv_path.toStdString(), std::ios::binary | std::ios::trunc);
-  if (!csv) throw UsageError("--csv: cannot open '" + csv_path.toStdString() + "' for writing");
-  const std::uint64_t rows = core::exportSamplesCsv(*review, id, options, csv);
-  csv.close();
-  if (!csv) {
-    std::fprintf(stderr, "hybridarm-cli sessions export: error while writing %s\n",
-                 qPrintable(csv_path));
-    return kExitFailure;
-  }
-  std::printf("wrote %llu samples of session %lld to %s\n", static_cast<unsigned long long>(rows),
-              static_cast<long long>(id), qPrintable(csv_path));
-  if (parser.isSet(QStringLiteral("events"))) {
-    const QString events_path = parser.value(QStringLiteral("events"));
-    std::ofstream events(events_path.toStdString(), std::ios::binary | std::ios::trunc);
-    if (!events)
-      throw UsageError("--events: cannot open '" + events_path.toStdString() + "' for writing");
-    const std::uint64_t n = core::exportEventsCsv(*review, id, options, events);
-    events.close();
-    if (!events) {
-      std::fprintf(stderr, "hybridarm-cli sessions export: error while writing %s\n",
-                   qPrintable(events_path));
-      return kExitFailure;
-    }
-    std::printf("wrote %llu events and parameter changes to %s\n",
-                static_cast<unsigned long long>(n), qPrintable(events_path));
-  }
+  if (csv && !exportCsv(*review, id, parser, options)) return kExitFailure;
+  if (hdf5) exportHdf5(*review, id, parser.value(QStringLiteral("hdf5")), options);
   return kExitOk;
 }
 

@@ -26,6 +26,7 @@ add_library(hybridarm_store STATIC
   session_review.cpp
   sample_reader.cpp
   csv_export.cpp
+  file_permissions.cpp
   session_recording.cpp
 )
 add_library(hybridarm::store ALIAS hybridarm_store)
@@ -37,3 +38,17 @@ target_link_libraries(hybridarm_store
 # Not linked into any executable that ships.
 add_library(hybridarm_store_testing STATIC testing/synthetic_telemetry.cpp)
 target_link_libraries(hybridarm_store_testing PUBLIC hybridarm_store PRIVATE hybridarm_warnings)
+
+# The HDF5 export (#18): its own target, so that only what exports (the CLI, its tests) links
+# libhdf5. The HDF5 C API only; FindHDF5 compiles a C probe, hence the C language here.
+# hybridarm_hdf5_c carries what FindHDF5 found, for the export and for the tests that read back.
+enable_language(C)
+find_package(HDF5 REQUIRED COMPONENTS C)
+add_library(hybridarm_hdf5_c INTERFACE)
+target_include_directories(hybridarm_hdf5_c SYSTEM INTERFACE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(hybridarm_hdf5_c INTERFACE ${HDF5_C_DEFINITIONS})
+target_link_libraries(hybridarm_hdf5_c INTERFACE ${HDF5_C_LIBRARIES})
+add_library(hybridarm_store_hdf5 STATIC hdf5_export.cpp)
+target_link_libraries(hybridarm_store_hdf5
+  PUBLIC hybridarm_store
+  PRIVATE hybridarm_hdf5_c hybridarm_warnings)

@@ -19,6 +19,26 @@ if(NOT HYBRIDARM_PYTHON3)
   message(STATUS "store tests: no python3 with numpy and zstandard; the docs' reader snippet test will be skipped")
 endif()
 
+# python3 with h5py and numpy checks the HDF5 export against the CSV export (#18).
+set(HYBRIDARM_PYTHON3_H5PY "")
+foreach(candidate ${HYBRIDARM_PYTHON3_ON_PATH} /usr/bin/python3)
+  if(NOT HYBRIDARM_PYTHON3_H5PY AND EXISTS "${candidate}")
+    execute_process(COMMAND "${candidate}" -c "import numpy, h5py" RESULT_VARIABLE h5py_rc OUTPUT_QUIET ERROR_QUIET)
+    if(h5py_rc EQUAL 0)
+      set(HYBRIDARM_PYTHON3_H5PY "${candidate}")
+    endif()
+  endif()
+endforeach()
+if(NOT HYBRIDARM_PYTHON3_H5PY)
+  message(STATUS "store tests: no python3 with h5py; the HDF5 export's h5py check will be skipped")
+endif()
+
+hybridarm_add_test(NAME core_store_hdf5_test LABELS "unit;core"
+  SOURCES hdf5_export_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/run_process.cpp
+  LIBS hybridarm_store_hdf5 hybridarm_hdf5_c hybridarm_store_testing)
+target_compile_definitions(core_store_hdf5_test PRIVATE
+  HYBRIDARM_PYTHON3_H5PY="${HYBRIDARM_PYTHON3_H5PY}")
+
 hybridarm_add_test(NAME core_store_test LABELS "unit;core;threads"
   SOURCES sample_codec_test.cpp zlib_fixture_test.cpp chunk_encoder_test.cpp wal_checkpointer_test.cpp
           channels_test.cpp store_open_test.cpp session_store_test.cpp

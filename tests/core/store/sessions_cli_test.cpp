@@ -93,13 +93,35 @@ TEST_F(SessionsCli, ExportsCsvWithUnitsAndPseudonymizes) {
   EXPECT_NE(all.find("controller.gain"), std::string::npos);
 }
 
+// #18: the HDF5 export from the command line; its content is checked in hdf5_export_test.cpp.
+TEST_F(SessionsCli, ExportsHdf5AndCsvTogetherPseudonymized) {
+  const auto h5 = dir_.file("s.h5");
+  const auto csv = dir_.file("s.csv");
+  const auto r = runProcess(cli({"export", std::to_string(id_), "--db", db_.string(), "--hdf5",
+                                 h5.string(), "--csv", csv.string(), "--pseudonymize"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote 500 samples, 1 events and 1 parameter changes of session"),
+            std::string::npos)
+      << r.out;
+  const std::string bytes = test::fileBytes(h5);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89HDF\r\n\x1a\n", 8)) << "not an HDF5 file";
+  EXPECT_EQ(bytes.find("Example"), std::string::npos);
+  EXPECT_EQ(bytes.find("patient reports pain"), std::string::npos);
+  EXPECT_NE(bytes.find("controller.gain"), std::string::npos);
+  EXPECT_NE(test::fileBytes(csv).find("J2.q [rad]"), std::string::npos);
+  const auto e = runProcess(cli({"export", std::to_string(id_), "--db", db_.string(), "--hdf5",
+                                 h5.string(), "--events", dir_.file("e.csv").string()}));
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find("--events needs --csv FILE"), std::string::npos) << e.err;
+}
+
 TEST_F(SessionsCli, ErrorsHaveTheirExitCodes) {
   auto r = runProcess(cli({"show", "999", "--db", db_.string()}));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("no session 999"), std::string::npos) << r.err;
   r = runProcess(cli({"export", std::to_string(id_), "--db", db_.string()}));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--csv FILE is required"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--csv FILE or --hdf5 FILE is required"), std::string::npos) << r.err;
   r = runProcess(cli({"export", std::to_string(id_), "--db", db_.string(), "--csv",
                       dir_.file("x.csv").string(), "--channels", "J2.nope"}));
   EXPECT_EQ(r.exit_code, 1);
