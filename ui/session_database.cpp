@@ -2,8 +2,7 @@
 
 #include <QDir>
 
-#include <system_error>
-
+#include "core/store/file_permissions.h"
 #include "core/store/session_review.h"
 #include "core/store/session_store.h"
 #include "core/store/store_error.h"
@@ -13,8 +12,8 @@ namespace hybridarm::ui {
 SessionDatabase::SessionDatabase(std::filesystem::path path, QObject* parent)
     : QObject(parent), path_(std::move(path)) {
   try {
-    std::error_code ec;
-    if (path_.has_parent_path()) std::filesystem::create_directories(path_.parent_path(), ec);
+    // Patient data: a folder made here is the user's only, 0700 (#18).
+    if (path_.has_parent_path()) core::createPrivateDirectories(path_.parent_path());
     store_ = core::SessionStore::open(path_);
     recovered_ = store_->recoverCrashedSessions();
     core::OpenOptions read;

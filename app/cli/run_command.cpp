@@ -16,6 +16,7 @@
 #include "core/control/control_figures.h"
 #include "core/model/units.h"
 #include "core/session/therapy_session.h"
+#include "core/store/file_permissions.h"
 #include "core/store/session_store.h"
 
 namespace hybridarm::app {
@@ -146,6 +147,8 @@ CliRecording openRecording(const QString& db, const QString& patient_code) {
   if (patient_code.trimmed().isEmpty()) throw UsageError("--patient-code must not be empty");
   CliRecording r;
   r.store = core::SessionStore::open(db.toStdString());
+  for (const std::string& w : core::databasePermissionWarnings(db.toStdString()))
+    std::fprintf(stderr, "hybridarm-cli: %s\n", w.c_str());
   r.recovered = r.store->recoverCrashedSessions();
   const std::string code = patient_code.trimmed().toStdString();
   if (const auto existing = r.store->findPatient(code)) {

@@ -1,8 +1,6 @@
 #include "app/cli/sessions_command.h"
 
 #include <QDateTime>
-#include <QDir>
-#include <QFile>
 #include <QFileInfo>
 #include <QStandardPaths>
 #include <QTimeZone>
@@ -40,13 +38,19 @@ QString databaseOf(const QCommandLineParser& parser) {
                                             : defaultDatabasePath(false);
 }
 
+void warn(const std::string& warning) {
+  if (!warning.empty()) std::fprintf(stderr, "hybridarm-cli: %s\n", warning.c_str());
+}
+
 std::unique_ptr<core::SessionReview> openReview(const QString& path) {
   if (!QFileInfo::exists(path)) {
     throw core::StoreError(core::StoreErrorKind::kNotFound,
                            "no session database at " + path.toStdString() +
                                " (record a session first, or name the file with --db FILE)");
   }
-  return core::SessionReview::open(path.toStdString());
+  auto review = core::SessionReview::open(path.toStdString());
+  for (const std::string& w : core::databasePermissionWarnings(path.toStdString())) warn(w);
+  return review;
 }
 
 /// Parses a subcommand that takes the session ID as its one positional argument.
@@ -220,7 +224,7 @@ int showSession(const QStringList& args) {
 template <typename Write>
 bool writeCsvFile(const QString& path, const char* option, Write&& write, std::uint64_t& rows) {
   const std::string file = path.toStdString();
-  core::createPrivateFile(file);
+  warn(core::createPrivateFile(file));
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   if (!out)
     throw UsageError(std::string("--") + option + ": cannot open '" + file + "' for writing");
@@ -262,6 +266,7 @@ void exportHdf5(core::SessionReview& review, std::int64_t id, const QString& pat
   options.pseudonymize = csv_options.pseudonymize;
   options.range = csv_options.range;
   const core::Hdf5ExportResult r = core::exportSessionHdf5(review, id, options, path.toStdString());
+  warn(r.permission_warning);
   std::printf("wrote %llu samples, %llu events and %llu parameter changes of session %lld to %s\n",
               static_cast<unsigned long long>(r.samples), static_cast<unsigned long long>(r.events),
               static_cast<unsigned long long>(r.parameter_changes), static_cast<long long>(id),
@@ -322,11 +327,7 @@ int exportSession(const QStringList& args) {
 QString defaultDatabasePath(bool create_directory) {
   const QString dir = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
                       QStringLiteral("/HybridArm/hybridarm");
-  if (create_directory && !QFileInfo::exists(dir)) {
-    if (!QDir().mkpath(dir)) throw UsageError("cannot create the directory " + dir.toStdString());
-    QFile::setPermissions(dir,
-                          QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
-  }
+  if (create_directory) core::createPrivateDirectories(dir.toStdString());
   return dir + QStringLiteral("/hybridarm.sqlite");
 }
 

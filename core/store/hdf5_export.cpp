@@ -341,8 +341,8 @@ Hdf5ExportResult exportSessionHdf5(SessionReview& review, std::int64_t session_i
   const Writer w(file);
   // HDF5 prints its error stack to stderr by default; our StoreError says what failed instead.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  createPrivateFile(file);
   Hdf5ExportResult result;
+  result.permission_warning = createPrivateFile(file);
   {
     const Handle h5 = w.check(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
                               H5Fclose, "create the file");

@@ -12,7 +12,8 @@
 ///   /parameter_changes     compound: t_ns, name, old_value, new_value, actor, actor_name
 /// Values are the stored words, bit-exact, in the store's units (as the CSV export). Pseudonymised
 /// by the CSV export's rules: no patient name, therapist, actor names or note texts.
-/// The file is created (or truncated) with mode 0600 whatever the umask: it is patient data.
+/// A new file gets mode 0600 whatever the umask (it is patient data); an existing one that others
+/// may read keeps its mode and the result carries the warning.
 /// Thread: the review's. Throws StoreError (kNotFound for an unknown session or channel, kIo when
 /// the file cannot be created or written).
 
@@ -35,6 +36,7 @@ struct Hdf5ExportResult {
   std::uint64_t samples = 0;
   std::uint64_t events = 0;
   std::uint64_t parameter_changes = 0;
+  std::string permission_warning;  ///< an existing file's wider mode (file_permissions.h), or ""
 };
 
 /// Writes session `session_id` to `file` as above.

@@ -43,6 +43,7 @@ hybridarm_add_test(NAME core_store_test LABELS "unit;core;threads"
   SOURCES sample_codec_test.cpp zlib_fixture_test.cpp chunk_encoder_test.cpp wal_checkpointer_test.cpp
           channels_test.cpp store_open_test.cpp session_store_test.cpp
           recorder_test.cpp session_review_test.cpp csv_export_test.cpp session_events_test.cpp
+          file_permissions_test.cpp
           ${PROJECT_SOURCE_DIR}/tests/support/run_process.cpp
   LIBS hybridarm_store hybridarm_store_testing SQLite::SQLite3 ZLIB::ZLIB)
 target_compile_definitions(core_store_test PRIVATE HYBRIDARM_PYTHON3="${HYBRIDARM_PYTHON3}")

@@ -259,6 +259,22 @@ TEST_F(Hdf5ExportTest, ChosenChannelsKeepTheTimeAxisAndAnUnknownOneCreatesNoFile
   EXPECT_FALSE(fs::exists(bad));
 }
 
+TEST_F(Hdf5ExportTest, TheFileIs0600WhateverTheUmaskAndAWiderOneIsWarnedAbout) {  // #18
+  const auto file = dir_.file("m.h5");
+  const mode_t old = ::umask(0);
+  const Hdf5ExportResult r = exportTo(file);
+  ::umask(old);
+  struct stat st {};
+  ASSERT_EQ(::stat(file.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777U, 0600U);
+  EXPECT_EQ(r.permission_warning, "");
+  ASSERT_EQ(::chmod(file.c_str(), 0644), 0);
+  const Hdf5ExportResult again = exportTo(file);
+  EXPECT_NE(again.permission_warning.find(file.string() + " holds patient data"), std::string::npos)
+      << again.permission_warning;
+  EXPECT_TRUE(H5Reader(file).ok()) << "the file was still written";
+}
+
 TEST_F(Hdf5ExportTest, AnUnwritablePlaceIsAClearIoError) {
   try {
     exportTo(dir_.file("no-such-dir") / "s.h5");

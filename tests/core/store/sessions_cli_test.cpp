@@ -115,6 +115,34 @@ TEST_F(SessionsCli, ExportsHdf5AndCsvTogetherPseudonymized) {
   EXPECT_NE(e.err.find("--events needs --csv FILE"), std::string::npos) << e.err;
 }
 
+// #18: the CLI says when patient data is open to other users, and still does its work.
+TEST_F(SessionsCli, WarnsOnStderrOfADatabaseOthersMayRead) {
+  auto r = runProcess(cli({"list", "--db", db_.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  fs::permissions(db_, fs::perms::others_read | fs::perms::group_read, fs::perm_options::add);
+  r = runProcess(cli({"list", "--db", db_.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("hybridarm-cli: warning: " + db_.string() +
+                       " holds patient data but has mode 0644"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("2 sessions"), std::string::npos) << r.out;
+  const auto csv = dir_.file("s.csv");
+  test::writeBytes(csv, "old");
+  fs::permissions(csv, fs::perms::owner_read | fs::perms::owner_write | fs::perms::others_read);
+  r = runProcess(cli({"export", std::to_string(id_), "--db", db_.string(), "--csv", csv.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find(csv.string() + " holds patient data but has mode 0604"), std::string::npos)
+      << r.err;
+  const auto fresh = dir_.file("fresh.csv");
+  r = runProcess(
+      cli({"export", std::to_string(id_), "--db", db_.string(), "--csv", fresh.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(fs::status(fresh).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+}
+
 TEST_F(SessionsCli, ErrorsHaveTheirExitCodes) {
   auto r = runProcess(cli({"show", "999", "--db", db_.string()}));
   EXPECT_EQ(r.exit_code, 1);
