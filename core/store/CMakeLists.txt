@@ -13,6 +13,7 @@ find_package(Threads REQUIRED)
 add_library(hybridarm_store STATIC
   sqlite_db.cpp
   schema.cpp
+  schema_check.cpp
   database_open.cpp
   store_types.cpp
   channels.cpp

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "core/store/schema.h"
+#include "core/store/schema_check.h"
 #include "core/version.h"
 
 namespace hybridarm::core {
@@ -125,6 +126,7 @@ Content validate(sqlite::Database& db, const std::filesystem::path& path,
                  planted.columnText(0) + " cannot run");
     }
   }
+  requireExpectedSchema(db, path, static_cast<std::int32_t>(version));
   if (options.quick_check) {
     sqlite::Statement check(db, "PRAGMA quick_check(5)");
     std::string report;

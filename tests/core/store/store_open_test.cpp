@@ -12,6 +12,7 @@
 
 #include "core/store/database_open.h"
 #include "core/store/schema.h"
+#include "core/store/schema_check.h"
 #include "core/store/session_review.h"
 #include "core/store/session_store.h"
 #include "tests/core/store/store_test_support.h"
@@ -216,6 +217,73 @@ TEST(StoreOpen, APlantedTriggerOrViewIsRefusedUntouched) {
   const auto v = refusal([&] { (void)SessionReview::open(viewed); });
   EXPECT_EQ(v.kind(), StoreErrorKind::kCorrupt);
   EXPECT_NE(std::string(v.what()).find("view 'everyone'"), std::string::npos) << v.what();
+}
+
+// #18: the whole schema is compared with the one the migrations make: a table, column or index
+// planted, dropped or changed is refused, named in the message, and the file left untouched.
+TEST(StoreOpen, AnUnexpectedSchemaIsRefusedNamingTheDifference) {
+  struct Case {
+    const char* name;
+    const char* sql;
+    const char* named;
+  };
+  const Case cases[] = {
+      {"table", "CREATE TABLE exfiltrate (x)", "table exfiltrate (table), which HybridArm never"},
+      {"column", "ALTER TABLE patient ADD COLUMN ward TEXT", "column patient.ward (#6 TEXT"},
+      {"index", "CREATE INDEX patient_by_name ON patient(name)",
+       "index patient_by_name ((name COLLATE BINARY) on patient, origin c), which"},
+      {"dropped", "DROP INDEX session_by_start", "no index session_by_start"},
+      {"changed", "DROP INDEX event_by_time; CREATE INDEX event_by_time ON event(session_id, t_ns)",
+       "the index event_by_time as (session_id COLLATE BINARY, t_ns COLLATE BINARY) on event, "
+       "origin c where HybridArm makes (session_id COLLATE BINARY, t_ns COLLATE BINARY, id "
+       "COLLATE BINARY)"},
+      {"partial",
+       "DROP INDEX session_by_start; CREATE INDEX session_by_start ON "
+       "session(started_unix_ns) WHERE ended_unix_ns IS NULL",
+       "partial (WHERE)"},
+      {"missing", "DROP TABLE black_box_column", "no table black_box_column"},
+  };
+  for (const Case& c : cases) {
+    TempDir dir;
+    const auto path = dir.file(std::string(c.name) + ".sqlite");
+    makeStoreWithPatients(path, 1);
+    rawExec(path, c.sql);
+    const std::string before = fileBytes(path);
+    const auto e = refusal([&] { (void)SessionStore::open(path); });
+    EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt) << c.name;
+    EXPECT_NE(std::string(e.what()).find("its schema is not the one HybridArm"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.named), std::string::npos) << c.name << ": " << e.what();
+    EXPECT_EQ(refusal([&] { (void)SessionReview::open(path); }).kind(), StoreErrorKind::kCorrupt);
+    EXPECT_EQ(fileBytes(path), before) << c.name;
+  }
+}
+
+// SQLite's own statistics tables (ANALYZE, PRAGMA optimize) hold no code: a database a researcher
+// analysed still opens (#18).
+TEST(StoreOpen, AnAnalysedDatabaseStillOpens) {
+  TempDir dir;
+  const auto path = dir.file("analysed.sqlite");
+  makeStoreWithPatients(path, 3);
+  rawExec(path, "ANALYZE");
+  EXPECT_NO_THROW((void)SessionStore::open(path));
+  EXPECT_NO_THROW((void)SessionReview::open(path));
+}
+
+TEST(Schema, EachVersionIsComparedWithItsOwnMigrations) {  // #18
+  sqlite::Database v1(":memory:", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  applyMigrations(v1, schemaMigrations().first(1));
+  EXPECT_EQ(schemaDifference(v1, 1), "");
+  const std::string as_v2 = schemaDifference(v1, 2);
+  EXPECT_NE(as_v2.find("no column session.profile_sha256"), std::string::npos) << as_v2;
+  EXPECT_NE(as_v2.find("no column session.safety_limits_json"), std::string::npos) << as_v2;
+  sqlite::Database v2(":memory:", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  applyMigrations(v2, schemaMigrations());
+  EXPECT_EQ(schemaDifference(v2, kSchemaVersion), "");
+  v2.exec("CREATE TABLE a (x); CREATE TABLE b (x); CREATE TABLE c (x); CREATE TABLE d (x)");
+  const std::string many = schemaDifference(v2, kSchemaVersion);
+  EXPECT_NE(many.find("and 5 more differences"), std::string::npos)
+      << many;  // 4 tables + 4 columns
 }
 
 // #18: every connection the store opens (sqlite::Database) runs with trusted_schema = OFF and
