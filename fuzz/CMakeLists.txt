@@ -25,6 +25,9 @@ hybridarm_add_fuzzer(NAME fuzz_canopen_master SOURCES canopen_master_fuzz.cpp LI
 hybridarm_add_fuzzer(NAME fuzz_column_codec_roundtrip SOURCES column_codec_roundtrip_fuzz.cpp
   LIBS hybridarm_store)
 hybridarm_add_fuzzer(NAME fuzz_column_decode SOURCES column_decode_fuzz.cpp LIBS hybridarm_store)
+# A real session file with pages overwritten, opened, listed, reviewed and exported (#18).
+hybridarm_add_fuzzer(NAME fuzz_session_file SOURCES session_file_fuzz.cpp
+  LIBS hybridarm_store hybridarm_store_testing)
 
 # The list scripts/fuzz.sh reads: name|binary|seed folder|dictionary, one fuzzer a line.
 get_property(fuzzers GLOBAL PROPERTY HYBRIDARM_FUZZERS)
