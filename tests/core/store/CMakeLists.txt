@@ -49,7 +49,8 @@ hybridarm_add_test(NAME core_store_test LABELS "unit;core;threads"
 target_compile_definitions(core_store_test PRIVATE HYBRIDARM_PYTHON3="${HYBRIDARM_PYTHON3}")
 
 add_executable(store_test_child store_test_child.cpp)
-target_link_libraries(store_test_child PRIVATE hybridarm_store hybridarm_store_testing hybridarm_warnings)
+target_link_libraries(store_test_child PRIVATE hybridarm_store hybridarm_store_testing SQLite::SQLite3
+                      hybridarm_warnings)
 
 hybridarm_add_test(NAME core_store_crash_test LABELS "integration;core"
   SOURCES crash_test.cpp

@@ -8,11 +8,19 @@
 //
 //   store_test_child record DB RATE_HZ SECONDS
 //       prints "session ID", then "progress PUSHED WRITTEN COMMITS" lines; ends the session
-//       cleanly after SECONDS (0: runs until killed).
+//       cleanly after SECONDS (0: runs until killed). Meanwhile, as a therapist and the
+//       supervisor would, it logs a note every 50 ms ("note K", t_ns = K * 50 ms) and a fault
+//       with a black box of the last kBoxSamples samples every 200 ms ("fault K", code K), and
+//       prints "event K" and "fault K FIRST_CYCLE" once each has returned (committed) (#18).
+//   store_test_child seal DB RATE_HZ
+//       records as `record ... 0`, and makes the transaction that seals a full chunk (the one
+//       that deletes its pieces) slow: it prints "sealing" at its first deleted row and sleeps
+//       5 ms at each, so that the parent can kill it inside; "sealed" when it commits (#18).
 //   store_test_child fsize DB RATE_HZ SECONDS LIMIT_BYTES
 //       opens the store, then caps the file size with setrlimit(RLIMIT_FSIZE) (SIGXFSZ ignored)
 //       and records; prints "result ..." with the recorder's status and the producer's figures.
 #include <signal.h>
+#include <sqlite3.h>
 #include <sys/resource.h>
 
 #include <atomic>
@@ -21,6 +29,7 @@
 #include <cstdlib>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "core/rt/spsc_ring.h"
 #include "core/store/recorder.h"
@@ -31,6 +40,29 @@ namespace {
 
 using namespace hybridarm::core;
 using Clock = std::chrono::steady_clock;
+
+constexpr std::size_t kBoxSamples = 32;
+
+// The seal mode's hooks, on the store's one connection (the recorder's commit writer thread).
+std::atomic<bool> g_sealing{false};
+
+void onRowChange(void* /*unused*/, int op, const char* /*db*/, const char* table,
+                 sqlite3_int64 /*rowid*/) {
+  if (op != SQLITE_DELETE || std::string(table) != "chunk_column") return;
+  if (!g_sealing.exchange(true)) {
+    std::printf("sealing\n");
+    std::fflush(stdout);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+}
+
+int onCommit(void* /*unused*/) {
+  if (g_sealing.exchange(false)) {
+    std::printf("sealed\n");
+    std::fflush(stdout);
+  }
+  return 0;  // go on with the commit
+}
 
 struct Producer {
   SpscRing<TelemetrySample>& ring;
@@ -61,8 +93,36 @@ struct Producer {
   }
 };
 
-int record(const std::string& db, double rate, double seconds, long limit) {
+/// Every 5th step a note, every 20th a fault with the black box of the samples just pushed.
+void logEvents(SessionStore& store, std::int64_t id, std::uint64_t step, std::uint64_t pushed) {
+  if (step % 5 != 0) return;
+  const std::uint64_t k = step / 5;
+  if (k % 4 == 3 && pushed >= kBoxSamples) {
+    const testing::SyntheticTelemetry synth;
+    std::vector<TelemetrySample> box;
+    for (std::uint64_t c = pushed - kBoxSamples; c < pushed; ++c) box.push_back(synth.sample(c));
+    store.logFault(
+        id,
+        {0, static_cast<std::int64_t>(k) * 50'000'000, EventKind::kFault,
+         static_cast<std::int64_t>(k), "fault " + std::to_string(k), Actor::kSupervisor, ""},
+        box);
+    std::printf("fault %llu %llu\n", static_cast<unsigned long long>(k),
+                static_cast<unsigned long long>(pushed - kBoxSamples));
+    return;
+  }
+  store.logEvent(id, {0, static_cast<std::int64_t>(k) * 50'000'000, EventKind::kNote, std::nullopt,
+                      "note " + std::to_string(k), Actor::kTherapist, "test"});
+  std::printf("event %llu\n", static_cast<unsigned long long>(k));
+}
+
+int record(const std::string& db, double rate, double seconds, long limit, bool slow_seal) {
   auto store = SessionStore::open(db);
+  if (slow_seal) {
+    store->withDatabase([](sqlite::Database& d) {
+      sqlite3_update_hook(d.handle(), onRowChange, nullptr);
+      sqlite3_commit_hook(d.handle(), onCommit, nullptr);
+    });
+  }
   PatientInfo patient;
   patient.code = "P-KILL";
   const auto existing = store->findPatient(patient.code);
@@ -96,8 +156,10 @@ int record(const std::string& db, double rate, double seconds, long limit) {
   std::thread loop([&] { producer.run(); });
   const auto start = Clock::now();
   auto failed_at = Clock::time_point::max();
-  for (;;) {
+  for (std::uint64_t step = 0;; ++step) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    // Not under a file size limit: there the events would fail with the samples.
+    if (limit == 0) logEvents(*store, id, step, producer.pushed.load());
     const RecorderStatus st = recorder.status();
     std::printf("progress %llu %llu %llu\n",
                 static_cast<unsigned long long>(producer.pushed.load()),
@@ -142,15 +204,17 @@ int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
   try {
     if (mode == "record" && argc == 5)
-      return record(argv[2], std::atof(argv[3]), std::atof(argv[4]), 0);
+      return record(argv[2], std::atof(argv[3]), std::atof(argv[4]), 0, false);
+    if (mode == "seal" && argc == 4) return record(argv[2], std::atof(argv[3]), 0, 0, true);
     if (mode == "fsize" && argc == 6)
-      return record(argv[2], std::atof(argv[3]), std::atof(argv[4]), std::atol(argv[5]));
+      return record(argv[2], std::atof(argv[3]), std::atof(argv[4]), std::atol(argv[5]), false);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "store_test_child: %s\n", e.what());
     return 1;
   }
   std::fprintf(
       stderr,
-      "usage: store_test_child record DB RATE_HZ SECONDS | fsize DB RATE_HZ SECONDS LIMIT\n");
+      "usage: store_test_child record DB RATE_HZ SECONDS | seal DB RATE_HZ | fsize DB RATE_HZ "
+      "SECONDS LIMIT\n");
   return 2;
 }
