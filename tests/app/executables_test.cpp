@@ -59,6 +59,8 @@ TEST(Executables, CliRunIsQuietOnStderrAndLeavesOnlyTheDatabase) {
       std::filesystem::temp_directory_path() / ("hybridarm-cli-quiet-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  // A private folder, as patient data's belongs: a folder others may look into is warned of (#18).
+  std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
   const test::EnvChanges headless{{"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM", "XDG_RUNTIME_DIR"}, {}};
   const auto run = runProcess({HYBRIDARM_CLI, "run", "--mode", "passive", "--duration", "1"}, headless);
   EXPECT_EQ(run.exit_code, 0) << run.err;
