@@ -156,6 +156,26 @@ int listSessions(const QStringList& args) {
   return kExitOk;
 }
 
+void printEventsAndChanges(core::SessionReview& review, std::int64_t id) {
+  const auto events = review.events(id);
+  const auto changes = review.parameterChanges(id);
+  std::printf("events (%zu) and parameter changes (%zu)\n", events.size(), changes.size());
+  for (const auto& e : events) {
+    std::printf("  %14s s  %-14s %s%s  [%s%s%s]\n", core::formatSeconds(e.t_ns).c_str(),
+                std::string(core::toString(e.kind)).c_str(),
+                e.code ? ("#" + std::to_string(*e.code) + " ").c_str() : "", e.text.c_str(),
+                std::string(core::toString(e.actor)).c_str(), e.actor_name.empty() ? "" : " ",
+                e.actor_name.c_str());
+  }
+  for (const auto& c : changes) {
+    std::printf("  %14s s  %-14s %s: %s -> %s  [%s%s%s]\n", core::formatSeconds(c.t_ns).c_str(),
+                "parameter", c.name.c_str(),
+                c.old_value_json.empty() ? "-" : c.old_value_json.c_str(), c.new_value_json.c_str(),
+                std::string(core::toString(c.actor)).c_str(), c.actor_name.empty() ? "" : " ",
+                c.actor_name.c_str());
+  }
+}
+
 int showSession(const QStringList& args) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
@@ -198,23 +218,7 @@ int showSession(const QStringList& args) {
     std::printf("  %-28s %-8s %s  %s\n", c.name.c_str(), c.unit.c_str(),
                 std::string(core::dtypeName(c.type)).c_str(), c.description.c_str());
   }
-  const auto events = review->events(id);
-  const auto changes = review->parameterChanges(id);
-  std::printf("events (%zu) and parameter changes (%zu)\n", events.size(), changes.size());
-  for (const auto& e : events) {
-    std::printf("  %14s s  %-14s %s%s  [%s%s%s]\n", core::formatSeconds(e.t_ns).c_str(),
-                std::string(core::toString(e.kind)).c_str(),
-                e.code ? ("#" + std::to_string(*e.code) + " ").c_str() : "", e.text.c_str(),
-                std::string(core::toString(e.actor)).c_str(), e.actor_name.empty() ? "" : " ",
-                e.actor_name.c_str());
-  }
-  for (const auto& c : changes) {
-    std::printf("  %14s s  %-14s %s: %s -> %s  [%s%s%s]\n", core::formatSeconds(c.t_ns).c_str(),
-                "parameter", c.name.c_str(),
-                c.old_value_json.empty() ? "-" : c.old_value_json.c_str(), c.new_value_json.c_str(),
-                std::string(core::toString(c.actor)).c_str(), c.actor_name.empty() ? "" : " ",
-                c.actor_name.c_str());
-  }
+  printEventsAndChanges(*review, id);
   const auto boxes = review->blackBoxes(id);
   if (!boxes.empty()) std::printf("black boxes: %zu (with the fault events)\n", boxes.size());
   return kExitOk;

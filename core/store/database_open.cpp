@@ -77,6 +77,20 @@ std::string hex32(std::int64_t v) {
   return buf;
 }
 
+// #18: HybridArm's schema has no trigger and no view. One planted in the file would run inside
+// the writer's own inserts, or answer the review's queries.
+void refusePlantedCode(sqlite::Database& db, const std::filesystem::path& path) {
+  sqlite::Statement planted(db,
+                            "SELECT type, name FROM sqlite_schema "
+                            "WHERE type IN ('trigger', 'view') ORDER BY type, name LIMIT 1");
+  if (planted.step()) {
+    refuse(StoreErrorKind::kCorrupt, path,
+           "it holds a " + planted.columnText(0) + " '" + planted.columnText(1) +
+               "' that HybridArm never creates; it is not opened, so that the " +
+               planted.columnText(0) + " cannot run");
+  }
+}
+
 // Reads only; nothing here writes to the file.
 Content validate(sqlite::Database& db, const std::filesystem::path& path,
                  const OpenOptions& options) {
@@ -113,19 +127,7 @@ Content validate(sqlite::Database& db, const std::filesystem::path& path,
                ", which reads up to version " + std::to_string(kSchemaVersion) +
                ". Update HybridArm to open it");
   }
-  // #18: HybridArm's schema has no trigger and no view. One planted in the file would run inside
-  // the writer's own inserts, or answer the review's queries.
-  {
-    sqlite::Statement planted(db,
-                              "SELECT type, name FROM sqlite_schema "
-                              "WHERE type IN ('trigger', 'view') ORDER BY type, name LIMIT 1");
-    if (planted.step()) {
-      refuse(StoreErrorKind::kCorrupt, path,
-             "it holds a " + planted.columnText(0) + " '" + planted.columnText(1) +
-                 "' that HybridArm never creates; it is not opened, so that the " +
-                 planted.columnText(0) + " cannot run");
-    }
-  }
+  refusePlantedCode(db, path);
   requireExpectedSchema(db, path, static_cast<std::int32_t>(version));
   if (options.quick_check) {
     sqlite::Statement check(db, "PRAGMA quick_check(5)");
