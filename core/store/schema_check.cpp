@@ -108,7 +108,7 @@ SchemaMap describe(sqlite::Database& db) {
   return out;
 }
 
-SchemaMap expectedSchema(std::int32_t version) {
+SchemaMap buildExpectedSchema(std::int32_t version) {
   sqlite::Database db(":memory:", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   std::vector<Migration> steps;
   for (const Migration& m : schemaMigrations()) {
@@ -116,6 +116,21 @@ SchemaMap expectedSchema(std::int32_t version) {
   }
   applyMigrations(db, steps);
   return describe(db);
+}
+
+// Built once per process (C++ makes the static's initialisation thread-safe): the migrations are
+// constants, and building takes most of a schema check's time.
+const SchemaMap& expectedSchema(std::int32_t version) {
+  static const std::vector<SchemaMap> by_version = [] {
+    std::vector<SchemaMap> all;
+    for (std::int32_t v = 0; v <= kSchemaVersion; ++v) all.push_back(buildExpectedSchema(v));
+    return all;
+  }();
+  if (version < 0 || version > kSchemaVersion) {
+    throw StoreError(StoreErrorKind::kInvalidArgument,
+                     "no schema version " + std::to_string(version) + " to compare with");
+  }
+  return by_version[static_cast<std::size_t>(version)];
 }
 
 // A table's own difference says more than each of its columns': tables first, then indexes.
@@ -152,7 +167,7 @@ std::string firstOf(const std::vector<std::string>& differences) {
 }  // namespace
 
 std::string schemaDifference(sqlite::Database& db, std::int32_t version) {
-  const SchemaMap expected = expectedSchema(version);
+  const SchemaMap& expected = expectedSchema(version);
   const SchemaMap actual = describe(db);
   // What HybridArm never makes first: a planted object is the likeliest reason, and it would
   // also shift the positions of the columns after it.
@@ -180,6 +195,11 @@ std::string schemaDifference(sqlite::Database& db, std::int32_t version) {
 // what the writer's inserts do.
 void requireExpectedSchema(sqlite::Database& db, const std::filesystem::path& path,
                            std::int32_t version) {
+  if (version < 0) {
+    throw StoreError(StoreErrorKind::kCorrupt,
+                     "refusing " + path.string() + ": its schema version " +
+                         std::to_string(version) + " is none HybridArm ever wrote");
+  }
   std::string difference;
   try {
     difference = schemaDifference(db, version);

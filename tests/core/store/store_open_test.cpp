@@ -259,6 +259,20 @@ TEST(StoreOpen, AnUnexpectedSchemaIsRefusedNamingTheDifference) {
   }
 }
 
+TEST(StoreOpen, ANegativeSchemaVersionIsRefusedUntouched) {  // #18
+  TempDir dir;
+  const auto path = dir.file("negative.sqlite");
+  makeStoreWithPatients(path, 1);
+  rawExec(path, "PRAGMA user_version = -3");
+  const std::string before = fileBytes(path);
+  const auto e = refusal([&] { (void)SessionStore::open(path); });
+  EXPECT_EQ(e.kind(), StoreErrorKind::kCorrupt);
+  EXPECT_NE(std::string(e.what()).find("schema version -3 is none HybridArm ever wrote"),
+            std::string::npos)
+      << e.what();
+  EXPECT_EQ(fileBytes(path), before);
+}
+
 // SQLite's own statistics tables (ANALYZE, PRAGMA optimize) hold no code: a database a researcher
 // analysed still opens (#18).
 TEST(StoreOpen, AnAnalysedDatabaseStillOpens) {
