@@ -9,6 +9,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QSettings>
+#include <QStringList>
 #include <QTabWidget>
 #include <QVBoxLayout>
 
@@ -54,11 +55,15 @@ MainWindow::MainWindow(SessionController& controller, FacadeAdapter& adapter,
   buildMenus();
   connectPanels();
   status_->showStatus(controller_.status());
+  QStringList notices;
   if (!database_.recovered().empty()) {
-    controls_->showNotice(tr("%n session(s) interrupted by an earlier crash were closed and kept.",
-                             nullptr, static_cast<int>(database_.recovered().size())),
-                          false);
+    notices << tr("%n session(s) interrupted by an earlier crash were closed and kept.", nullptr,
+                  static_cast<int>(database_.recovered().size()));
   }
+  notices << database_.permissionWarnings();  // #18: patient data others may read
+  if (!notices.isEmpty())
+    controls_->showNotice(notices.join(QLatin1Char('\n')),
+                          !database_.permissionWarnings().isEmpty());
   if (!database_.available())
     controls_->showNotice(tr("The session database is unavailable: %1").arg(database_.error()),
                           true);

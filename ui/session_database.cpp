@@ -19,6 +19,8 @@ SessionDatabase::SessionDatabase(std::filesystem::path path, QObject* parent)
     core::OpenOptions read;
     read.quick_check = false;  // the writer has just checked the file
     review_ = core::SessionReview::open(path_, read);
+    for (const std::string& w : core::databasePermissionWarnings(path_))
+      permission_warnings_.append(QString::fromStdString(w));
   } catch (const std::exception& e) {
     review_.reset();
     store_.reset();

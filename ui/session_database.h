@@ -9,6 +9,7 @@
 
 #include <QObject>
 #include <QString>
+#include <QStringList>
 
 #include <cstdint>
 #include <filesystem>
@@ -38,6 +39,11 @@ class SessionDatabase : public QObject {
   [[nodiscard]] const QString& error() const noexcept { return error_; }
   [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
   [[nodiscard]] QString displayPath() const;
+  /// The database or its folder may be read by other users: one warning each, naming the path,
+  /// its mode and the chmod that fixes it (core/store/file_permissions.h; #18). Empty otherwise.
+  [[nodiscard]] const QStringList& permissionWarnings() const noexcept {
+    return permission_warnings_;
+  }
   /// Sessions closed as crashed when the database was opened.
   [[nodiscard]] const std::vector<std::int64_t>& recovered() const noexcept { return recovered_; }
 
@@ -60,6 +66,7 @@ class SessionDatabase : public QObject {
   std::unique_ptr<core::SessionReview> review_;
   std::vector<std::int64_t> recovered_;
   QString error_;
+  QStringList permission_warnings_;
 };
 
 }  // namespace hybridarm::ui

@@ -4,6 +4,7 @@
 // the device with its simulated patient and start, the safety rule and the limits in force, the
 // profile and its hash, the channels. Only how the run was driven may differ, and does: the GUI
 // waits for Start and runs until Stop, the CLI drives from the first cycle for its duration.
+#include <QFile>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -14,6 +15,8 @@
 #include "core/model/units.h"
 #include "core/store/session_review.h"
 #include "tests/support/run_process.h"
+#include "ui/main_window.h"
+#include "ui/therapy_controls.h"
 
 namespace hybridarm::ui {
 
@@ -22,6 +25,7 @@ class SessionAdaptersTest : public QObject {
 
  private slots:
   void theGuiAndTheCliLeaveTheSameRecordForTheSameSession();
+  void aDatabaseOthersMayReadIsWarnedOfInTheWindow();
 };
 
 namespace {
@@ -105,6 +109,30 @@ void SessionAdaptersTest::theGuiAndTheCliLeaveTheSameRecordForTheSameSession() {
   QCOMPARE(g.summary.rate_hz, l.summary.rate_hz);
   QCOMPARE(g.summary.therapist, l.summary.therapist);
   QCOMPARE(channelNames(gui_db), channelNames(cli_db));
+}
+
+// #18: the GUI says, as the CLI does, when patient data is open to other users.
+void SessionAdaptersTest::aDatabaseOthersMayReadIsWarnedOfInTheWindow() {
+  QTemporaryDir dir;
+  QVERIFY(dir.isValid());
+  const QString db = dir.filePath(QStringLiteral("clinic.sqlite"));
+  const auto profile = [] {
+    return ProfileChoice{core::defaultProfile(), QStringLiteral("built-in paper-j2"),
+                         std::string(core::defaultProfileText())};
+  };
+  {
+    app::GuiApp gui(profile(), db.toStdString());
+    QVERIFY(gui.database().permissionWarnings().isEmpty());  // new, in QTemporaryDir's 0700
+    QVERIFY(!gui.window().therapyControls()->noticeText().contains(QStringLiteral("chmod")));
+  }
+  QVERIFY(QFile::setPermissions(db, QFileDevice::ReadOwner | QFileDevice::WriteOwner |
+                                        QFileDevice::ReadGroup | QFileDevice::ReadOther));
+  app::GuiApp gui(profile(), db.toStdString());
+  QCOMPARE(gui.database().permissionWarnings().size(), 1);
+  const QString notice = gui.window().therapyControls()->noticeText();
+  QVERIFY2(notice.contains(db + QStringLiteral(" holds patient data but has mode 0644")),
+           qPrintable(notice));
+  QVERIFY2(notice.contains(QStringLiteral("chmod 600")), qPrintable(notice));
 }
 
 }  // namespace hybridarm::ui
