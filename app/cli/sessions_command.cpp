@@ -1,8 +1,6 @@
 #include "app/cli/sessions_command.h"
 
 #include <QDateTime>
-#include <QDir>
-#include <QFile>
 #include <QFileInfo>
 #include <QStandardPaths>
 #include <QTimeZone>
@@ -12,6 +10,8 @@
 #include "app/cli/cli_support.h"
 #include "app/common/profile_option.h"
 #include "core/store/csv_export.h"
+#include "core/store/file_permissions.h"
+#include "core/store/hdf5_export.h"
 #include "core/store/session_review.h"
 
 namespace hybridarm::app {
@@ -23,6 +23,8 @@ constexpr const char* kSessionsUsage =
     "       hybridarm-cli sessions show ID [--db FILE]\n"
     "       hybridarm-cli sessions export ID --csv FILE [--channels A,B,...] [--events FILE]\n"
     "                                   [--pseudonymize] [--db FILE]\n"
+    "       hybridarm-cli sessions export ID --hdf5 FILE [--channels A,B,...] [--pseudonymize]\n"
+    "                                   [--db FILE]\n"
     "Times are UTC. Default database: ";
 
 QCommandLineOption dbOption() {
@@ -36,13 +38,19 @@ QString databaseOf(const QCommandLineParser& parser) {
                                             : defaultDatabasePath(false);
 }
 
+void warn(const std::string& warning) {
+  if (!warning.empty()) std::fprintf(stderr, "hybridarm-cli: %s\n", warning.c_str());
+}
+
 std::unique_ptr<core::SessionReview> openReview(const QString& path) {
   if (!QFileInfo::exists(path)) {
     throw core::StoreError(core::StoreErrorKind::kNotFound,
                            "no session database at " + path.toStdString() +
                                " (record a session first, or name the file with --db FILE)");
   }
-  return core::SessionReview::open(path.toStdString());
+  auto review = core::SessionReview::open(path.toStdString());
+  for (const std::string& w : core::databasePermissionWarnings(path.toStdString())) warn(w);
+  return review;
 }
 
 /// Parses a subcommand that takes the session ID as its one positional argument.
@@ -148,6 +156,26 @@ int listSessions(const QStringList& args) {
   return kExitOk;
 }
 
+void printEventsAndChanges(core::SessionReview& review, std::int64_t id) {
+  const auto events = review.events(id);
+  const auto changes = review.parameterChanges(id);
+  std::printf("events (%zu) and parameter changes (%zu)\n", events.size(), changes.size());
+  for (const auto& e : events) {
+    std::printf("  %14s s  %-14s %s%s  [%s%s%s]\n", core::formatSeconds(e.t_ns).c_str(),
+                std::string(core::toString(e.kind)).c_str(),
+                e.code ? ("#" + std::to_string(*e.code) + " ").c_str() : "", e.text.c_str(),
+                std::string(core::toString(e.actor)).c_str(), e.actor_name.empty() ? "" : " ",
+                e.actor_name.c_str());
+  }
+  for (const auto& c : changes) {
+    std::printf("  %14s s  %-14s %s: %s -> %s  [%s%s%s]\n", core::formatSeconds(c.t_ns).c_str(),
+                "parameter", c.name.c_str(),
+                c.old_value_json.empty() ? "-" : c.old_value_json.c_str(), c.new_value_json.c_str(),
+                std::string(core::toString(c.actor)).c_str(), c.actor_name.empty() ? "" : " ",
+                c.actor_name.c_str());
+  }
+}
+
 int showSession(const QStringList& args) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
@@ -178,60 +206,110 @@ int showSession(const QStringList& args) {
   std::printf("  device       %s (%s), profile %s, %.0f Hz, mode %s\n", s.device_kind.c_str(),
               s.device_name.c_str(), s.profile_name.c_str(), s.rate_hz, s.mode.c_str());
   std::printf("  software     HybridArm %s\n", s.software_version.c_str());
-  std::printf("  profile hash %s\n", d.profile_sha256.empty() ? "- (recorded before schema 2)"
-                                                             : ("sha256 " + d.profile_sha256).c_str());
+  std::printf("  profile hash %s\n", d.profile_sha256.empty()
+                                         ? "- (recorded before schema 2)"
+                                         : ("sha256 " + d.profile_sha256).c_str());
   std::printf("  parameters   %s\n", d.parameters_json.c_str());
   std::printf("  limits       %s\n", d.safety_limits_json.empty() ? "- (recorded before schema 2)"
-                                                               : d.safety_limits_json.c_str());
+                                                                  : d.safety_limits_json.c_str());
   const auto channels = review->channels(id);
   std::printf("channels (%zu)\n", channels.size());
   for (const auto& c : channels) {
     std::printf("  %-28s %-8s %s  %s\n", c.name.c_str(), c.unit.c_str(),
                 std::string(core::dtypeName(c.type)).c_str(), c.description.c_str());
   }
-  const auto events = review->events(id);
-  const auto changes = review->parameterChanges(id);
-  std::printf("events (%zu) and parameter changes (%zu)\n", events.size(), changes.size());
-  for (const auto& e : events) {
-    std::printf("  %14s s  %-14s %s%s  [%s%s%s]\n", core::formatSeconds(e.t_ns).c_str(),
-                std::string(core::toString(e.kind)).c_str(),
-                e.code ? ("#" + std::to_string(*e.code) + " ").c_str() : "", e.text.c_str(),
-                std::string(core::toString(e.actor)).c_str(), e.actor_name.empty() ? "" : " ",
-                e.actor_name.c_str());
-  }
-  for (const auto& c : changes) {
-    std::printf("  %14s s  %-14s %s: %s -> %s  [%s%s%s]\n", core::formatSeconds(c.t_ns).c_str(),
-                "parameter", c.name.c_str(),
-                c.old_value_json.empty() ? "-" : c.old_value_json.c_str(), c.new_value_json.c_str(),
-                std::string(core::toString(c.actor)).c_str(), c.actor_name.empty() ? "" : " ",
-                c.actor_name.c_str());
-  }
+  printEventsAndChanges(*review, id);
   const auto boxes = review->blackBoxes(id);
   if (!boxes.empty()) std::printf("black boxes: %zu (with the fault events)\n", boxes.size());
   return kExitOk;
 }
 
-int exportSession(const QStringList& args) {
-  QCommandLineParser parser;
-  parser.setApplicationDescription(QStringLiteral(
-      "Exports a session's samples as CSV: units in the header, SI values written losslessly "
-      "(angles in rad, pressures in kPa gauge); see docs/storage.md."));
+/// Writes one CSV file through `write`; false (and a message) when the stream failed.
+template <typename Write>
+bool writeCsvFile(const QString& path, const char* option, Write&& write, std::uint64_t& rows) {
+  const std::string file = path.toStdString();
+  warn(core::createPrivateFile(file));
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out)
+    throw UsageError(std::string("--") + option + ": cannot open '" + file + "' for writing");
+  rows = write(out);
+  out.close();
+  if (!out) {
+    std::fprintf(stderr, "hybridarm-cli sessions export: error while writing %s\n", file.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool exportCsv(core::SessionReview& review, std::int64_t id, const QCommandLineParser& parser,
+               const core::CsvExportOptions& options) {
+  const QString csv_path = parser.value(QStringLiteral("csv"));
+  std::uint64_t rows = 0;
+  if (!writeCsvFile(
+          csv_path, "csv",
+          [&](std::ostream& out) { return core::exportSamplesCsv(review, id, options, out); },
+          rows))
+    return false;
+  std::printf("wrote %llu samples of session %lld to %s\n", static_cast<unsigned long long>(rows),
+              static_cast<long long>(id), qPrintable(csv_path));
+  if (!parser.isSet(QStringLiteral("events"))) return true;
+  const QString events_path = parser.value(QStringLiteral("events"));
+  if (!writeCsvFile(
+          events_path, "events",
+          [&](std::ostream& out) { return core::exportEventsCsv(review, id, options, out); }, rows))
+    return false;
+  std::printf("wrote %llu events and parameter changes to %s\n",
+              static_cast<unsigned long long>(rows), qPrintable(events_path));
+  return true;
+}
+
+void exportHdf5(core::SessionReview& review, std::int64_t id, const QString& path,
+                const core::CsvExportOptions& csv_options) {
+  core::Hdf5ExportOptions options;
+  options.channels = csv_options.channels;
+  options.pseudonymize = csv_options.pseudonymize;
+  options.range = csv_options.range;
+  const core::Hdf5ExportResult r = core::exportSessionHdf5(review, id, options, path.toStdString());
+  warn(r.permission_warning);
+  std::printf("wrote %llu samples, %llu events and %llu parameter changes of session %lld to %s\n",
+              static_cast<unsigned long long>(r.samples), static_cast<unsigned long long>(r.events),
+              static_cast<unsigned long long>(r.parameter_changes), static_cast<long long>(id),
+              qPrintable(path));
+}
+
+void addExportOptions(QCommandLineParser& parser) {
   parser.addHelpOption();
   parser.addOption(dbOption());
   parser.addOption({QStringLiteral("csv"), QStringLiteral("The samples file to write."),
+                    QStringLiteral("FILE")});
+  parser.addOption({QStringLiteral("hdf5"),
+                    QStringLiteral("Write the whole session (channels, metadata, events, parameter "
+                                   "changes) as HDF5 to FILE."),
                     QStringLiteral("FILE")});
   parser.addOption({QStringLiteral("channels"),
                     QStringLiteral("Comma-separated channel names (default: all)."),
                     QStringLiteral("A,B,...")});
   parser.addOption({QStringLiteral("events"),
-                    QStringLiteral("Also write events and parameter changes to FILE."),
+                    QStringLiteral("With --csv: also write events and parameter changes to FILE."),
                     QStringLiteral("FILE")});
   parser.addOption(
       {QStringLiteral("pseudonymize"),
        QStringLiteral("Leave out names (patient, therapist, authors) and free-text notes.")});
+}
+
+int exportSession(const QStringList& args) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral(
+      "Exports a session's samples as CSV or the whole session as HDF5: units with every "
+      "channel, SI values written losslessly (angles in rad, pressures in kPa gauge); see "
+      "docs/storage.md."));
+  addExportOptions(parser);
   std::int64_t id = 0;
   if (!parseWithId(parser, args, id)) return kExitOk;
-  if (!parser.isSet(QStringLiteral("csv"))) throw UsageError("--csv FILE is required");
+  const bool csv = parser.isSet(QStringLiteral("csv"));
+  const bool hdf5 = parser.isSet(QStringLiteral("hdf5"));
+  if (!csv && !hdf5) throw UsageError("--csv FILE or --hdf5 FILE is required");
+  if (parser.isSet(QStringLiteral("events")) && !csv) throw UsageError("--events needs --csv FILE");
   core::CsvExportOptions options;
   options.pseudonymize = parser.isSet(QStringLiteral("pseudonymize"));
   if (parser.isSet(QStringLiteral("channels"))) {
@@ -243,34 +321,8 @@ int exportSession(const QStringList& args) {
   }
   const auto review = openReview(databaseOf(parser));
   (void)review->session(id);  // an unknown session fails before any file is created
-
-  const QString csv_path = parser.value(QStringLiteral("csv"));
-  std::ofstream csv(csv_path.toStdString(), std::ios::binary | std::ios::trunc);
-  if (!csv) throw UsageError("--csv: cannot open '" + csv_path.toStdString() + "' for writing");
-  const std::uint64_t rows = core::exportSamplesCsv(*review, id, options, csv);
-  csv.close();
-  if (!csv) {
-    std::fprintf(stderr, "hybridarm-cli sessions export: error while writing %s\n",
-                 qPrintable(csv_path));
-    return kExitFailure;
-  }
-  std::printf("wrote %llu samples of session %lld to %s\n", static_cast<unsigned long long>(rows),
-              static_cast<long long>(id), qPrintable(csv_path));
-  if (parser.isSet(QStringLiteral("events"))) {
-    const QString events_path = parser.value(QStringLiteral("events"));
-    std::ofstream events(events_path.toStdString(), std::ios::binary | std::ios::trunc);
-    if (!events)
-      throw UsageError("--events: cannot open '" + events_path.toStdString() + "' for writing");
-    const std::uint64_t n = core::exportEventsCsv(*review, id, options, events);
-    events.close();
-    if (!events) {
-      std::fprintf(stderr, "hybridarm-cli sessions export: error while writing %s\n",
-                   qPrintable(events_path));
-      return kExitFailure;
-    }
-    std::printf("wrote %llu events and parameter changes to %s\n",
-                static_cast<unsigned long long>(n), qPrintable(events_path));
-  }
+  if (csv && !exportCsv(*review, id, parser, options)) return kExitFailure;
+  if (hdf5) exportHdf5(*review, id, parser.value(QStringLiteral("hdf5")), options);
   return kExitOk;
 }
 
@@ -279,11 +331,7 @@ int exportSession(const QStringList& args) {
 QString defaultDatabasePath(bool create_directory) {
   const QString dir = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
                       QStringLiteral("/HybridArm/hybridarm");
-  if (create_directory && !QFileInfo::exists(dir)) {
-    if (!QDir().mkpath(dir)) throw UsageError("cannot create the directory " + dir.toStdString());
-    QFile::setPermissions(dir,
-                          QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
-  }
+  if (create_directory) core::createPrivateDirectories(dir.toStdString());
   return dir + QStringLiteral("/hybridarm.sqlite");
 }
 
