@@ -1,5 +1,7 @@
 #include "device/can/canopen/can_bus_config.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace hybridarm::device::can {
@@ -52,6 +54,16 @@ CanNodeConfig makeNode(const core::CanNodeProfile& n, NodeRole role, const std::
   return c;
 }
 
+/// 0x6072 / 0x6073 from the drive train: the motor torque the simulation's drive delivers at most
+/// (peak torque, and what the gearhead may pass). The current limit is the same fraction of the
+/// rated current as the torque limit is of the rated torque (Q = kt I).
+void setDriveLimits(const core::DriveTrainParams& d, CanBusConfig& c) {
+  const double max_nm = std::min(d.motor_peak_torque_nm, d.gearheadLimitedMotorTorqueNm());
+  const double per_mille = std::round(max_nm / d.motor_nominal_torque_nm * 1000.0);
+  c.drive_max_torque_per_mille = static_cast<std::uint16_t>(std::clamp(per_mille, 1.0, 65535.0));
+  c.drive_max_current_per_mille = c.drive_max_torque_per_mille;
+}
+
 }  // namespace
 
 CanBusConfig makeCanBusConfig(const core::DeviceProfile& profile, double period_s) {
@@ -75,6 +87,11 @@ CanBusConfig makeCanBusConfig(const core::DeviceProfile& profile, double period_
   c.pneumatic = makeNode(p.pneumatic, NodeRole::kPneumatic, "can.pneumatic_node", "pneumatic node");
   c.rated_torque_nm = profile.joints.front().params.drive_train.motor_nominal_torque_nm;
   const double period_ms = period_s * 1e3;
+  // Three periods: one lost RPDO is tolerated, the third ends the hold of the last command.
+  c.pneumatic_deadline_ms = static_cast<std::uint16_t>(std::max(2.0, std::ceil(3.0 * period_ms)));
+  c.pneumatic_hold_ms = kPneumaticHoldMs;
+  c.pneumatic_vent_opening = kPneumaticVentOpening;
+  setDriveLimits(profile.joints.front().params.drive_train, c);
   if (p.response_wait_us * 1e-3 >= period_ms) {
     throw core::ProfileError("can.response_wait_us",
                              "can.response_wait_us: value " + std::to_string(p.response_wait_us) +

@@ -29,7 +29,12 @@ CanPlant::CanPlant(const core::DeviceProfile& profile, double period_s, CanChann
       clock_(clock),
       peer_(peer),
       period_ns_(static_cast<std::int64_t>(std::llround(period_s * 1e9))) {
-  for (std::size_t i = 0; i < config_.drive.tpdos.size(); ++i) expected_mask_ |= 1U << i;
+  for (std::size_t i = 0; i < config_.drive.tpdos.size(); ++i) {
+    expected_mask_ |= 1U << i;
+    const PdoLayout& l = config_.drive.tpdos[i];
+    for (std::uint8_t k = 0; k < l.count; ++k)
+      position_mapped_ = position_mapped_ || l.slots[k].signal == Signal::kPositionActual;
+  }
   for (std::size_t i = 0; i < config_.pneumatic.tpdos.size(); ++i) expected_mask_ |= 1U << (4 + i);
   last_frame_.joint_count = 1;
 }
@@ -138,13 +143,18 @@ void CanPlant::dispatch(const CanFrame& f, bool in_window) noexcept {
   unexpected_.bump();
 }
 
-void CanPlant::fillSensors(core::JointSensors& s) const noexcept {
+void CanPlant::fillSensors(core::SensorFrame& frame) const noexcept {
   auto raw = [this](Signal sig) { return raw_[static_cast<std::size_t>(sig)]; };
+  // Unmapped, the contact reads 0: a profile without it has the GUI's e-stop only (docs).
+  frame.emergency_stop_contact = (raw(Signal::kSafetyInputs) & kSafetyInputEmergencyStop) != 0;
+  core::JointSensors& s = frame.joints[0];
   s.q_rad = countsToAngle(raw(Signal::kJointAngle));
   s.pa_kpa = rawToPressure(raw(Signal::kPressureA));
   s.pb_kpa = rawToPressure(raw(Signal::kPressureB));
   s.motor_torque_actual_nm = perMilleToTorque(raw(Signal::kTorqueActual), config_.rated_torque_nm);
   s.motor_velocity_rad_s = rawToVelocity(raw(Signal::kVelocityActual));
+  s.motor_position_rad = incrementsToMotorAngle(raw(Signal::kPositionActual));
+  s.motor_position_valid = position_mapped_;
   const Cia402State st =
       statusword_seen_ ? stateFromStatusword(static_cast<std::uint16_t>(raw(Signal::kStatusword)))
                        : Cia402State::kSwitchOnDisabled;
@@ -229,12 +239,13 @@ core::ExchangeStatus CanPlant::read(core::SensorFrame& out) noexcept {
   if (status != core::ExchangeStatus::kMissed) {
     last_frame_.sequence = ++sequence_;
     last_frame_.timestamp_ns = now;
-    fillSensors(last_frame_.joints[0]);
+    fillSensors(last_frame_);
   }
   out.timestamp_ns = last_frame_.timestamp_ns;
   out.sequence = last_frame_.sequence;
   out.joint_count = 1;
   out.joints[0] = last_frame_.joints[0];
+  out.emergency_stop_contact = last_frame_.emergency_stop_contact;
   out.truth_valid = false;
   return status;
 }

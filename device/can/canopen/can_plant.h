@@ -118,9 +118,13 @@ class CanPlant final : public core::Plant {
   void configureNode(BusLink& link, const CanNodeConfig& node, bool is_drive,
                      std::vector<std::string>& report);
   void configureDrive(SdoClient& sdo, const std::string& who, std::vector<std::string>& report);
+  void configureDriveLimits(SdoClient& sdo, const std::string& who,
+                            std::vector<std::string>& report);
+  void configurePneumatic(SdoClient& sdo, const std::string& who,
+                          std::vector<std::string>& report);
   void startNode(BusLink& link, const CanNodeConfig& node, std::vector<std::string>& report);
   void firstExchange(std::vector<std::string>& report);
-  void fillSensors(core::JointSensors& s) const noexcept;
+  void fillSensors(core::SensorFrame& frame) const noexcept;
 
   CanBusConfig config_;
   CanChannel& channel_;
@@ -134,6 +138,7 @@ class CanPlant final : public core::Plant {
   std::uint32_t received_mask_ = 0;
   bool late_since_read_ = false;
   bool statusword_seen_ = false;
+  bool position_mapped_ = false;  // 0x6064 in a drive TPDO: the encoder cross-check runs
   bool bus_off_ = false;
   bool io_error_ = false;
   std::int64_t sync_time_ns_ = 0;

@@ -51,7 +51,56 @@ void mapPdos(SdoClient& sdo, const std::string& who, const std::vector<PdoLayout
   }
 }
 
+/// Writes a u16 object, reads it back and refuses a node that keeps another value: a safety
+/// setting the node ignored must stop the start-up, not the patient's session later (#16).
+void writeAndVerifyU16(SdoClient& sdo, const std::string& who, std::uint16_t index,
+                       std::uint8_t sub, std::uint16_t value, const std::string& what,
+                       const char* unit) {
+  const std::string object = what + " " + hex(index, 4) + ":" + hex(sub, 2).substr(2);
+  checkSdo(who, sdo.writeU16(index, sub, value),
+           "setting " + object + " to " + std::to_string(value) + unit);
+  std::uint32_t back = 0;
+  checkSdo(who, sdo.readU32(index, sub, back), "reading back " + object);
+  if ((back & 0xFFFFU) != value) {
+    throw CanStartupError(who + ": " + object + " reads back " + std::to_string(back & 0xFFFFU) +
+                          unit + " after " + std::to_string(value) + unit +
+                          " was written; the node does not keep this limit, refusing to start "
+                          "(docs/can-protocol.md)");
+  }
+}
+
 }  // namespace
+
+void CanPlant::configureDriveLimits(SdoClient& sdo, const std::string& who,
+                                    std::vector<std::string>& report) {
+  // CiA 402 0x6072 / 0x6073: thousandths of the rated torque 0x6076 and rated current 0x6075.
+  writeAndVerifyU16(sdo, who, 0x6072, 0x00, config_.drive_max_torque_per_mille, "max torque",
+                    " per mille");
+  writeAndVerifyU16(sdo, who, 0x6073, 0x00, config_.drive_max_current_per_mille, "max current",
+                    " per mille");
+  char b[160];
+  std::snprintf(b, sizeof b, "%s: max torque 0x6072 %u per mille (%.3f N m), max current 0x6073 %u "
+                "per mille, read back",
+                who.c_str(), config_.drive_max_torque_per_mille,
+                config_.drive_max_torque_per_mille * 1e-3 * config_.rated_torque_nm,
+                config_.drive_max_current_per_mille);
+  report.push_back(b);
+}
+
+void CanPlant::configurePneumatic(SdoClient& sdo, const std::string& who,
+                                  std::vector<std::string>& report) {
+  // The node's own watchdog (docs/can-protocol.md, "The pneumatic node's deadline"): without the
+  // PC the valves close (the arm held), and only after the hold time do the exhausts vent slowly.
+  writeAndVerifyU16(sdo, who, 0x2200, 0x01, config_.pneumatic_deadline_ms, "RPDO deadline",
+                    " ms");
+  writeAndVerifyU16(sdo, who, 0x2200, 0x02, config_.pneumatic_hold_ms, "hold time", " ms");
+  writeAndVerifyU16(sdo, who, 0x2200, 0x03, config_.pneumatic_vent_opening, "vent opening",
+                    " (of 10000)");
+  report.push_back(who + ": RPDO deadline " + std::to_string(config_.pneumatic_deadline_ms) +
+                   " ms, then valves closed for " + std::to_string(config_.pneumatic_hold_ms) +
+                   " ms, then vent at " + std::to_string(config_.pneumatic_vent_opening) +
+                   " of 10000, read back");
+}
 
 void CanPlant::configureDrive(SdoClient& sdo, const std::string& who,
                               std::vector<std::string>& report) {
@@ -81,6 +130,7 @@ void CanPlant::configureDrive(SdoClient& sdo, const std::string& who,
                           std::to_string(static_cast<int>(static_cast<std::int8_t>(mode & 0xFF))) +
                           ", expected 10 (CST)");
   }
+  configureDriveLimits(sdo, who, report);
   report.push_back(who + ": CST mode, rated torque " + std::to_string(rated_nm) +
                    " N m, RPDO timeout " + std::to_string(config_.drive_rpdo_timeout_ms) + " ms");
 }
@@ -96,7 +146,11 @@ void CanPlant::configureNode(BusLink& link, const CanNodeConfig& node, bool is_d
            "setting the heartbeat producer time 0x1017");
   mapPdos(sdo, who, node.rpdos, 0x1400, 0x1600, "RPDO");
   mapPdos(sdo, who, node.tpdos, 0x1800, 0x1A00, "TPDO");
-  if (is_drive) configureDrive(sdo, who, report);
+  if (is_drive) {
+    configureDrive(sdo, who, report);
+  } else {
+    configurePneumatic(sdo, who, report);
+  }
   report.push_back(who + ": " + std::to_string(node.rpdos.size()) + " RPDO(s), " +
                    std::to_string(node.tpdos.size()) + " TPDO(s) mapped, heartbeat " +
                    std::to_string(node.heartbeat_period_ms) + " ms");

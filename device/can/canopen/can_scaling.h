@@ -12,6 +12,12 @@ namespace hybridarm::device::can {
 inline constexpr double kValveFullScale = 10000.0;         ///< 0x2000:0x: 10000 = fully open
 inline constexpr double kPressureLsbKpa = 0.05;            ///< 0x2100:01/02
 inline constexpr double kEncoderCountsPerTurn = 131072.0;  ///< 0x2100:03, 17-bit joint encoder
+/// 0x6064: motor encoder increments per motor turn: a 4096-line encoder counted in quadrature by
+/// the drive, as the simulation's (simulated_plant.cpp). Must match the installed encoder and the
+/// drive's encoder configuration (#16).
+inline constexpr double kMotorIncrementsPerTurn = 16384.0;
+/// 0x2100:04 bit 0: the e-stop's normally closed circuit is open (pressed, or a broken wire).
+inline constexpr std::uint8_t kSafetyInputEmergencyStop = 0x01;
 inline constexpr double kVelocityLsbRadS =
     1e-3 * 2.0 * std::numbers::pi / 60.0;  ///< 0.001 rpm (0x60A9)
 inline constexpr std::uint32_t kSiUnitVelocityMilliRpm =
@@ -46,6 +52,14 @@ inline constexpr std::uint32_t kSiUnitVelocityMilliRpm =
 }
 [[nodiscard]] inline double countsToAngle(std::int64_t counts) noexcept {
   return static_cast<double>(counts) * 2.0 * std::numbers::pi / kEncoderCountsPerTurn;
+}
+/// 0x6064 position actual [increments] <-> the motor axis' angle [rad].
+[[nodiscard]] inline std::int64_t motorAngleToIncrements(double motor_rad) noexcept {
+  return saturatedRound(motor_rad / (2.0 * std::numbers::pi) * kMotorIncrementsPerTurn,
+                        -2147483648.0, 2147483647.0);
+}
+[[nodiscard]] inline double incrementsToMotorAngle(std::int64_t increments) noexcept {
+  return static_cast<double>(increments) * 2.0 * std::numbers::pi / kMotorIncrementsPerTurn;
 }
 [[nodiscard]] inline std::int64_t velocityToRaw(double rad_s) noexcept {
   return saturatedRound(rad_s / kVelocityLsbRadS, -2147483648.0, 2147483647.0);

@@ -30,6 +30,7 @@ constexpr std::array<ObjectInfo, kSignalCount> kObjects{{
     {0x2100, 0x01, 16, true, S::kPressureA, N::kPneumatic, D::kTpdo, true, "pressure a"},
     {0x2100, 0x02, 16, true, S::kPressureB, N::kPneumatic, D::kTpdo, true, "pressure b"},
     {0x2100, 0x03, 32, true, S::kJointAngle, N::kPneumatic, D::kTpdo, true, "joint angle"},
+    {0x2100, 0x04, 8, false, S::kSafetyInputs, N::kPneumatic, D::kTpdo, false, "safety inputs"},
 }};
 
 std::string hexObject(std::uint16_t index, std::uint8_t sub) {

@@ -30,6 +30,7 @@ enum class Signal : std::uint8_t {
   kPressureA,       ///< pneumatic 0x2100:01 i16, 0.05 kPa gauge
   kPressureB,       ///< pneumatic 0x2100:02 i16, 0.05 kPa gauge
   kJointAngle,      ///< pneumatic 0x2100:03 i32, joint encoder counts, 2^17 per turn
+  kSafetyInputs,    ///< pneumatic 0x2100:04 u8, bit 0: the e-stop circuit is open (#16)
   kCount,
 };
 inline constexpr std::size_t kSignalCount = static_cast<std::size_t>(Signal::kCount);

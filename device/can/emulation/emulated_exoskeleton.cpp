@@ -2,6 +2,7 @@
 
 #include <linux/can/error.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -10,7 +11,6 @@
 namespace hybridarm::device::can {
 namespace {
 
-constexpr double kMotorEncoderCountsPerTurn = 4096.0;  // 1024-line encoder, quadrature (emulated)
 constexpr std::uint32_t kSiUnitVelocityRpm = 0x00B44700;
 
 std::size_t idx(Signal s) noexcept { return static_cast<std::size_t>(s); }
@@ -47,11 +47,10 @@ EmulatedExoskeleton::EmulatedExoskeleton(const CanBusConfig& config, SimulatedPl
       channel_(channel),
       clock_(clock),
       rated_torque_nm_(config.rated_torque_nm),
-      gear_ratio_(plant.dynamics(0).profile().params.drive_train.gearhead_ratio *
-                  plant.dynamics(0).profile().params.drive_train.belt_ratio),
       drive_node_(config.drive.node_id, NodeRole::kDrive, "EPOS4 (emulated)", channel, clock),
       pneu_node_(config.pneumatic.node_id, NodeRole::kPneumatic,
-                 "HybridArm pneumatic node (emulated)", channel, clock) {
+                 "HybridArm pneumatic node (emulated)", channel, clock),
+      period_ns_(static_cast<std::int64_t>(std::llround(config.period_s * 1e9))) {
   // EPOS4 objects the master configures or reads (CiA 402-2, EPOS4 Firmware Specification).
   drive_node_.define(0x6060, 0x00, {1, true, 0, {}, {0, 10}});
   drive_node_.define(0x6061, 0x00, {1, false, 0, {}, {}});
@@ -61,6 +60,10 @@ EmulatedExoskeleton::EmulatedExoskeleton(const CanBusConfig& config, SimulatedPl
   drive_node_.define(
       0x60A9, 0x00,
       {4, true, kSiUnitVelocityRpm, {}, {kSiUnitVelocityRpm, kSiUnitVelocityMilliRpm}});
+  // 0x6072 max torque, 0x6073 max current: thousandths of 0x6076 / 0x6075; the EPOS4's
+  // defaults before the master writes the profile's limits.
+  drive_node_.define(0x6072, 0x00, {2, true, 1000, {}, {}});
+  drive_node_.define(0x6073, 0x00, {2, true, 1000, {}, {}});
   for (const auto& [index, size] : {std::pair<std::uint16_t, std::uint8_t>{0x6040, 2},
                                     {0x6041, 2},
                                     {0x6071, 2},
@@ -73,6 +76,9 @@ EmulatedExoskeleton::EmulatedExoskeleton(const CanBusConfig& config, SimulatedPl
   for (std::uint8_t s = 1; s <= 4; ++s) pneu_node_.define(0x2000, s, {2, true, 0, {}, {}});
   for (std::uint8_t s = 1; s <= 3; ++s)
     pneu_node_.define(0x2100, s, {static_cast<std::uint8_t>(s == 3 ? 4 : 2), false, 0, {}, {}});
+  pneu_node_.define(0x2100, 0x04, {1, false, 0, {}, {}});
+  // The node's deadline, hold time and vent opening (#16): 0 (off) until the master writes them.
+  for (std::uint8_t s = 1; s <= 3; ++s) pneu_node_.define(0x2200, s, {2, true, 0, {}, {}});
   (void)plant_.read(frame_);
 }
 
@@ -88,6 +94,7 @@ void EmulatedExoskeleton::enterFault(std::uint16_t code) noexcept {
   if (cia402_.state() == Cia402State::kFault) return;
   cia402_.fault();
   error_code_ = code;
+  events_.drive_fault_ns = clock_.nowNs();
   sendEmcy(drive_node_, code);
 }
 
@@ -118,8 +125,8 @@ void EmulatedExoskeleton::onSync() noexcept {
   const bool drive_op = drive_node_.operational();
   const bool pneu_op = pneu_node_.operational();
   if (drive_op) applyControlword();
-  (void)plant_.write(commandFromRpdos(drive_op, pneu_op));
-  (void)plant_.read(frame_);
+  stepPlant(drive_op, pneu_op);
+  last_step_ns_ = clock_.nowNs();
   fillTpdoSignals();
   sendTpdos(drive_op, pneu_op);
   if (faults_.unexpected_syncs.load(std::memory_order_relaxed) > 0) {
@@ -139,17 +146,31 @@ void EmulatedExoskeleton::applyControlword() noexcept {
   }
 }
 
+void EmulatedExoskeleton::stepPlant(bool drive_op, bool pneu_op) noexcept {
+  (void)plant_.write(commandFromRpdos(drive_op, pneu_op));
+  (void)plant_.read(frame_);
+}
+
+double EmulatedExoskeleton::deliveredTorqueNm() const noexcept {
+  // The drive's own limit 0x6072 (#16): it never delivers more, whatever the master asks.
+  const double target = perMilleToTorque(raw_[idx(Signal::kTargetTorque)], rated_torque_nm_);
+  const double max_nm = drive_node_.value(0x6072, 0x00) * 1e-3 * rated_torque_nm_;
+  return std::clamp(target, -max_nm, max_nm);
+}
+
 core::CommandFrame EmulatedExoskeleton::commandFromRpdos(bool drive_op, bool pneu_op) const noexcept {
   core::CommandFrame cmd;
   cmd.joint_count = 1;
   core::JointCommand& j = cmd.joints[0];
   j.enable = drive_op && cia402_.state() == Cia402State::kOperationEnabled;
-  j.motor_torque_nm =
-      j.enable ? perMilleToTorque(raw_[idx(Signal::kTargetTorque)], rated_torque_nm_) : 0.0;
+  j.motor_torque_nm = j.enable ? deliveredTorqueNm() : 0.0;
   std::array<std::int64_t, 4> v{};
-  if (pneu_op) {
+  if (pneu_op && pneu_watchdog_ == PneumaticWatchdog::kCommanded) {
     v = {raw_[idx(Signal::kInletA)], raw_[idx(Signal::kExhaustA)], raw_[idx(Signal::kInletB)],
          raw_[idx(Signal::kExhaustB)]};
+  } else if (pneu_op && pneu_watchdog_ == PneumaticWatchdog::kVenting) {
+    const std::int64_t vent = pneu_node_.value(0x2200, 0x03);
+    v = {0, vent, 0, vent};
   }
   if (const int s = faults_.stuck_valve.load(std::memory_order_relaxed); s >= 0 && s < 4) {
     v[static_cast<std::size_t>(s)] = faults_.stuck_opening.load(std::memory_order_relaxed);
@@ -170,13 +191,14 @@ void EmulatedExoskeleton::fillTpdoSignals() noexcept {
           ? velocityToRaw(s.motor_velocity_rad_s)
           : saturatedRound(s.motor_velocity_rad_s * 60.0 / (2.0 * std::numbers::pi), -2147483648.0,
                            2147483647.0);
-  raw_[idx(Signal::kPositionActual)] =
-      saturatedRound(s.q_rad * gear_ratio_ / (2.0 * std::numbers::pi) * kMotorEncoderCountsPerTurn,
-                     -2147483648.0, 2147483647.0);
+  raw_[idx(Signal::kPositionActual)] = motorAngleToIncrements(s.motor_position_rad);
   raw_[idx(Signal::kErrorCode)] = error_code_;
   raw_[idx(Signal::kPressureA)] = pressureToRaw(s.pa_kpa);
   raw_[idx(Signal::kPressureB)] = pressureToRaw(s.pb_kpa);
-  raw_[idx(Signal::kJointAngle)] = angleToCounts(s.q_rad);
+  raw_[idx(Signal::kSafetyInputs)] =
+      faults_.estop_contact.load(std::memory_order_relaxed) ? kSafetyInputEmergencyStop : 0;
+  if (!faults_.freeze_joint_angle.load(std::memory_order_relaxed))
+    raw_[idx(Signal::kJointAngle)] = angleToCounts(s.q_rad);
 }
 
 void EmulatedExoskeleton::sendTpdos(bool drive_op, bool pneu_op) noexcept {
@@ -225,7 +247,12 @@ void EmulatedExoskeleton::handle(const CanFrame& f) noexcept {
         raw_[idx(Signal::kControlword)] = 0;
         raw_[idx(Signal::kTargetTorque)] = 0;
       }
-      if (pneu_node_.handleNmt(*r) && reset) {
+      const bool for_pneumatic = pneu_node_.handleNmt(*r);
+      if (for_pneumatic) {  // every NMT command restarts the deadline at the next RPDO
+        pneu_rpdo_seen_ = false;
+        pneu_watchdog_ = PneumaticWatchdog::kCommanded;
+      }
+      if (for_pneumatic && reset) {
         for (const Signal s :
              {Signal::kInletA, Signal::kExhaustA, Signal::kInletB, Signal::kExhaustB})
           raw_[idx(s)] = 0;
@@ -255,6 +282,11 @@ void EmulatedExoskeleton::handle(const CanFrame& f) noexcept {
       if (decodePdo(l, f, raw_)) {
         ++counters_.rpdos;
         if (node == &drive_node_ && i == 0) last_rpdo1_ns_ = clock_.nowNs();
+        if (node == &pneu_node_) {  // a command again: the node follows the master once more
+          events_.pneumatic_last_rpdo_ns = clock_.nowNs();
+          pneu_rpdo_seen_ = true;
+          pneu_watchdog_ = PneumaticWatchdog::kCommanded;
+        }
       } else {
         ++counters_.bad_rpdos;
       }
@@ -276,15 +308,48 @@ void EmulatedExoskeleton::service() noexcept {
     if (channel_.receive(f, std::chrono::nanoseconds(0)) != CanReceiveResult::kFrame) break;
     if (!faults_.bus_down.load(std::memory_order_relaxed)) handle(f);
   }
+  const std::int64_t now = clock_.nowNs();
+  checkDeadlines(now);
+  stepWithoutSync(now);
+  drive_node_.tick();
+  pneu_node_.tick();
+}
+
+void EmulatedExoskeleton::checkDeadlines(std::int64_t now) noexcept {
+  events_.drive_last_rpdo_ns = last_rpdo1_ns_;
   // The drive's second watchdog: no RPDO1 within 0x1400:05 while operation is enabled -> 0x8250.
   const std::uint16_t timeout_ms = drive_node_.rpdo1TimeoutMs();
   if (timeout_ms > 0 && drive_node_.operational() &&
       cia402_.state() == Cia402State::kOperationEnabled &&
-      clock_.nowNs() - last_rpdo1_ns_ > static_cast<std::int64_t>(timeout_ms) * 1'000'000) {
+      now - last_rpdo1_ns_ > static_cast<std::int64_t>(timeout_ms) * 1'000'000) {
     enterFault(0x8250);
   }
-  drive_node_.tick();
-  pneu_node_.tick();
+  // The pneumatic node's (#16, docs/can-protocol.md): no RPDO for 0x2200:01 -> every valve closed
+  // (the air in the muscles holds the arm); 0x2200:02 later the exhausts vent slowly.
+  const std::int64_t deadline_ns = static_cast<std::int64_t>(pneu_node_.value(0x2200, 0x01)) * 1'000'000;
+  if (deadline_ns == 0 || !pneu_node_.operational() || !pneu_rpdo_seen_) return;
+  const std::int64_t silent_ns = now - events_.pneumatic_last_rpdo_ns;
+  if (pneu_watchdog_ == PneumaticWatchdog::kCommanded && silent_ns > deadline_ns) {
+    pneu_watchdog_ = PneumaticWatchdog::kHolding;
+    events_.valves_closed_ns = now;
+  }
+  const std::int64_t hold_ns = static_cast<std::int64_t>(pneu_node_.value(0x2200, 0x02)) * 1'000'000;
+  if (pneu_watchdog_ == PneumaticWatchdog::kHolding && silent_ns > deadline_ns + hold_ns) {
+    pneu_watchdog_ = PneumaticWatchdog::kVenting;
+    events_.vent_ns = now;
+  }
+}
+
+void EmulatedExoskeleton::stepWithoutSync(std::int64_t now) noexcept {
+  // The arm does not wait for the master: once SYNCs have begun and then stop for more than a
+  // period and a half, the plant goes on in steps of one period under what the nodes apply now
+  // (their watchdogs' safe outputs). Without TPDOs: those answer SYNCs only (type 1).
+  if (last_step_ns_ == 0) return;
+  for (int k = 0; k < 64 && now - last_step_ns_ > period_ns_ + period_ns_ / 2; ++k) {
+    stepPlant(drive_node_.operational(), pneu_node_.operational());
+    last_step_ns_ += period_ns_;
+    ++steps_without_sync_;
+  }
 }
 
 void EmulatedExoskeleton::serviceWaiting(std::chrono::nanoseconds timeout) noexcept {

@@ -35,7 +35,24 @@ struct EmulationFaults {
   std::atomic<std::uint16_t> stuck_opening{0};  ///< the stuck valve's opening, 0..10000
   std::atomic<std::uint16_t> leak_a{0};         ///< extra exhaust opening of bundle a, 0..10000
   std::atomic<std::uint16_t> leak_b{0};
+  /// The pneumatic node keeps reporting the joint angle it had (a frozen encoder); the drive's
+  /// 0x6064 goes on following the motor (#16).
+  std::atomic<bool> freeze_joint_angle{false};
+  /// The e-stop contact wired to the pneumatic node is pressed (0x2100:04 bit 0) (#16).
+  std::atomic<bool> estop_contact{false};
 };
+
+/// When the nodes' own watchdogs acted, on the bus clock [ns] (0: not yet), for the tests (#16).
+struct DeadlineEvents {
+  std::int64_t drive_last_rpdo_ns = 0;
+  std::int64_t pneumatic_last_rpdo_ns = 0;
+  std::int64_t drive_fault_ns = 0;    ///< the drive entered fault (power stage off), any code
+  std::int64_t valves_closed_ns = 0;  ///< the pneumatic deadline closed every valve
+  std::int64_t vent_ns = 0;           ///< the hold time ran out: the exhausts vent slowly
+};
+
+/// The pneumatic node's state without the PC (docs/can-protocol.md).
+enum class PneumaticWatchdog : std::uint8_t { kCommanded, kHolding, kVenting };
 
 struct EmulationCounters {
   std::uint64_t syncs = 0;
@@ -61,10 +78,18 @@ class EmulatedExoskeleton final : public BusPeer {
   [[nodiscard]] Cia402State driveState() const noexcept { return cia402_.state(); }
   [[nodiscard]] EmulationCounters counters() const noexcept { return counters_; }
   [[nodiscard]] const core::SensorFrame& lastFrame() const noexcept { return frame_; }
+  [[nodiscard]] const DeadlineEvents& deadlineEvents() const noexcept { return events_; }
+  [[nodiscard]] PneumaticWatchdog pneumaticWatchdog() const noexcept { return pneu_watchdog_; }
+  /// Plant steps made without a SYNC (the arm moving on while the master is silent).
+  [[nodiscard]] std::uint64_t stepsWithoutSync() const noexcept { return steps_without_sync_; }
 
  private:
   void handle(const CanFrame& f) noexcept;
   void onSync() noexcept;
+  void stepPlant(bool drive_op, bool pneu_op) noexcept;
+  void checkDeadlines(std::int64_t now) noexcept;
+  void stepWithoutSync(std::int64_t now) noexcept;
+  [[nodiscard]] double deliveredTorqueNm() const noexcept;
   void applyControlword() noexcept;
   [[nodiscard]] core::CommandFrame commandFromRpdos(bool drive_op, bool pneu_op) const noexcept;
   void fillTpdoSignals() noexcept;
@@ -81,13 +106,18 @@ class EmulatedExoskeleton final : public BusPeer {
   CanChannel& channel_;
   BusClock& clock_;
   double rated_torque_nm_;
-  double gear_ratio_;
   EmulatedNode drive_node_;
   EmulatedNode pneu_node_;
   Cia402Drive cia402_;
   std::uint16_t error_code_ = 0;
   RawSignals raw_{};
   std::int64_t last_rpdo1_ns_ = 0;
+  std::int64_t period_ns_;
+  std::int64_t last_step_ns_ = 0;  // 0: no SYNC since the start (the plant waits)
+  bool pneu_rpdo_seen_ = false;    // the deadline runs from the first RPDO after NMT start
+  PneumaticWatchdog pneu_watchdog_ = PneumaticWatchdog::kCommanded;
+  std::uint64_t steps_without_sync_ = 0;
+  DeadlineEvents events_;
   core::SensorFrame frame_{};
   EmulationFaults faults_;
   EmulationCounters counters_;

@@ -196,7 +196,8 @@ void EmulatedNode::initiateDownload(const SdoMessage& req) {
       if (const std::uint32_t c = checkWrite(req.index, req.subindex, v); c != 0) {
         return abort(req.index, req.subindex, c);
       }
-      e.value = v;
+      // A node that acknowledges a write and keeps its old value (#16: the read-back finds it).
+      if (sdo_ignore_index.load(std::memory_order_relaxed) != req.index) e.value = v;
       if (req.index == 0x1017) next_heartbeat_ns_ = 0;
       if ((req.index >= 0x1400 && req.index < 0x1404) ||
           (req.index >= 0x1800 && req.index < 0x1804)) {

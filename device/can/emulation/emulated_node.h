@@ -57,10 +57,12 @@ class EmulatedNode {
   [[nodiscard]] std::uint16_t rpdo1TimeoutMs() const noexcept;
 
   /// Fault injection (any thread): the node sends nothing; its SDO server does not answer; writes
-  /// to this index abort with 0x06090030.
+  /// to this index abort with 0x06090030; writes to sdo_ignore_index are acknowledged, not kept.
   std::atomic<bool> silent{false};
   std::atomic<bool> sdo_silent{false};
   std::atomic<std::uint32_t> sdo_abort_index{0};
+  /// Writes to this index are acknowledged but not kept (a node that ignores a setting).
+  std::atomic<std::uint32_t> sdo_ignore_index{0};
 
  private:
   static std::uint32_t key(std::uint16_t index, std::uint8_t sub) noexcept {

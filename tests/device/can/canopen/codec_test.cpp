@@ -260,13 +260,15 @@ TEST(Cia402, AFaultIsResetOnlyByARisingEdgeAndOnlyWhenDisabled) {
   EXPECT_EQ(d.state(), Cia402State::kFault);
 }
 
-TEST(CanBusConfig, TheDefaultProfileUses68PercentOfTheBus) {
+TEST(CanBusConfig, TheDefaultProfileUses75PercentOfTheBus) {
   const CanBusConfig c = makeCanBusConfig(core::defaultProfile(), 1e-3);
   // Per ms, worst-case stuffing (bus_load.h: 34 + 8n stuffable bits, (g - 1) / 4 stuff bits, 13
   // fixed): SYNC 0 B 55 bits, drive RPDO1 4 B 95, pneumatic RPDO1 8 B 135, drive TPDO1 8 B 135,
-  // drive TPDO2 6 B 115, pneumatic TPDO1 8 B 135 = 670 bits; two heartbeats of 1 B (65 bits) at
-  // 100 Hz = 13 bits per ms. 683 bits per 1000 bits = 68.3 %.
-  EXPECT_NEAR(c.bus_load, 0.683, 1e-9);
+  // drive TPDO2 6 B 115, pneumatic TPDO1 8 B 135, pneumatic TPDO2 1 B 65 (the e-stop contact,
+  // #16) = 735 bits; two heartbeats of 1 B (65 bits) at 100 Hz = 13 bits per ms. 748 bits per
+  // 1000 bits = 74.8 %, below the 80 % limit.
+  EXPECT_NEAR(c.bus_load, 0.748, 1e-9);
+  EXPECT_LE(c.bus_load, kMaxBusLoad);
   EXPECT_EQ(c.drive.node_id, 1);
   EXPECT_EQ(c.pneumatic.tpdos.front().dlc, 8);
   EXPECT_DOUBLE_EQ(c.rated_torque_nm, 0.434);

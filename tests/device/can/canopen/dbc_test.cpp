@@ -54,7 +54,7 @@ TEST(Dbc, EveryPdoOfTheDefaultProfileIsInTheDbcWithItsLength) {
       EXPECT_NE(dbc.message(id, false), nullptr) << "0x" << std::hex << id;
     }
   }
-  EXPECT_EQ(n, 5);
+  EXPECT_EQ(n, 6);
   EXPECT_EQ(dbc.message(0x080, false)->dlc, 0);  // SYNC without counter
   EXPECT_EQ(dbc.message(0x000, false)->dlc, 2);  // NMT
 }
@@ -69,6 +69,8 @@ TEST(Dbc, PhysicalValuesAreTheSiValuesOfThePlant) {
   v[static_cast<std::size_t>(Signal::kPressureA)] = pressureToRaw(600.25);
   v[static_cast<std::size_t>(Signal::kJointAngle)] = angleToCounts(4.101523742186674);  // 235 deg
   v[static_cast<std::size_t>(Signal::kInletB)] = openingToRaw(0.375);
+  // #16: 0x6064 at the motor axis, 3 turns and a quarter = 53248 increments = 20.420352 rad.
+  v[static_cast<std::size_t>(Signal::kPositionActual)] = motorAngleToIncrements(6.5 * 3.14159265358979);
   EXPECT_NEAR(physical(dbc, encodePdo(c.drive.rpdos[0], v), "Drive_TargetTorque"), 0.2,
               0.000434 / 2);
   EXPECT_NEAR(physical(dbc, encodePdo(c.drive.tpdos[0], v), "Drive_VelocityActual"), 1000.0, 1e-9);
@@ -76,6 +78,11 @@ TEST(Dbc, PhysicalValuesAreTheSiValuesOfThePlant) {
   EXPECT_NEAR(physical(dbc, encodePdo(c.pneumatic.tpdos[0], v), "Joint_Angle"), 235.0,
               360.0 / 131072);
   EXPECT_NEAR(physical(dbc, encodePdo(c.pneumatic.rpdos[0], v), "Valve_InletB"), 0.375, 1e-12);
+  EXPECT_EQ(v[static_cast<std::size_t>(Signal::kPositionActual)], 53248);
+  EXPECT_NEAR(physical(dbc, encodePdo(c.drive.tpdos[1], v), "Drive_PositionActual"),
+              6.5 * 3.14159265358979, 2 * 3.14159265358979 / 16384 / 2);
+  v[static_cast<std::size_t>(Signal::kSafetyInputs)] = kSafetyInputEmergencyStop;  // #16
+  EXPECT_EQ(physical(dbc, encodePdo(c.pneumatic.tpdos[1], v), "EStop_Open"), 1.0);
   const auto hb = decodeFrame(dbc, encodeHeartbeat(1, NmtState::kOperational));
   ASSERT_TRUE(hb);
   EXPECT_EQ(hb->signals.at(0).value_name, "operational");

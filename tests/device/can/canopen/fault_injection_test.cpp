@@ -3,6 +3,8 @@
 // 70 kg person moving on the paper's sweep, the fault injected 2.5 s in (mid-sweep, moving).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 
@@ -37,12 +39,15 @@ struct Outcome {
   device::can::CanPlantCounters counters;
   std::string fault_text;     ///< CanPlant::faultText() at the end
   std::string text_at_latch;  ///< and in the cycle of the latch
+  double q_true_at_latch_rad = 0.0;  ///< the simulation's joint angle when the fault latched
 };
 
 class CanFaultRig {
  public:
   /// `still`: the arm held at q0 (a sweep of zero amplitude) instead of the paper's sweep.
-  explicit CanFaultRig(bool still = false) {
+  /// `adjust`: changes the session's limits before the handler takes them (a test isolating a rule).
+  explicit CanFaultRig(bool still = false,
+                       const std::function<void(core::SafetyLimits&)>& adjust = {}) {
     app::RunRequest r;
     r.mode = app::RunMode::kRobot;
     r.duration_s = 7.0;
@@ -52,9 +57,9 @@ class CanFaultRig {
     const core::SessionRequest sr = app::sessionRequestFor(
         r, profile_, std::string(core::defaultProfileText()), "built-in");
     plant_ = device::can::makeEmulatedCanPlant(profile_, app::makeSimulation(sr));
-    therapy_ = core::makeTherapyHandler(
-        sr, core::sessionSafetyLimits(profile_, core::DeviceKind::kEmulatedCan, sr.safety),
-        0);
+    limits_ = core::sessionSafetyLimits(profile_, core::DeviceKind::kEmulatedCan, sr.safety);
+    if (adjust) adjust(limits_);
+    therapy_ = core::makeTherapyHandler(sr, limits_, 0);
     core::ControlLoopOptions o;
     o.rate_hz = 1000.0;
     loop_ = std::make_unique<core::ControlLoop>(*plant_, *therapy_, o);
@@ -63,6 +68,25 @@ class CanFaultRig {
 
   EmulationFaults& faults() { return plant_->nodes().faults(); }
   EmulatedCanPlant& plant() { return *plant_; }
+  [[nodiscard]] const core::SafetyLimits& limits() const { return limits_; }
+  [[nodiscard]] SupervisorState state() const { return therapy_->supervisor().status().state; }
+  [[nodiscard]] const core::SupervisorStatus& status() const {
+    return therapy_->supervisor().status();
+  }
+  /// Runs `cycles` cycles, the telemetry drained.
+  void cycles(std::uint64_t cycles) {
+    for (std::uint64_t c = 0; c < cycles; ++c) {
+      loop_->runCycles(1);
+      core::TelemetrySample s;
+      while (loop_->telemetry(core::TelemetryChannel::kUi).pop(s)) {
+      }
+    }
+  }
+  /// Posts a therapist's command and runs `cycles` more cycles.
+  void command(core::TherapyCommand c, std::uint64_t cycles) {
+    ASSERT_TRUE(loop_->postCommand(core::therapyCommand(c)));
+    loop_->runCycles(cycles);
+  }
 
   /// Runs to the injection, injects, runs `after` cycles more, one cycle at a time.
   Outcome run(const std::function<void(CanFaultRig&)>& inject, std::uint64_t after = 3000) {
@@ -88,6 +112,7 @@ class CanFaultRig {
         o.fault = st.fault;
         o.detail = st.fault_detail;
         o.text_at_latch = plant_->master().faultText();
+        o.q_true_at_latch_rad = s.sensors.truth[0].q_rad;
         if (!s.command.joints[0].enable) o.disabled_after = 0;
       }
       if (latched_cycle < 0 && c < kInjectAt) {
@@ -110,6 +135,7 @@ class CanFaultRig {
 
  private:
   core::DeviceProfile profile_ = core::defaultProfile();
+  core::SafetyLimits limits_;
   std::unique_ptr<EmulatedCanPlant> plant_;
   std::unique_ptr<core::TherapyHandler> therapy_;
   std::unique_ptr<core::ControlLoop> loop_;
@@ -180,6 +206,114 @@ TEST(CanFaults, BusOffIsALinkFaultAndTheDrivesOwnWatchdogCutsTheMotor) {
   EXPECT_EQ(o.final_state, SupervisorState::kFault);
 }
 
+// #16: the e-stop contact wired to the pneumatic node (0x2100:04, its TPDO2) is pressed mid-sweep:
+// sampled at the SYNC of cycle k, read at the start of k + 1, it faults there; the therapist's
+// reset is refused while it stays pressed and accepted once it is released.
+TEST(CanFaults, TheNodesEmergencyStopContactFaultsWithinOneCycleAndBlocksTheReset) {
+  CanFaultRig rig;
+  const Outcome o = rig.run([](CanFaultRig& r) { r.faults().estop_contact = true; }, 2500);
+  EXPECT_EQ(o.fault, FaultCode::kEmergencyStop) << core::technicalName(o.fault);
+  ASSERT_GE(o.latched_after, 0);
+  EXPECT_LE(o.latched_after, 1);
+  rig.command(core::TherapyCommand::kReset, 50);
+  EXPECT_EQ(rig.state(), SupervisorState::kFault) << "reset accepted with the contact pressed";
+  rig.faults().estop_contact = false;
+  rig.cycles(2);  // the release is sampled at the next SYNC and read a cycle later
+  rig.command(core::TherapyCommand::kReset, 50);
+  EXPECT_NE(rig.state(), SupervisorState::kFault)
+      << "reset refused after the release, conditions 0x" << std::hex << rig.status().fault_conditions;
+}
+
+// #16 section 2: the master falls silent mid-sweep (a crash: nothing more reaches the nodes). The
+// drive's RPDO1 deadline (5 ms) cuts its motor, the pneumatic node's (3 ms) closes every valve:
+// both within 10 ms of the last frame they received. The air trapped in the muscles then holds
+// the arm, which moves no more than the bound of docs/can-protocol.md, until the hold time (2 s)
+// ends and the exhausts vent slowly. Silenced at 72.6 deg/s, the arm swings on the trapped air
+// (bundle a near 21 kPa is a soft spring): 0.67 deg in the first 10 ms, 25.8 deg at most (about
+// 0.5 s in), then it oscillates about the held position; bound 30 deg (measured 2026-12-23).
+constexpr double kSilencedMasterArmBoundRad = 30.0 * 3.14159265358979 / 180.0;
+
+TEST(CanFaults, ASilencedMasterLeavesBothNodesInTheirSafeStateAndTheArmHeld) {
+  CanFaultRig rig;
+  rig.cycles(kInjectAt);
+  ASSERT_EQ(rig.state(), SupervisorState::kRunning);
+  auto& nodes = rig.plant().nodes();
+  const double q0 = nodes.lastFrame().truth[0].q_rad;
+  const double qd0 = nodes.lastFrame().truth[0].qd_rad_s;
+  rig.faults().bus_down = true;
+  double moved_rad = 0.0;
+  const std::uint64_t before_vent = 1990;  // cycles: the deadline and the hold, less a margin
+  for (std::uint64_t c = 0; c < before_vent; ++c) {
+    rig.cycles(1);
+    const double q = nodes.lastFrame().truth[0].q_rad;
+    moved_rad = std::max(moved_rad, std::abs(q - q0));
+    ASSERT_GT(q, rig.limits().range.hard_min_rad) << c << " ms after the silence";
+    ASSERT_LT(q, rig.limits().range.hard_max_rad) << c << " ms after the silence";
+    if (c == 9 || c == 49 || c == 99 || c == 199 || c == 499 || c == 999 || c == 1989)
+      std::printf("[silenced master] %llu ms: q - q0 = %.3f deg, max %.3f deg, pa %.1f pb %.1f kPa\n",
+                  static_cast<unsigned long long>(c + 1),
+                  (nodes.lastFrame().truth[0].q_rad - q0) * 180 / 3.14159265358979,
+                  moved_rad * 180 / 3.14159265358979, nodes.lastFrame().truth[0].pa_kpa,
+                  nodes.lastFrame().truth[0].pb_kpa);
+  }
+  const device::can::DeadlineEvents& e = nodes.deadlineEvents();
+  ASSERT_GT(e.drive_fault_ns, 0) << "the drive's deadline never tripped";
+  ASSERT_GT(e.valves_closed_ns, 0) << "the pneumatic node's deadline never tripped";
+  const double drive_ms = static_cast<double>(e.drive_fault_ns - e.drive_last_rpdo_ns) * 1e-6;
+  const double valves_ms =
+      static_cast<double>(e.valves_closed_ns - e.pneumatic_last_rpdo_ns) * 1e-6;
+  std::printf("[silenced master] at %.1f deg/s: drive off %.1f ms, valves closed %.1f ms after the "
+              "last frame; the arm moved %.3f deg in %.2f s; %llu plant steps without SYNC\n",
+              qd0 * 180 / 3.14159265358979, drive_ms, valves_ms, moved_rad * 180 / 3.14159265358979,
+              static_cast<double>(before_vent) * 1e-3, static_cast<unsigned long long>(nodes.stepsWithoutSync()));
+  EXPECT_GT(std::abs(qd0), 0.1) << "not mid-sweep";
+  EXPECT_LE(drive_ms, 10.0);
+  EXPECT_LE(valves_ms, 10.0);
+  EXPECT_EQ(nodes.driveState(), Cia402State::kFault);
+  EXPECT_EQ(nodes.pneumaticWatchdog(), device::can::PneumaticWatchdog::kHolding);
+  EXPECT_EQ(e.vent_ns, 0) << "vented before the hold time";
+  EXPECT_GE(nodes.stepsWithoutSync(), before_vent - 5);  // the arm went on moving without SYNC
+  EXPECT_LE(moved_rad, kSilencedMasterArmBoundRad);
+  // The hold time over, the exhausts open at 2 %: the pressures fall.
+  const double pa_at_vent = nodes.lastFrame().truth[0].pa_kpa;
+  rig.cycles(500);
+  EXPECT_EQ(nodes.pneumaticWatchdog(), device::can::PneumaticWatchdog::kVenting);
+  EXPECT_NEAR(static_cast<double>(e.vent_ns - e.valves_closed_ns) * 1e-6, 2000.0, 1.0);
+  EXPECT_LT(nodes.lastFrame().truth[0].pa_kpa, pa_at_vent - 1.0);
+}
+
+// #16: the pneumatic node's joint encoder freezes mid-sweep, at full speed towards the upper
+// limit, while the drive's 0x6064 goes on; the cross-check through the gear ratio faults while the
+// arm is still well inside its hard limits. In a full session the interaction-torque stop latches
+// first (the angle's sudden stop reads as a huge deceleration, 1 cycle, as the first test below
+// shows); with that reflex out of the way the cross-check alone must catch it.
+TEST(CanFaults, AFrozenJointAngleIsCaughtByTheInteractionStopFirst) {
+  CanFaultRig rig;
+  const Outcome o = rig.run([](CanFaultRig& r) { r.faults().freeze_joint_angle = true; }, 500);
+  EXPECT_EQ(o.fault, FaultCode::kInteractionTorque) << core::technicalName(o.fault);
+  EXPECT_LE(o.latched_after, 1);
+}
+
+TEST(CanFaults, AFrozenJointAngleIsCaughtByTheDrivesMotorPosition) {
+  CanFaultRig rig(false, [](core::SafetyLimits& l) {
+    // The interaction-torque reflex as far out as validation allows: the cross-check alone.
+    l.interaction.yield_nm = l.torque.joint_torque_nm;
+    l.interaction.stop_nm = 1e9;
+    l.interaction.persist_s = 1e3;
+  });
+  const Outcome o = rig.run([](CanFaultRig& r) { r.faults().freeze_joint_angle = true; }, 2500);
+  const double deg = 180 / 3.14159265358979;
+  std::printf("[frozen angle] latched after %lld ms at q = %.2f deg (hard limits %.1f..%.1f deg)\n",
+              static_cast<long long>(o.latched_after), o.q_true_at_latch_rad * deg,
+              rig.limits().range.hard_min_rad * deg, rig.limits().range.hard_max_rad * deg);
+  EXPECT_EQ(o.fault, FaultCode::kPositionDisagreement) << core::technicalName(o.fault);
+  ASSERT_GE(o.latched_after, 0);
+  EXPECT_LE(o.latched_after, 100);
+  EXPECT_GT(o.q_true_at_latch_rad, rig.limits().range.hard_min_rad);
+  EXPECT_LT(o.q_true_at_latch_rad, rig.limits().range.hard_max_rad);
+  expectSafeState(o);
+}
+
 TEST(CanFaults, ASilentDriveTripsTheWatchdogOnTheThirdMissedExchange) {
   CanFaultRig rig;
   const Outcome o = rig.run([](CanFaultRig& r) { r.faults().drive_silent = true; });
@@ -221,7 +355,7 @@ TEST(CanFaults, OneLateAnswerIsToleratedAndCounted) {
   // counted late; the read after that has fresh data again, so it is kOk, not kLate.
   EXPECT_EQ(o.counters.reads_missed, 1u);
   EXPECT_EQ(o.counters.reads_late, 0u);
-  EXPECT_EQ(o.counters.late_tpdos, 3u);  // drive TPDO1, TPDO2, pneumatic TPDO1
+  EXPECT_EQ(o.counters.late_tpdos, 4u);  // drive TPDO1, TPDO2, pneumatic TPDO1, TPDO2
 }
 
 TEST(CanFaults, MalformedPdosAreMissedExchangesAndTripTheWatchdog) {

@@ -42,9 +42,92 @@ TEST(CanStartup, ConfiguresBothNodesAndAnswersTheFirstSync) {
   EXPECT_EQ(drive.value(0x1400, 0x01), 0x201u);       // RPDO1 enabled on 0x201
   ASSERT_EQ(drive.rpdos().size(), 1u);
   ASSERT_EQ(drive.tpdos().size(), 2u);
-  EXPECT_EQ(plant.nodes().pneumatic().tpdos().size(), 1u);
+  EXPECT_EQ(plant.nodes().pneumatic().tpdos().size(), 2u);  // pressures and angle; e-stop (#16)
   EXPECT_EQ(drive.nmtState(), NmtState::kOperational);
   EXPECT_EQ(plant.nodes().driveState(), Cia402State::kReadyToSwitchOn);
+  // #16: the drive's own limits, min(peak 0.868, gearhead 7 / (10 x 0.89) = 0.7865) N m =
+  // 1812 thousandths of 0.434 N m, and the current in the same proportion.
+  EXPECT_EQ(drive.value(0x6072, 0x00), 1812u);
+  EXPECT_EQ(drive.value(0x6073, 0x00), 1812u);
+  EXPECT_NE(text.find("max torque 0x6072 1812 per mille (0.786 N m)"), std::string::npos) << text;
+  // #16: the pneumatic node's deadline of 3 periods, hold 2 s, vent at 2 %.
+  EmulatedNode& pneu = plant.nodes().pneumatic();
+  EXPECT_EQ(pneu.value(0x2200, 0x01), 3u);
+  EXPECT_EQ(pneu.value(0x2200, 0x02), 2000u);
+  EXPECT_EQ(pneu.value(0x2200, 0x03), 200u);
+}
+
+// #16: a node that acknowledges a safety setting but keeps another value is refused, by name.
+TEST(CanStartup, ADriveThatDoesNotKeepItsTorqueLimitIsRefused) {
+  const core::DeviceProfile profile = core::defaultProfile();
+  EmulatedCanPlant plant(profile, std::make_unique<SimulatedPlant>(profile));
+  plant.nodes().drive().sdo_ignore_index = 0x6072;
+  try {
+    (void)plant.start();
+    FAIL() << "started with the drive's default torque limit";
+  } catch (const CanStartupError& e) {
+    EXPECT_STREQ(e.what(),
+                 "drive (node 1): max torque 0x6072:00 reads back 1000 per mille after 1812 per "
+                 "mille was written; the node does not keep this limit, refusing to start "
+                 "(docs/can-protocol.md)");
+  }
+}
+
+TEST(CanStartup, ADriveThatDoesNotKeepItsCurrentLimitIsRefused) {
+  const core::DeviceProfile profile = core::defaultProfile();
+  EmulatedCanPlant plant(profile, std::make_unique<SimulatedPlant>(profile));
+  plant.nodes().drive().sdo_ignore_index = 0x6073;
+  try {
+    (void)plant.start();
+    FAIL() << "started with the drive's default current limit";
+  } catch (const CanStartupError& e) {
+    EXPECT_NE(std::string(e.what()).find("max current 0x6073:00 reads back 1000 per mille"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(CanStartup, APneumaticNodeWithoutTheDeadlineIsRefused) {
+  const core::DeviceProfile profile = core::defaultProfile();
+  EmulatedCanPlant plant(profile, std::make_unique<SimulatedPlant>(profile));
+  plant.nodes().pneumatic().sdo_ignore_index = 0x2200;
+  try {
+    (void)plant.start();
+    FAIL() << "started without the pneumatic node's deadline";
+  } catch (const CanStartupError& e) {
+    EXPECT_STREQ(e.what(),
+                 "pneumatic node (node 2): RPDO deadline 0x2200:01 reads back 0 ms after 3 ms was "
+                 "written; the node does not keep this limit, refusing to start "
+                 "(docs/can-protocol.md)");
+  }
+}
+
+// #16: the emulated drive clamps what it delivers to 0x6072 whatever the target torque. The master
+// is configured for a 0.5 N m drive (0x6072 = 1152), the simulated motor behind it could give
+// 0.7865 N m: asked for 0.7 N m, the drive delivers 1152 x 0.434 mN m = 0.49997 N m.
+TEST(CanStartup, TheDriveDeliversNoMoreThanItsTorqueLimit) {
+  core::DeviceProfile narrow = core::defaultProfile();
+  narrow.joints.front().params.drive_train.motor_peak_torque_nm = 0.5;
+  EmulatedCanPlant plant(narrow, std::make_unique<SimulatedPlant>(core::defaultProfile()));
+  (void)plant.start();
+  EXPECT_EQ(plant.nodes().drive().value(0x6072, 0x00), 1152u);
+  core::CommandFrame cmd;
+  cmd.joint_count = 1;
+  cmd.joints[0].enable = true;
+  core::SensorFrame f;
+  for (int i = 0; i < 30; ++i) {  // enabled after 2 SYNCs, the 500 Hz lag settled after 28 more
+    cmd.joints[0].motor_torque_nm = 0.7;
+    ASSERT_EQ(plant.write(cmd), core::ExchangeStatus::kOk);
+    ASSERT_EQ(plant.read(f), core::ExchangeStatus::kOk);
+  }
+  EXPECT_EQ(f.joints[0].drive_state, core::DriveState::kEnabled);
+  EXPECT_NEAR(f.joints[0].motor_torque_actual_nm, 1152 * 0.434e-3, 0.002);
+  cmd.joints[0].motor_torque_nm = -0.7;
+  for (int i = 0; i < 30; ++i) {
+    ASSERT_EQ(plant.write(cmd), core::ExchangeStatus::kOk);
+    ASSERT_EQ(plant.read(f), core::ExchangeStatus::kOk);
+  }
+  EXPECT_NEAR(f.joints[0].motor_torque_actual_nm, -1152 * 0.434e-3, 0.002);
 }
 
 TEST(CanStartup, EnablesTheDriveOnlyWhenTheCommandSaysSoAndStepByStep) {
@@ -220,7 +303,7 @@ TEST(SocketCanPlant, TheMasterReceivesOnlyItsNodesFrames) {
   std::vector<std::uint32_t> ids;
   for (const auto& x : f) ids.push_back(x.id);
   EXPECT_EQ(ids, (std::vector<std::uint32_t>{0x701, 0x081, 0x581, 0x181, 0x281, 0x702, 0x082, 0x582,
-                                             0x182}));
+                                             0x182, 0x282}));
 }
 
 }  // namespace
