@@ -120,8 +120,7 @@ class CanPlant final : public core::Plant {
   void configureDrive(SdoClient& sdo, const std::string& who, std::vector<std::string>& report);
   void configureDriveLimits(SdoClient& sdo, const std::string& who,
                             std::vector<std::string>& report);
-  void configurePneumatic(SdoClient& sdo, const std::string& who,
-                          std::vector<std::string>& report);
+  void configurePneumatic(SdoClient& sdo, const std::string& who, std::vector<std::string>& report);
   void startNode(BusLink& link, const CanNodeConfig& node, std::vector<std::string>& report);
   void firstExchange(std::vector<std::string>& report);
   void fillSensors(core::SensorFrame& frame) const noexcept;

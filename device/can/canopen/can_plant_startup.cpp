@@ -79,7 +79,8 @@ void CanPlant::configureDriveLimits(SdoClient& sdo, const std::string& who,
   writeAndVerifyU16(sdo, who, 0x6073, 0x00, config_.drive_max_current_per_mille, "max current",
                     " per mille");
   char b[160];
-  std::snprintf(b, sizeof b, "%s: max torque 0x6072 %u per mille (%.3f N m), max current 0x6073 %u "
+  std::snprintf(b, sizeof b,
+                "%s: max torque 0x6072 %u per mille (%.3f N m), max current 0x6073 %u "
                 "per mille, read back",
                 who.c_str(), config_.drive_max_torque_per_mille,
                 config_.drive_max_torque_per_mille * 1e-3 * config_.rated_torque_nm,
@@ -91,8 +92,7 @@ void CanPlant::configurePneumatic(SdoClient& sdo, const std::string& who,
                                   std::vector<std::string>& report) {
   // The node's own watchdog (docs/can-protocol.md, "The pneumatic node's deadline"): without the
   // PC the valves close (the arm held), and only after the hold time do the exhausts vent slowly.
-  writeAndVerifyU16(sdo, who, 0x2200, 0x01, config_.pneumatic_deadline_ms, "RPDO deadline",
-                    " ms");
+  writeAndVerifyU16(sdo, who, 0x2200, 0x01, config_.pneumatic_deadline_ms, "RPDO deadline", " ms");
   writeAndVerifyU16(sdo, who, 0x2200, 0x02, config_.pneumatic_hold_ms, "hold time", " ms");
   writeAndVerifyU16(sdo, who, 0x2200, 0x03, config_.pneumatic_vent_opening, "vent opening",
                     " (of 10000)");

@@ -326,14 +326,16 @@ void EmulatedExoskeleton::checkDeadlines(std::int64_t now) noexcept {
   }
   // The pneumatic node's (#16, docs/can-protocol.md): no RPDO for 0x2200:01 -> every valve closed
   // (the air in the muscles holds the arm); 0x2200:02 later the exhausts vent slowly.
-  const std::int64_t deadline_ns = static_cast<std::int64_t>(pneu_node_.value(0x2200, 0x01)) * 1'000'000;
+  const std::int64_t deadline_ns =
+      static_cast<std::int64_t>(pneu_node_.value(0x2200, 0x01)) * 1'000'000;
   if (deadline_ns == 0 || !pneu_node_.operational() || !pneu_rpdo_seen_) return;
   const std::int64_t silent_ns = now - events_.pneumatic_last_rpdo_ns;
   if (pneu_watchdog_ == PneumaticWatchdog::kCommanded && silent_ns > deadline_ns) {
     pneu_watchdog_ = PneumaticWatchdog::kHolding;
     events_.valves_closed_ns = now;
   }
-  const std::int64_t hold_ns = static_cast<std::int64_t>(pneu_node_.value(0x2200, 0x02)) * 1'000'000;
+  const std::int64_t hold_ns =
+      static_cast<std::int64_t>(pneu_node_.value(0x2200, 0x02)) * 1'000'000;
   if (pneu_watchdog_ == PneumaticWatchdog::kHolding && silent_ns > deadline_ns + hold_ns) {
     pneu_watchdog_ = PneumaticWatchdog::kVenting;
     events_.vent_ns = now;
@@ -343,8 +345,10 @@ void EmulatedExoskeleton::checkDeadlines(std::int64_t now) noexcept {
 void EmulatedExoskeleton::stepWithoutSync(std::int64_t now) noexcept {
   // The arm does not wait for the master: once SYNCs have begun and then stop for more than a
   // period and a half, the plant goes on in steps of one period under what the nodes apply now
-  // (their watchdogs' safe outputs). Without TPDOs: those answer SYNCs only (type 1).
-  if (last_step_ns_ == 0) return;
+  // (their watchdogs' safe outputs). Without TPDOs: those answer SYNCs only (type 1). Only on the
+  // simulation clock: on the wall clock a late SYNC (a stalled VM) would step the plant twice and
+  // put it ahead of the loop that counts one period per exchange.
+  if (last_step_ns_ == 0 || !clock_.simulated()) return;
   for (int k = 0; k < 64 && now - last_step_ns_ > period_ns_ + period_ns_ / 2; ++k) {
     stepPlant(drive_node_.operational(), pneu_node_.operational());
     last_step_ns_ += period_ns_;

@@ -70,7 +70,8 @@ TEST(Dbc, PhysicalValuesAreTheSiValuesOfThePlant) {
   v[static_cast<std::size_t>(Signal::kJointAngle)] = angleToCounts(4.101523742186674);  // 235 deg
   v[static_cast<std::size_t>(Signal::kInletB)] = openingToRaw(0.375);
   // #16: 0x6064 at the motor axis, 3 turns and a quarter = 53248 increments = 20.420352 rad.
-  v[static_cast<std::size_t>(Signal::kPositionActual)] = motorAngleToIncrements(6.5 * 3.14159265358979);
+  v[static_cast<std::size_t>(Signal::kPositionActual)] =
+      motorAngleToIncrements(6.5 * 3.14159265358979);
   EXPECT_NEAR(physical(dbc, encodePdo(c.drive.rpdos[0], v), "Drive_TargetTorque"), 0.2,
               0.000434 / 2);
   EXPECT_NEAR(physical(dbc, encodePdo(c.drive.tpdos[0], v), "Drive_VelocityActual"), 1000.0, 1e-9);

@@ -45,7 +45,7 @@ struct Outcome {
 class CanFaultRig {
  public:
   /// `still`: the arm held at q0 (a sweep of zero amplitude) instead of the paper's sweep.
-  /// `adjust`: changes the session's limits before the handler takes them (a test isolating a rule).
+  /// `adjust`: changes the session's limits before the handler takes them (to isolate a rule).
   explicit CanFaultRig(bool still = false,
                        const std::function<void(core::SafetyLimits&)>& adjust = {}) {
     app::RunRequest r;
@@ -221,7 +221,8 @@ TEST(CanFaults, TheNodesEmergencyStopContactFaultsWithinOneCycleAndBlocksTheRese
   rig.cycles(2);  // the release is sampled at the next SYNC and read a cycle later
   rig.command(core::TherapyCommand::kReset, 50);
   EXPECT_NE(rig.state(), SupervisorState::kFault)
-      << "reset refused after the release, conditions 0x" << std::hex << rig.status().fault_conditions;
+      << "reset refused after the release, conditions 0x" << std::hex
+      << rig.status().fault_conditions;
 }
 
 // #16 section 2: the master falls silent mid-sweep (a crash: nothing more reaches the nodes). The
@@ -250,11 +251,12 @@ TEST(CanFaults, ASilencedMasterLeavesBothNodesInTheirSafeStateAndTheArmHeld) {
     ASSERT_GT(q, rig.limits().range.hard_min_rad) << c << " ms after the silence";
     ASSERT_LT(q, rig.limits().range.hard_max_rad) << c << " ms after the silence";
     if (c == 9 || c == 49 || c == 99 || c == 199 || c == 499 || c == 999 || c == 1989)
-      std::printf("[silenced master] %llu ms: q - q0 = %.3f deg, max %.3f deg, pa %.1f pb %.1f kPa\n",
-                  static_cast<unsigned long long>(c + 1),
-                  (nodes.lastFrame().truth[0].q_rad - q0) * 180 / 3.14159265358979,
-                  moved_rad * 180 / 3.14159265358979, nodes.lastFrame().truth[0].pa_kpa,
-                  nodes.lastFrame().truth[0].pb_kpa);
+      std::printf(
+          "[silenced master] %llu ms: q - q0 = %.3f deg, max %.3f deg, pa %.1f pb %.1f kPa\n",
+          static_cast<unsigned long long>(c + 1),
+          (nodes.lastFrame().truth[0].q_rad - q0) * 180 / 3.14159265358979,
+          moved_rad * 180 / 3.14159265358979, nodes.lastFrame().truth[0].pa_kpa,
+          nodes.lastFrame().truth[0].pb_kpa);
   }
   const device::can::DeadlineEvents& e = nodes.deadlineEvents();
   ASSERT_GT(e.drive_fault_ns, 0) << "the drive's deadline never tripped";
@@ -262,10 +264,12 @@ TEST(CanFaults, ASilencedMasterLeavesBothNodesInTheirSafeStateAndTheArmHeld) {
   const double drive_ms = static_cast<double>(e.drive_fault_ns - e.drive_last_rpdo_ns) * 1e-6;
   const double valves_ms =
       static_cast<double>(e.valves_closed_ns - e.pneumatic_last_rpdo_ns) * 1e-6;
-  std::printf("[silenced master] at %.1f deg/s: drive off %.1f ms, valves closed %.1f ms after the "
-              "last frame; the arm moved %.3f deg in %.2f s; %llu plant steps without SYNC\n",
-              qd0 * 180 / 3.14159265358979, drive_ms, valves_ms, moved_rad * 180 / 3.14159265358979,
-              static_cast<double>(before_vent) * 1e-3, static_cast<unsigned long long>(nodes.stepsWithoutSync()));
+  std::printf(
+      "[silenced master] at %.1f deg/s: drive off %.1f ms, valves closed %.1f ms after the "
+      "last frame; the arm moved %.3f deg in %.2f s; %llu plant steps without SYNC\n",
+      qd0 * 180 / 3.14159265358979, drive_ms, valves_ms, moved_rad * 180 / 3.14159265358979,
+      static_cast<double>(before_vent) * 1e-3,
+      static_cast<unsigned long long>(nodes.stepsWithoutSync()));
   EXPECT_GT(std::abs(qd0), 0.1) << "not mid-sweep";
   EXPECT_LE(drive_ms, 10.0);
   EXPECT_LE(valves_ms, 10.0);
