@@ -4,13 +4,16 @@
 // thread. Runs the start-up, then a 2 s closed-loop session (robot in charge, the passive arm,
 // qm = 10 deg at up to 3 rad/s) with the real control loop, and checks the start-up report, the
 // exchanges and the tracking. candump captures the bus meanwhile (the harness), and the host
-// decodes that capture with resources/can/hybridarm.dbc.
-// A plain main, not gtest. Exit status: 0 all checks passed, 1 a check failed, 2 cannot start.
+// decodes that capture with resources/can/hybridarm.dbc. Then (#16) the master falls silent with
+// the drive enabled and the valves open: both nodes must reach their safe state by their own
+// deadlines. A plain main, not gtest. Exit status: 0 all checks passed, 1 a check failed, 2 cannot
+// start.
 
 #include <pthread.h>
 #include <sched.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -39,6 +42,79 @@ int g_failures = 0;
 void check(bool ok, const std::string& what) {
   std::printf("%s %s\n", ok ? "ok  " : "FAIL", what.c_str());
   if (!ok) ++g_failures;
+}
+
+/// One phase of the master's traffic at 1 kHz on the wall clock: `cycles` exchanges of `cmd`.
+/// Returns the drive state the last one read.
+core::DriveState exchange(device::can::CanPlant& plant, const core::CommandFrame& cmd, int cycles) {
+  core::SensorFrame f;
+  auto next = std::chrono::steady_clock::now();
+  for (int i = 0; i < cycles; ++i) {
+    (void)plant.write(cmd);
+    (void)plant.read(f);
+    next += std::chrono::milliseconds(1);
+    std::this_thread::sleep_until(next);
+  }
+  return f.joints[0].drive_state;
+}
+
+/// #16: the master drives (drive enabled, valves open), then falls silent as a crashed PC would.
+/// The node thread is stopped at the silence and the nodes are serviced here, so that their state
+/// is read on their own thread. Both must reach their safe state within 10 ms of their own
+/// deadlines: the pneumatic node's 3 ms, and the drive's RPDO1 deadline as widened above for the
+/// VM (qemu without KVM stalls for tens of ms: the real device's 5 ms would trip while driving;
+/// the 5 ms case is CanFaults.ASilencedMasterLeavesBothNodesInTheirSafeStateAndTheArmHeld).
+/// `judge_timing` false (a machine that overran the session): the times are reported, and only
+/// their order is checked (never before the deadline), as the session's own figures are.
+void checkSilencedMaster(core::DeviceProfile profile, double period_s,
+                         device::can::CanChannel& master_ch, device::can::BusClock& clock,
+                         device::can::EmulatedExoskeleton& nodes, std::atomic<bool>& stop,
+                         std::thread& node_thread, bool judge_timing) {
+  const double drive_deadline_ms = profile.can->drive_rpdo_timeout_ms;
+  device::can::CanPlant plant(profile, period_s, master_ch, clock, nullptr);
+  (void)plant.start();
+  core::CommandFrame cmd;
+  cmd.joint_count = 1;
+  cmd.joints[0].bundle_a = {core::BundleCommandMode::kValves, 0.02, 0.0, 0.0};
+  cmd.joints[0].bundle_b = {core::BundleCommandMode::kValves, 0.0, 0.02, 0.0};
+  bool enabled = false;
+  // A VM stall longer than the deadline trips the drive before the silence: reset, try again.
+  for (int attempt = 0; attempt < 5 && !enabled; ++attempt) {
+    cmd.joints[0].enable = false;
+    (void)exchange(plant, cmd, 20);
+    cmd.joints[0].enable = true;
+    enabled = exchange(plant, cmd, 200) == core::DriveState::kEnabled;
+  }
+  check(enabled, "silenced master: the drive enabled before the silence");
+  stop = true;  // the master sends nothing from here on
+  node_thread.join();
+  const auto silence = std::chrono::steady_clock::now();
+  const auto safe = [&nodes] {
+    return nodes.driveState() == device::can::Cia402State::kFault &&
+           nodes.pneumaticWatchdog() == device::can::PneumaticWatchdog::kHolding;
+  };
+  while (!safe() && std::chrono::steady_clock::now() - silence < std::chrono::milliseconds(500))
+    nodes.serviceWaiting(std::chrono::microseconds(200));
+  const device::can::DeadlineEvents& e = nodes.deadlineEvents();
+  const double drive_ms = static_cast<double>(e.drive_fault_ns - e.drive_last_rpdo_ns) * 1e-6;
+  const double valves_ms =
+      static_cast<double>(e.valves_closed_ns - e.pneumatic_last_rpdo_ns) * 1e-6;
+  std::printf(
+      "     silenced master: drive off %.1f ms, valves closed %.1f ms after the last frame\n",
+      drive_ms, valves_ms);
+  check(nodes.driveState() == device::can::Cia402State::kFault && e.drive_fault_ns > 0,
+        "silenced master: the drive's RPDO deadline cut the motor (0x8250)");
+  check(nodes.pneumaticWatchdog() == device::can::PneumaticWatchdog::kHolding,
+        "silenced master: the pneumatic node closed every valve, not venting yet");
+  check(drive_ms >= drive_deadline_ms && valves_ms >= 3.0,
+        "silenced master: neither node acted before its deadline");
+  if (!judge_timing) {
+    std::printf("note this machine overran the session: the times above are not judged\n");
+    return;
+  }
+  check(drive_ms <= drive_deadline_ms + 10.0,
+        "silenced master: the drive safe within 10 ms of its deadline");
+  check(valves_ms <= 10.0, "silenced master: the valves closed within 10 ms of the last frame");
 }
 
 }  // namespace
@@ -207,12 +283,14 @@ int main(int argc, char** argv) {
       std::printf("note no tracking figures: the session stopped before the motion began\n");
     }
     (void)not_ok;
+    checkSilencedMaster(profile, sim->periodSeconds(), *master_ch, clock, nodes, stop, node_thread,
+                        !slow_machine);
   } catch (const std::exception& e) {
     std::printf("FAIL %s\n", e.what());
     rc = 1;
   }
   stop = true;
-  node_thread.join();
+  if (node_thread.joinable()) node_thread.join();
   if (g_failures > 0) rc = 1;
   std::printf("%s: %d check(s) failed\n", rc == 0 ? "PASS" : "FAIL", g_failures);
   return rc;
