@@ -57,6 +57,24 @@ TEST(CanStartup, ConfiguresBothNodesAndAnswersTheFirstSync) {
   EXPECT_EQ(pneu.value(0x2200, 0x03), 200u);
 }
 
+// #16: a profile that does not map 0x6064 leaves the encoder cross-check off (plant.h), and one
+// without 0x2100:04 has no device e-stop: neither reads as a value that was never sent.
+TEST(CanStartup, UnmappedMotorPositionAndSafetyInputsAreNotValid) {
+  core::DeviceProfile profile = core::defaultProfile();
+  auto& drive_tpdo2 = profile.can->drive.tpdos[1].entries;
+  drive_tpdo2.erase(drive_tpdo2.begin());  // 0x6064 out, 0x603F stays
+  profile.can->pneumatic.tpdos.pop_back();  // no safety inputs
+  auto plant = makeEmulatedCanPlant(profile);
+  plant->nodes().faults().estop_contact = true;
+  core::CommandFrame cmd;
+  cmd.joint_count = 1;
+  core::SensorFrame f;
+  ASSERT_EQ(plant->write(cmd), core::ExchangeStatus::kOk);
+  ASSERT_EQ(plant->read(f), core::ExchangeStatus::kOk);
+  EXPECT_FALSE(f.joints[0].motor_position_valid);
+  EXPECT_FALSE(f.emergency_stop_contact);
+}
+
 // #16: a node that acknowledges a safety setting but keeps another value is refused, by name.
 TEST(CanStartup, ADriveThatDoesNotKeepItsTorqueLimitIsRefused) {
   const core::DeviceProfile profile = core::defaultProfile();
@@ -152,6 +170,12 @@ TEST(CanStartup, EnablesTheDriveOnlyWhenTheCommandSaysSoAndStepByStep) {
   // 0.2 N m = 461 thousandths of 0.434 N m; back: 461 * 0.434e-3 = 0.200074 N m, the drive's 500 Hz
   // lag has settled after 2 ms to within 1 - exp(-2 pi 500 * 0.002) of it.
   EXPECT_NEAR(f.joints[0].motor_torque_actual_nm, 0.2, 0.0015);
+  // #16: 0x6064 at the motor axis, through the 20:1 drive train: the motor's 16384 increments per
+  // turn (0.38 mrad) against 20 x the joint encoder's 2^17 (20 x 0.048 mrad), origin q = 0.
+  EXPECT_TRUE(f.joints[0].motor_position_valid);
+  EXPECT_NEAR(f.joints[0].motor_position_rad, 20.0 * f.joints[0].q_rad, 1e-3);
+  EXPECT_GT(f.joints[0].motor_position_rad, 80.0);  // q near 235 deg: 82 rad at the motor
+  EXPECT_FALSE(f.emergency_stop_contact);
   cmd.joints[0].enable = false;
   ASSERT_EQ(plant->write(cmd), core::ExchangeStatus::kOk);
   ASSERT_EQ(plant->read(f), core::ExchangeStatus::kOk);
