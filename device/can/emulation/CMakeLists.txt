@@ -3,6 +3,7 @@
 add_library(hybridarm_can_emulation STATIC
   emulated_node.cpp
   emulated_exoskeleton.cpp
+  pneumatic_deadline.cpp
   emulated_can_plant.cpp
 )
 add_library(hybridarm::can_emulation ALIAS hybridarm_can_emulation)

@@ -94,7 +94,7 @@ void EmulatedExoskeleton::enterFault(std::uint16_t code) noexcept {
   if (cia402_.state() == Cia402State::kFault) return;
   cia402_.fault();
   error_code_ = code;
-  events_.drive_fault_ns = clock_.nowNs();
+  drive_fault_ns_ = clock_.nowNs();
   sendEmcy(drive_node_, code);
 }
 
@@ -164,13 +164,11 @@ core::CommandFrame EmulatedExoskeleton::commandFromRpdos(bool drive_op, bool pne
   core::JointCommand& j = cmd.joints[0];
   j.enable = drive_op && cia402_.state() == Cia402State::kOperationEnabled;
   j.motor_torque_nm = j.enable ? deliveredTorqueNm() : 0.0;
-  std::array<std::int64_t, 4> v{};
-  if (pneu_op && pneu_watchdog_ == PneumaticWatchdog::kCommanded) {
-    v = {raw_[idx(Signal::kInletA)], raw_[idx(Signal::kExhaustA)], raw_[idx(Signal::kInletB)],
-         raw_[idx(Signal::kExhaustB)]};
-  } else if (pneu_op && pneu_watchdog_ == PneumaticWatchdog::kVenting) {
-    const std::int64_t vent = pneu_node_.value(0x2200, 0x03);
-    v = {0, vent, 0, vent};
+  PneumaticDeadline::Openings v{};
+  if (pneu_op) {
+    v = pneu_deadline_.apply({raw_[idx(Signal::kInletA)], raw_[idx(Signal::kExhaustA)],
+                              raw_[idx(Signal::kInletB)], raw_[idx(Signal::kExhaustB)]},
+                             pneu_node_.value(0x2200, 0x03));
   }
   if (const int s = faults_.stuck_valve.load(std::memory_order_relaxed); s >= 0 && s < 4) {
     v[static_cast<std::size_t>(s)] = faults_.stuck_opening.load(std::memory_order_relaxed);
@@ -248,10 +246,7 @@ void EmulatedExoskeleton::handle(const CanFrame& f) noexcept {
         raw_[idx(Signal::kTargetTorque)] = 0;
       }
       const bool for_pneumatic = pneu_node_.handleNmt(*r);
-      if (for_pneumatic) {  // every NMT command restarts the deadline at the next RPDO
-        pneu_rpdo_seen_ = false;
-        pneu_watchdog_ = PneumaticWatchdog::kCommanded;
-      }
+      if (for_pneumatic) pneu_deadline_.restart();  // from the next RPDO on
       if (for_pneumatic && reset) {
         for (const Signal s :
              {Signal::kInletA, Signal::kExhaustA, Signal::kInletB, Signal::kExhaustB})
@@ -282,11 +277,7 @@ void EmulatedExoskeleton::handle(const CanFrame& f) noexcept {
       if (decodePdo(l, f, raw_)) {
         ++counters_.rpdos;
         if (node == &drive_node_ && i == 0) last_rpdo1_ns_ = clock_.nowNs();
-        if (node == &pneu_node_) {  // a command again: the node follows the master once more
-          events_.pneumatic_last_rpdo_ns = clock_.nowNs();
-          pneu_rpdo_seen_ = true;
-          pneu_watchdog_ = PneumaticWatchdog::kCommanded;
-        }
+        if (node == &pneu_node_) pneu_deadline_.onRpdo(clock_.nowNs());
       } else {
         ++counters_.bad_rpdos;
       }
@@ -315,8 +306,17 @@ void EmulatedExoskeleton::service() noexcept {
   pneu_node_.tick();
 }
 
+DeadlineEvents EmulatedExoskeleton::deadlineEvents() const noexcept {
+  DeadlineEvents e;
+  e.drive_last_rpdo_ns = last_rpdo1_ns_;
+  e.pneumatic_last_rpdo_ns = pneu_deadline_.lastRpdoNs();
+  e.drive_fault_ns = drive_fault_ns_;
+  e.valves_closed_ns = pneu_deadline_.closedNs();
+  e.vent_ns = pneu_deadline_.ventNs();
+  return e;
+}
+
 void EmulatedExoskeleton::checkDeadlines(std::int64_t now) noexcept {
-  events_.drive_last_rpdo_ns = last_rpdo1_ns_;
   // The drive's second watchdog: no RPDO1 within 0x1400:05 while operation is enabled -> 0x8250.
   const std::uint16_t timeout_ms = drive_node_.rpdo1TimeoutMs();
   if (timeout_ms > 0 && drive_node_.operational() &&
@@ -324,22 +324,8 @@ void EmulatedExoskeleton::checkDeadlines(std::int64_t now) noexcept {
       now - last_rpdo1_ns_ > static_cast<std::int64_t>(timeout_ms) * 1'000'000) {
     enterFault(0x8250);
   }
-  // The pneumatic node's (#16, docs/can-protocol.md): no RPDO for 0x2200:01 -> every valve closed
-  // (the air in the muscles holds the arm); 0x2200:02 later the exhausts vent slowly.
-  const std::int64_t deadline_ns =
-      static_cast<std::int64_t>(pneu_node_.value(0x2200, 0x01)) * 1'000'000;
-  if (deadline_ns == 0 || !pneu_node_.operational() || !pneu_rpdo_seen_) return;
-  const std::int64_t silent_ns = now - events_.pneumatic_last_rpdo_ns;
-  if (pneu_watchdog_ == PneumaticWatchdog::kCommanded && silent_ns > deadline_ns) {
-    pneu_watchdog_ = PneumaticWatchdog::kHolding;
-    events_.valves_closed_ns = now;
-  }
-  const std::int64_t hold_ns =
-      static_cast<std::int64_t>(pneu_node_.value(0x2200, 0x02)) * 1'000'000;
-  if (pneu_watchdog_ == PneumaticWatchdog::kHolding && silent_ns > deadline_ns + hold_ns) {
-    pneu_watchdog_ = PneumaticWatchdog::kVenting;
-    events_.vent_ns = now;
-  }
+  if (pneu_node_.operational())
+    pneu_deadline_.check(now, pneu_node_.value(0x2200, 0x01), pneu_node_.value(0x2200, 0x02));
 }
 
 void EmulatedExoskeleton::stepWithoutSync(std::int64_t now) noexcept {

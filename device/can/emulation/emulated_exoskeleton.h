@@ -15,6 +15,7 @@
 #include "device/can/canopen/can_bus_config.h"
 #include "device/can/canopen/cia402.h"
 #include "device/can/emulation/emulated_node.h"
+#include "device/can/emulation/pneumatic_deadline.h"
 #include "device/sim/simulated_plant.h"
 
 namespace hybridarm::device::can {
@@ -51,9 +52,6 @@ struct DeadlineEvents {
   std::int64_t vent_ns = 0;           ///< the hold time ran out: the exhausts vent slowly
 };
 
-/// The pneumatic node's state without the PC (docs/can-protocol.md).
-enum class PneumaticWatchdog : std::uint8_t { kCommanded, kHolding, kVenting };
-
 struct EmulationCounters {
   std::uint64_t syncs = 0;
   std::uint64_t rpdos = 0;
@@ -78,8 +76,11 @@ class EmulatedExoskeleton final : public BusPeer {
   [[nodiscard]] Cia402State driveState() const noexcept { return cia402_.state(); }
   [[nodiscard]] EmulationCounters counters() const noexcept { return counters_; }
   [[nodiscard]] const core::SensorFrame& lastFrame() const noexcept { return frame_; }
-  [[nodiscard]] const DeadlineEvents& deadlineEvents() const noexcept { return events_; }
-  [[nodiscard]] PneumaticWatchdog pneumaticWatchdog() const noexcept { return pneu_watchdog_; }
+  /// A snapshot of when the watchdogs acted.
+  [[nodiscard]] DeadlineEvents deadlineEvents() const noexcept;
+  [[nodiscard]] PneumaticWatchdog pneumaticWatchdog() const noexcept {
+    return pneu_deadline_.state();
+  }
   /// Plant steps made without a SYNC (the arm moving on while the master is silent).
   [[nodiscard]] std::uint64_t stepsWithoutSync() const noexcept { return steps_without_sync_; }
 
@@ -114,10 +115,9 @@ class EmulatedExoskeleton final : public BusPeer {
   std::int64_t last_rpdo1_ns_ = 0;
   std::int64_t period_ns_;
   std::int64_t last_step_ns_ = 0;  // 0: no SYNC since the start (the plant waits)
-  bool pneu_rpdo_seen_ = false;    // the deadline runs from the first RPDO after NMT start
-  PneumaticWatchdog pneu_watchdog_ = PneumaticWatchdog::kCommanded;
+  std::int64_t drive_fault_ns_ = 0;
+  PneumaticDeadline pneu_deadline_;
   std::uint64_t steps_without_sync_ = 0;
-  DeadlineEvents events_;
   core::SensorFrame frame_{};
   EmulationFaults faults_;
   EmulationCounters counters_;

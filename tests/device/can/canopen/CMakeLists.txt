@@ -1,7 +1,7 @@
 # The CANopen layer (#7): codecs and state machines (unit), the master against the emulated nodes
 # over a socketpair (integration), and the guest program of the qemu/vcan test.
 hybridarm_add_test(NAME device_can_canopen_unit_test LABELS "unit;device"
-  SOURCES codec_test.cpp sdo_test.cpp dbc_test.cpp
+  SOURCES codec_test.cpp sdo_test.cpp dbc_test.cpp pneumatic_deadline_test.cpp
   LIBS hybridarm_can_emulation)
 hybridarm_add_test(NAME device_can_canopen_integration_test LABELS "integration;device"
   SOURCES startup_test.cpp closed_loop_test.cpp fault_injection_test.cpp

@@ -258,7 +258,7 @@ TEST(CanFaults, ASilencedMasterLeavesBothNodesInTheirSafeStateAndTheArmHeld) {
           moved_rad * 180 / 3.14159265358979, nodes.lastFrame().truth[0].pa_kpa,
           nodes.lastFrame().truth[0].pb_kpa);
   }
-  const device::can::DeadlineEvents& e = nodes.deadlineEvents();
+  device::can::DeadlineEvents e = nodes.deadlineEvents();
   ASSERT_GT(e.drive_fault_ns, 0) << "the drive's deadline never tripped";
   ASSERT_GT(e.valves_closed_ns, 0) << "the pneumatic node's deadline never tripped";
   const double drive_ms = static_cast<double>(e.drive_fault_ns - e.drive_last_rpdo_ns) * 1e-6;
@@ -282,6 +282,7 @@ TEST(CanFaults, ASilencedMasterLeavesBothNodesInTheirSafeStateAndTheArmHeld) {
   const double pa_at_vent = nodes.lastFrame().truth[0].pa_kpa;
   rig.cycles(500);
   EXPECT_EQ(nodes.pneumaticWatchdog(), device::can::PneumaticWatchdog::kVenting);
+  e = nodes.deadlineEvents();
   EXPECT_NEAR(static_cast<double>(e.vent_ns - e.valves_closed_ns) * 1e-6, 2000.0, 1.0);
   EXPECT_LT(nodes.lastFrame().truth[0].pa_kpa, pa_at_vent - 1.0);
 }

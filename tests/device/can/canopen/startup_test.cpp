@@ -62,7 +62,7 @@ TEST(CanStartup, ConfiguresBothNodesAndAnswersTheFirstSync) {
 TEST(CanStartup, UnmappedMotorPositionAndSafetyInputsAreNotValid) {
   core::DeviceProfile profile = core::defaultProfile();
   auto& drive_tpdo2 = profile.can->drive.tpdos[1].entries;
-  drive_tpdo2.erase(drive_tpdo2.begin());  // 0x6064 out, 0x603F stays
+  drive_tpdo2.erase(drive_tpdo2.begin());   // 0x6064 out, 0x603F stays
   profile.can->pneumatic.tpdos.pop_back();  // no safety inputs
   auto plant = makeEmulatedCanPlant(profile);
   plant->nodes().faults().estop_contact = true;

@@ -95,7 +95,7 @@ void checkSilencedMaster(core::DeviceProfile profile, double period_s,
   };
   while (!safe() && std::chrono::steady_clock::now() - silence < std::chrono::milliseconds(500))
     nodes.serviceWaiting(std::chrono::microseconds(200));
-  const device::can::DeadlineEvents& e = nodes.deadlineEvents();
+  const device::can::DeadlineEvents e = nodes.deadlineEvents();
   const double drive_ms = static_cast<double>(e.drive_fault_ns - e.drive_last_rpdo_ns) * 1e-6;
   const double valves_ms =
       static_cast<double>(e.valves_closed_ns - e.pneumatic_last_rpdo_ns) * 1e-6;
