@@ -86,8 +86,21 @@ struct EventRead {
   char* actor_name;
 };
 
-/// /events read through a compound of our own making: HDF5 matches the members by name.
-std::vector<EventRead> readEvents(hid_t file) {
+/// One row of /events, its strings copied out of HDF5's memory.
+struct Event {
+  std::int64_t t_ns = 0;
+  std::string kind;
+  std::int64_t code = 0;
+  std::uint8_t has_code = 0;
+  std::string text;
+  std::string actor_name;
+};
+
+std::string copied(const char* text) { return text != nullptr ? std::string(text) : std::string(); }
+
+/// /events read through a compound of our own making: HDF5 matches the members by name. The
+/// variable-length strings it allocates are copied, then given back (H5Dvlen_reclaim).
+std::vector<Event> readEvents(hid_t file) {
   const hid_t str = H5Tcopy(H5T_C_S1);
   H5Tset_size(str, H5T_VARIABLE);
   H5Tset_cset(str, H5T_CSET_UTF8);
@@ -98,20 +111,26 @@ std::vector<EventRead> readEvents(hid_t file) {
   H5Tinsert(type, "has_code", HOFFSET(EventRead, has_code), H5T_NATIVE_UINT8);
   H5Tinsert(type, "text", HOFFSET(EventRead, text), str);
   H5Tinsert(type, "actor_name", HOFFSET(EventRead, actor_name), str);
-  std::vector<EventRead> rows;
+  std::vector<Event> events;
   const hid_t d = H5Dopen2(file, "/events", H5P_DEFAULT);
   if (d >= 0) {
     const hid_t space = H5Dget_space(d);
     hsize_t n = 0;
     H5Sget_simple_extent_dims(space, &n, nullptr);
-    rows.resize(n);
-    if (n > 0) H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data());
+    std::vector<EventRead> rows(n);
+    if (n > 0 && H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data()) >= 0) {
+      for (const EventRead& r : rows) {
+        events.push_back({r.t_ns, copied(r.kind), r.code, r.has_code, copied(r.text),
+                          copied(r.actor_name)});
+      }
+      H5Dvlen_reclaim(type, space, H5P_DEFAULT, rows.data());
+    }
     H5Sclose(space);
     H5Dclose(d);
   }
   H5Tclose(type);
   H5Tclose(str);
-  return rows;  // the strings leak: a test's few bytes
+  return events;
 }
 
 class Hdf5ExportTest : public ::testing::Test {
@@ -203,17 +222,17 @@ TEST_F(Hdf5ExportTest, TheSessionsMetadataParametersEventsAndChangesAreThere) {
   EXPECT_EQ(h5.stringAttribute("/", "safety_limits_json"), R"({"velocity":{"limit_rad_s":3.14}})");
   EXPECT_EQ(h5.stringAttribute("/", "joint_names"), "J2,J3");
   EXPECT_EQ(h5.intAttribute("/", "samples_written"), 10000);
-  const std::vector<EventRead> events = readEvents(h5.get());
+  const std::vector<Event> events = readEvents(h5.get());
   ASSERT_EQ(events.size(), 2U);
   EXPECT_EQ(events[0].t_ns, 1'000'000'000);
-  EXPECT_STREQ(events[0].kind, "note");
+  EXPECT_EQ(events[0].kind, "note");
   EXPECT_EQ(events[0].has_code, 0);
-  EXPECT_STREQ(events[0].text, "patient reports pain, stop soon");
-  EXPECT_STREQ(events[0].actor_name, "Dr. Example");
-  EXPECT_STREQ(events[1].kind, "fault");
+  EXPECT_EQ(events[0].text, "patient reports pain, stop soon");
+  EXPECT_EQ(events[0].actor_name, "Dr. Example");
+  EXPECT_EQ(events[1].kind, "fault");
   EXPECT_EQ(events[1].code, 7);
   EXPECT_EQ(events[1].has_code, 1);
-  EXPECT_STREQ(events[1].text, "J2 over-pressure");
+  EXPECT_EQ(events[1].text, "J2 over-pressure");
 }
 
 TEST_F(Hdf5ExportTest, PseudonymizedLeavesOutNamesAndNotesAsTheCsvDoes) {
@@ -226,11 +245,11 @@ TEST_F(Hdf5ExportTest, PseudonymizedLeavesOutNamesAndNotesAsTheCsvDoes) {
   EXPECT_FALSE(h5.hasAttribute("/", "patient_name"));
   EXPECT_FALSE(h5.hasAttribute("/", "therapist"));
   EXPECT_EQ(h5.stringAttribute("/", "patient_code"), "P-0001");
-  const std::vector<EventRead> events = readEvents(h5.get());
+  const std::vector<Event> events = readEvents(h5.get());
   ASSERT_EQ(events.size(), 2U);
-  EXPECT_STREQ(events[0].text, "");
-  EXPECT_STREQ(events[0].actor_name, "");
-  EXPECT_STREQ(events[1].text, "J2 over-pressure");  // a fault's text is no free text
+  EXPECT_EQ(events[0].text, "");
+  EXPECT_EQ(events[0].actor_name, "");
+  EXPECT_EQ(events[1].text, "J2 over-pressure");  // a fault's text is no free text
   // Nowhere in the file's bytes, whatever the layout: HDF5 keeps strings uncompressed.
   const std::string bytes = test::fileBytes(file);
   EXPECT_EQ(bytes.find("Example"), std::string::npos);
