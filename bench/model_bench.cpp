@@ -27,7 +27,8 @@ void BM_EvaluateJoint(benchmark::State& state) {
   for (int i = 0; i < 1024; ++i) states.push_back(motion.at(1.0 + 5.0 * i / 1023.0));
   std::size_t i = 0;
   for (auto _ : state) {
-    const JointTorques t = evaluateJoint(j2.params, j2.loads.exoskeleton_with_arm, cond, states[i++ & 1023u]);
+    const JointTorques t =
+        evaluateJoint(j2.params, j2.loads.exoskeleton_with_arm, cond, states[i++ & 1023u]);
     benchmark::DoNotOptimize(t);
   }
 }

@@ -8,8 +8,8 @@ namespace hybridarm::ui {
 namespace {
 
 // Okabe-Ito palette: distinguishable for the common forms of colour blindness.
-constexpr std::array<QRgb, 6> kPalette{0xff0072b2, 0xffd55e00, 0xff009e73, 0xffcc79a7,
-                                        0xffe69f00, 0xff56b4e9};
+constexpr std::array<QRgb, 6> kPalette{0xff0072b2, 0xffd55e00, 0xff009e73,
+                                       0xffcc79a7, 0xffe69f00, 0xff56b4e9};
 
 QVector<double> toQVector(const std::vector<double>& v) { return {v.begin(), v.end()}; }
 
@@ -34,7 +34,8 @@ void showFigure(QCustomPlot& plot, const core::Figure& figure) {
     QCPGraph* g = plot.addGraph();
     g->setData(t, toQVector(s.values), true);
     g->setName(QString::fromStdString(s.label));
-    QPen pen(QColor::fromRgb(kPalette[(s.alternative ? alt_colour++ + 3 : colour++) % kPalette.size()]));
+    QPen pen(
+        QColor::fromRgb(kPalette[(s.alternative ? alt_colour++ + 3 : colour++) % kPalette.size()]));
     pen.setWidthF(s.alternative ? 1.6 : 2.0);
     if (s.alternative) pen.setStyle(Qt::DashLine);
     g->setPen(pen);

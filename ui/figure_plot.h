@@ -10,7 +10,7 @@ class QCustomPlot;
 
 namespace hybridarm::ui {
 
-inline constexpr int kFigureWidthPx = 1200;   ///< size of the PNGs written by `reproduce`
+inline constexpr int kFigureWidthPx = 1200;  ///< size of the PNGs written by `reproduce`
 inline constexpr int kFigureHeightPx = 700;
 
 /// Replaces the plot's content with the figure: one graph per series (alternatives dashed),

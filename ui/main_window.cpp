@@ -77,8 +77,9 @@ void MainWindow::connectPanels() {
   connect(modes, &ModePanel::modeSelected, params, &ParametersPanel::setMode);
   connect(params, &ParametersPanel::applyRequested, this,
           [this](const core::ControllerConfig& c) { controller_.apply(c); });
-  connect(session_bar_, &SessionBar::simulatedPatientChanged, params,
-          [params](core::SimulatedPatientKind p) { params->setArmLoad(core::carriesArmWeight(p)); });
+  connect(
+      session_bar_, &SessionBar::simulatedPatientChanged, params,
+      [params](core::SimulatedPatientKind p) { params->setArmLoad(core::carriesArmWeight(p)); });
   connect(modes, &ModePanel::modeSelected, session_bar_, [this](core::ControlMode m) {
     session_bar_->suggestSimulatedPatient(m == core::ControlMode::kRobotInCharge
                                               ? core::SimulatedPatientKind::kRelaxedArm

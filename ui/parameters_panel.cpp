@@ -14,10 +14,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/control/controller_config_json.h"
 #include "core/control/pressure_allocation.h"
 #include "core/control/trajectory.h"
 #include "core/model/units.h"
-#include "core/control/controller_config_json.h"
 #include "ui/controller_defaults.h"
 #include "ui/field_row.h"
 

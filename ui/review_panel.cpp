@@ -17,9 +17,9 @@
 #include <fstream>
 #include <memory>
 
+#include "core/control/controller_config_json.h"
 #include "core/store/csv_export.h"
 #include "core/store/session_review.h"
-#include "core/control/controller_config_json.h"
 #include "ui/controller_defaults.h"
 #include "ui/review_plot.h"
 #include "ui/session_database.h"
@@ -61,7 +61,9 @@ ReviewPanel::ReviewPanel(SessionDatabase& database, QWidget* parent)
   mode_filter_->addItem(tr("All modes"));
   for (const auto m : {core::ControlMode::kPatientInCharge, core::ControlMode::kRobotInCharge,
                        core::ControlMode::kAssistResist}) {
-    mode_filter_->addItem(modeTitle(m), QString::fromUtf8(core::modeRecordName(m).data(), static_cast<qsizetype>(core::modeRecordName(m).size())));
+    mode_filter_->addItem(
+        modeTitle(m), QString::fromUtf8(core::modeRecordName(m).data(),
+                                        static_cast<qsizetype>(core::modeRecordName(m).size())));
   }
   end_filter_->addItem(tr("Any ending"));
   end_filter_->addItem(tr("Stopped"), static_cast<int>(core::EndReason::kStopped));

@@ -51,15 +51,17 @@ void SessionBar::fillDeviceChoices() {
   device_->setItemData(0, tr("The built-in simulation of the joint and the patient"),
                        Qt::ToolTipRole);
   device_->addItem(tr("Emulated CAN bus"), static_cast<int>(core::DeviceKind::kEmulatedCan));
-  device_->setItemData(1,
-                       tr("The complete CANopen path to emulated drive and valve nodes that run the "
-                          "simulation: for training and for checking the bus without hardware"),
-                       Qt::ToolTipRole);
+  device_->setItemData(
+      1,
+      tr("The complete CANopen path to emulated drive and valve nodes that run the "
+         "simulation: for training and for checking the bus without hardware"),
+      Qt::ToolTipRole);
   device_->addItem(tr("Exoskeleton (CAN bus)"), static_cast<int>(core::DeviceKind::kCan));
   device_->setItemData(2, tr("The real exoskeleton on the device profile's CAN interface"),
                        Qt::ToolTipRole);
   // The named scenarios of docs/simulation.md "Simulated patients" (#16).
-  const auto scenario = [this](const QString& text, core::SimulatedPatientKind kind, const QString& tip) {
+  const auto scenario = [this](const QString& text, core::SimulatedPatientKind kind,
+                               const QString& tip) {
     simulated_->addItem(text, static_cast<int>(kind));
     simulated_->setItemData(simulated_->count() - 1, tip, Qt::ToolTipRole);
   };
@@ -71,7 +73,8 @@ void SessionBar::fillDeviceChoices() {
            tr("Holds the arm where the session starts, against the device"));
   scenario(tr("Spasm"), core::SimulatedPatientKind::kSpasm,
            tr("A relaxed arm that contracts suddenly with 15 N·m, 3 s into the session"));
-  scenario(tr("Exoskeleton alone"), core::SimulatedPatientKind::kNobody, tr("Nobody in the exoskeleton"));
+  scenario(tr("Exoskeleton alone"), core::SimulatedPatientKind::kNobody,
+           tr("Nobody in the exoskeleton"));
   simulated_->setToolTip(tr("Who is in the simulated exoskeleton"));
   profile_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   choose_profile_->setToolTip(tr("Load another device profile (JSON)"));

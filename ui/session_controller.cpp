@@ -36,7 +36,8 @@ std::string text(std::string_view v) { return std::string(v); }
 
 }  // namespace
 
-core::SessionRequest sessionRequestFor(const SessionSetup& setup, const core::ControllerConfig& config,
+core::SessionRequest sessionRequestFor(const SessionSetup& setup,
+                                       const core::ControllerConfig& config,
                                        const ProfileChoice& profile, core::SessionStore* store) {
   core::SessionRequest r;
   r.device = setup.device;
@@ -85,8 +86,8 @@ std::optional<QString> SessionController::refuse(const QString& why) {
 }
 
 std::optional<QString> SessionController::check(const core::ControllerConfig& config) const {
-  const auto why =
-      session_ ? session_->facade().checkConfig(config) : core::checkControllerConfig(config, joint_);
+  const auto why = session_ ? session_->facade().checkConfig(config)
+                            : core::checkControllerConfig(config, joint_);
   if (why) return QString::fromStdString(*why);
   return std::nullopt;
 }
@@ -114,10 +115,11 @@ std::optional<QString> SessionController::start(const SessionSetup& setup,
   if (auto why = check(config)) return refuse(tr("These settings cannot be used: %1.").arg(*why));
 
   try {
-    session_ = core::TherapySession::open(sessionRequestFor(setup, config, profile_, database_.store()),
-                                          plants_);
+    session_ = core::TherapySession::open(
+        sessionRequestFor(setup, config, profile_, database_.store()), plants_);
   } catch (const core::StoreError& e) {
-    return refuse(tr("The session could not be recorded: %1").arg(QString::fromStdString(e.what())));
+    return refuse(
+        tr("The session could not be recorded: %1").arg(QString::fromStdString(e.what())));
   } catch (const std::exception& e) {
     return refuse(
         tr("The exoskeleton could not be opened: %1").arg(QString::fromStdString(e.what())));
@@ -215,7 +217,8 @@ std::optional<QString> SessionController::apply(const core::ControllerConfig& re
     Q_EMIT configApplied(applied_);
     return std::nullopt;
   }
-  if (auto why = session_->facade().applyConfig(config)) return refuse(QString::fromStdString(*why));
+  if (auto why = session_->facade().applyConfig(config))
+    return refuse(QString::fromStdString(*why));
   const std::size_t changes = core::diffConfigs(applied_, config).size();
   logSettingsChange(config);
   applied_ = config;
@@ -345,8 +348,9 @@ void SessionController::onStatusTick() {
 
 void SessionController::watchYield() {
   const core::FacadeStatus& f = adapter_.lastStatus();
-  const bool yielded = f.have_sample && f.supervisor_state == core::SupervisorState::kRunning &&
-                       (f.active_limits & core::limitBit(core::SafetyLimit::kInteractionYield)) != 0;
+  const bool yielded =
+      f.have_sample && f.supervisor_state == core::SupervisorState::kRunning &&
+      (f.active_limits & core::limitBit(core::SafetyLimit::kInteractionYield)) != 0;
   if (yielded && (phase_ == SessionPhase::kRunning || phase_ == SessionPhase::kStarting)) {
     setPhase(SessionPhase::kYielded);
     Q_EMIT notice(tr("The patient pushed against the exoskeleton, so it stopped pushing and now "

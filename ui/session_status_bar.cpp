@@ -73,14 +73,14 @@ void SessionStatusBar::showLoop(const SessionStatus& s, bool open) {
   rate_->setText(
       tr("%1 Hz · p99 latency %2 µs")
           .arg(QLocale().toString(s.rate_hz, 'f', 0), microseconds(loop.wake_latency.p99_ns)));
-  rate_->setToolTip(
-      tr("Control cycles per second; wake-up latency p50 %1 µs, p99 %2 µs, max %3 µs")
-          .arg(microseconds(loop.wake_latency.p50_ns), microseconds(loop.wake_latency.p99_ns),
-               microseconds(loop.wake_latency.max_ns)));
-  loop_->setText(tr("overruns %1 · %2")
-                     .arg(loop.overruns)
-                     .arg(loop.rt_priority_granted ? tr("real-time priority")
-                                                   : tr("no real-time priority")));
+  rate_->setToolTip(tr("Control cycles per second; wake-up latency p50 %1 µs, p99 %2 µs, max %3 µs")
+                        .arg(microseconds(loop.wake_latency.p50_ns),
+                             microseconds(loop.wake_latency.p99_ns),
+                             microseconds(loop.wake_latency.max_ns)));
+  loop_->setText(
+      tr("overruns %1 · %2")
+          .arg(loop.overruns)
+          .arg(loop.rt_priority_granted ? tr("real-time priority") : tr("no real-time priority")));
   loop_->setToolTip(QString::fromStdString(loop.rt_priority_report.message));
   loop_->setStyleSheet(loop.overruns > 0 ? QStringLiteral("color: #d1453b;") : QString());
 }
@@ -93,16 +93,16 @@ void SessionStatusBar::showRecording(const SessionStatus& s) {
     return;
   }
   const auto& r = *s.recorder;
-  recording_->setText(
-      tr("Recording: %1 written, %2 dropped")
-          .arg(QLocale().toString(static_cast<qulonglong>(r.samples_written)))
-          .arg(QLocale().toString(static_cast<qulonglong>(r.samples_dropped) +
-                                  static_cast<qulonglong>(r.samples_lost))));
+  recording_->setText(tr("Recording: %1 written, %2 dropped")
+                          .arg(QLocale().toString(static_cast<qulonglong>(r.samples_written)))
+                          .arg(QLocale().toString(static_cast<qulonglong>(r.samples_dropped) +
+                                                  static_cast<qulonglong>(r.samples_lost))));
   const bool bad =
       r.samples_dropped + r.samples_lost > 0 || r.incomplete || !s.record_error.isEmpty();
   recording_->setStyleSheet(bad ? QStringLiteral("color: #d1453b; font-weight: bold;") : QString());
   recording_->setToolTip(
-      bad ? QString::fromStdString(r.incomplete_reason.empty() ? r.last_error : r.incomplete_reason) +
+      bad ? QString::fromStdString(r.incomplete_reason.empty() ? r.last_error
+                                                               : r.incomplete_reason) +
                 (s.record_error.isEmpty() ? QString() : QStringLiteral("\n") + s.record_error)
           : tr("Every sample is being written to the database"));
 }

@@ -10,18 +10,22 @@ namespace hybridarm::app {
 
 int runBalanceCommand(const QStringList& args) {
   QCommandLineParser parser;
-  parser.setApplicationDescription(QStringLiteral(
-      "Finds the bundle pressures (pa, pb) whose pneumatic torque Qp (1)-(3) balances gravity (10) at "
-      "the position q0, and the passive stiffness they give there."));
+  parser.setApplicationDescription(
+      QStringLiteral("Finds the bundle pressures (pa, pb) whose pneumatic torque Qp (1)-(3) "
+                     "balances gravity (10) at "
+                     "the position q0, and the passive stiffness they give there."));
   parser.addHelpOption();
-  parser.addOption({QStringLiteral("q0"), QStringLiteral("Position to balance at [deg]."), QStringLiteral("DEG")});
-  parser.addOption({QStringLiteral("load"),
-                    QStringLiteral("patient (exoskeleton alone, 4.1) or robot (exoskeleton + arm, 4.2)."),
-                    QStringLiteral("LOAD"), QStringLiteral("patient")});
+  parser.addOption({QStringLiteral("q0"), QStringLiteral("Position to balance at [deg]."),
+                    QStringLiteral("DEG")});
+  parser.addOption(
+      {QStringLiteral("load"),
+       QStringLiteral("patient (exoskeleton alone, 4.1) or robot (exoskeleton + arm, 4.2)."),
+       QStringLiteral("LOAD"), QStringLiteral("patient")});
   parser.addOption({QStringLiteral("cocontraction"),
-                    QStringLiteral("Pressure of the less loaded bundle [kPa] (default 0)."), QStringLiteral("KPA"),
-                    QStringLiteral("0")});
-  parser.addOption({QStringLiteral("profile"), QStringLiteral("Device profile (default: built-in paper-j2)."),
+                    QStringLiteral("Pressure of the less loaded bundle [kPa] (default 0)."),
+                    QStringLiteral("KPA"), QStringLiteral("0")});
+  parser.addOption({QStringLiteral("profile"),
+                    QStringLiteral("Device profile (default: built-in paper-j2)."),
                     QStringLiteral("FILE")});
   if (!parseOrHelp(parser, args)) return kExitOk;
 
@@ -36,29 +40,34 @@ int runBalanceCommand(const QStringList& args) {
   const auto& g = joint->params.geometry;
   const auto& pn = joint->params.pneumatics;
   if (q0_deg < core::radToDeg(g.range_min_rad) || q0_deg > core::radToDeg(g.range_max_rad)) {
-    throw UsageError("--q0 = " + QString::number(q0_deg).toStdString() + " deg is outside the joint's range [" +
+    throw UsageError("--q0 = " + QString::number(q0_deg).toStdString() +
+                     " deg is outside the joint's range [" +
                      QString::number(core::radToDeg(g.range_min_rad)).toStdString() + ", " +
                      QString::number(core::radToDeg(g.range_max_rad)).toStdString() + "] deg");
   }
   const double p_max = std::min(pn.bundle_a.max_pressure_kpa, pn.bundle_b.max_pressure_kpa);
   if (cocontraction < 0.0 || cocontraction > p_max) {
-    throw UsageError("--cocontraction must lie in [0, " + QString::number(p_max).toStdString() + "] kPa");
+    throw UsageError("--cocontraction must lie in [0, " + QString::number(p_max).toStdString() +
+                     "] kPa");
   }
   const bool robot = load_name == QLatin1String("robot");
   const auto& load = robot ? joint->loads.exoskeleton_with_arm : joint->loads.exoskeleton;
   const core::BundleMounting mount{g.bundle_q_min_rad, g.bundle_q_max_rad};
   const double q0 = core::degToRad(q0_deg);
-  const auto p = core::balanceGravity(pn, g.pulley_radius_m, mount, load, loaded.profile.gravity_m_s2, q0, cocontraction);
+  const auto p = core::balanceGravity(pn, g.pulley_radius_m, mount, load,
+                                      loaded.profile.gravity_m_s2, q0, cocontraction);
   const double qg = core::gravityTorque(load, loaded.profile.gravity_m_s2, q0);
   const double k = core::pneumaticStiffness(pn, g.pulley_radius_m, mount, p.pa_kpa, p.pb_kpa, q0);
   std::printf("gravity balance at q0 = %.2f deg, load %s (%.3f kg)\n", q0_deg,
               robot ? "exoskeleton + arm" : "exoskeleton", load.mass_kg);
   std::printf("  pa = %.2f kPa   pb = %.2f kPa\n", p.pa_kpa, p.pb_kpa);
-  std::printf("  Qg (10) = %.4f N m   Qp (3) = %.4f N m   residual = %.4f N m\n", qg, p.qp_nm, qg - p.qp_nm);
+  std::printf("  Qg (10) = %.4f N m   Qp (3) = %.4f N m   residual = %.4f N m\n", qg, p.qp_nm,
+              qg - p.qp_nm);
   std::printf("  passive stiffness -dQp/dq = %.3f N m/rad\n", k);
   if (p.saturated) {
-    std::printf("  not balanced: the bundle would need more than its maximum pressure; the residual is "
-                "left to the motor\n");
+    std::printf(
+        "  not balanced: the bundle would need more than its maximum pressure; the residual is "
+        "left to the motor\n");
     return kExitFailure;
   }
   return kExitOk;

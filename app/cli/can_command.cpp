@@ -39,18 +39,21 @@ std::string readFile(const QString& path, const char* what) {
 
 int runLoad(const QStringList& args) {
   QCommandLineParser parser;
-  parser.setApplicationDescription(QStringLiteral("Bus load of the device profile's CANopen traffic."));
+  parser.setApplicationDescription(
+      QStringLiteral("Bus load of the device profile's CANopen traffic."));
   parser.addHelpOption();
-  parser.addOption({QStringLiteral("profile"), QStringLiteral("Device profile (default: built-in paper-j2)."),
+  parser.addOption({QStringLiteral("profile"),
+                    QStringLiteral("Device profile (default: built-in paper-j2)."),
                     QStringLiteral("FILE")});
-  parser.addOption({QStringLiteral("rate"), QStringLiteral("Control rate [Hz] (1000)."), QStringLiteral("HZ"),
-                    QStringLiteral("1000")});
+  parser.addOption({QStringLiteral("rate"), QStringLiteral("Control rate [Hz] (1000)."),
+                    QStringLiteral("HZ"), QStringLiteral("1000")});
   if (!parseOrHelp(parser, args)) return kExitOk;
   const double rate = numberValue(parser, QStringLiteral("rate"));
   if (!(rate >= 10.0 && rate <= 10000.0)) throw UsageError("--rate must lie in [10, 10000] Hz");
   const LoadedProfile loaded = loadProfileOption(parser.value(QStringLiteral("profile")));
   // makeCanBusConfig validates the "can" section and refuses a load above 80 % (ProfileError).
-  const device::can::CanBusConfig config = device::can::makeCanBusConfig(loaded.profile, 1.0 / rate);
+  const device::can::CanBusConfig config =
+      device::can::makeCanBusConfig(loaded.profile, 1.0 / rate);
   std::printf("interface %s, %d bit/s, control rate %.0f Hz\n", config.interface_name.c_str(),
               config.bitrate_bit_s, rate);
   std::printf("%-28s %6s %10s %12s\n", "frame", "bytes", "rate [Hz]", "bits/frame");
@@ -58,25 +61,30 @@ int runLoad(const QStringList& args) {
     std::printf("%-28s %6u %10.1f %12u\n", f.name.c_str(), f.dlc, f.rate_hz,
                 device::can::canFrameBits(f.dlc, f.extended, f.remote));
   }
-  std::printf("%s\n", device::can::describeBusLoad(config.bus_frames, config.bitrate_bit_s).c_str());
+  std::printf("%s\n",
+              device::can::describeBusLoad(config.bus_frames, config.bitrate_bit_s).c_str());
   return kExitOk;
 }
 
 int runDecode(const QStringList& args) {
   QCommandLineParser parser;
-  parser.setApplicationDescription(QStringLiteral("Decodes a candump capture with the project's DBC."));
+  parser.setApplicationDescription(
+      QStringLiteral("Decodes a candump capture with the project's DBC."));
   parser.addHelpOption();
   parser.addPositionalArgument(QStringLiteral("capture"), QStringLiteral("candump log file"));
-  parser.addOption({QStringLiteral("dbc"), QStringLiteral("DBC file (default: the project's, compiled in)."),
+  parser.addOption({QStringLiteral("dbc"),
+                    QStringLiteral("DBC file (default: the project's, compiled in)."),
                     QStringLiteral("FILE")});
-  parser.addOption({QStringLiteral("summary"), QStringLiteral("Count frames per message instead.")});
+  parser.addOption(
+      {QStringLiteral("summary"), QStringLiteral("Count frames per message instead.")});
   // Not parseOrHelp(): this subcommand takes a positional argument.
   if (!parser.parse(args)) throw UsageError(parser.errorText().toStdString());
   if (parser.isSet(QStringLiteral("help"))) {
     std::fputs(qPrintable(commandHelpText(parser, args)), stdout);
     return kExitOk;
   }
-  if (parser.positionalArguments().size() != 1) throw UsageError("give exactly one candump capture file");
+  if (parser.positionalArguments().size() != 1)
+    throw UsageError("give exactly one candump capture file");
   const std::string log = readFile(parser.positionalArguments().front(), "capture");
   const std::string dbc_text = parser.isSet(QStringLiteral("dbc"))
                                    ? readFile(parser.value(QStringLiteral("dbc")), "DBC file")
@@ -101,10 +109,12 @@ int runDecode(const QStringList& args) {
   for (const auto& r : decoded.records) {
     const auto& f = r.record.frame;
     std::printf("%lld.%06lld %s %03X %s", static_cast<long long>(f.timestamp_ns / 1'000'000'000),
-                static_cast<long long>((f.timestamp_ns / 1000) % 1'000'000), r.record.interface.c_str(), f.id,
+                static_cast<long long>((f.timestamp_ns / 1000) % 1'000'000),
+                r.record.interface.c_str(), f.id,
                 r.message_name.empty() ? "(not in the DBC)" : r.message_name.c_str());
     for (const auto& s : r.signals) {
-      std::printf(" %s=%g%s%s", s.name.c_str(), s.physical, s.unit.empty() ? "" : " ", s.unit.c_str());
+      std::printf(" %s=%g%s%s", s.name.c_str(), s.physical, s.unit.empty() ? "" : " ",
+                  s.unit.c_str());
       if (!s.value_name.empty()) std::printf(" (%s)", s.value_name.c_str());
     }
     if (!r.note.empty()) std::printf(" [%s]", r.note.c_str());
@@ -116,7 +126,8 @@ int runDecode(const QStringList& args) {
 }  // namespace
 
 int runCanCommand(const QStringList& args) {
-  if (args.size() < 2 || args.at(1) == QLatin1String("--help") || args.at(1) == QLatin1String("-h")) {
+  if (args.size() < 2 || args.at(1) == QLatin1String("--help") ||
+      args.at(1) == QLatin1String("-h")) {
     std::fputs(kCanUsage, args.size() < 2 ? stderr : stdout);
     return args.size() < 2 ? kExitUsage : kExitOk;
   }

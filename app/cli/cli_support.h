@@ -35,7 +35,8 @@ inline bool parseOrHelp(QCommandLineParser& parser, const QStringList& args) {
     return false;
   }
   if (!parser.positionalArguments().isEmpty()) {
-    throw UsageError("unexpected argument '" + parser.positionalArguments().front().toStdString() + "'");
+    throw UsageError("unexpected argument '" + parser.positionalArguments().front().toStdString() +
+                     "'");
   }
   return true;
 }
@@ -45,7 +46,8 @@ inline double numberValue(const QCommandLineParser& parser, const QString& name)
   bool ok = false;
   const QString text = parser.value(name);
   const double v = text.toDouble(&ok);
-  if (!ok) throw UsageError("--" + name.toStdString() + ": '" + text.toStdString() + "' is not a number");
+  if (!ok)
+    throw UsageError("--" + name.toStdString() + ": '" + text.toStdString() + "' is not a number");
   return v;
 }
 
@@ -54,7 +56,8 @@ inline double requireNumber(const QCommandLineParser& parser, const QString& nam
   bool ok = false;
   const QString text = parser.value(name);
   const double v = text.toDouble(&ok);
-  if (!ok) throw UsageError("--" + name.toStdString() + ": '" + text.toStdString() + "' is not a number");
+  if (!ok)
+    throw UsageError("--" + name.toStdString() + ": '" + text.toStdString() + "' is not a number");
   return v;
 }
 
@@ -63,7 +66,9 @@ inline int requireInteger(const QCommandLineParser& parser, const QString& name)
   bool ok = false;
   const QString text = parser.value(name);
   const int v = text.toInt(&ok);
-  if (!ok) throw UsageError("--" + name.toStdString() + ": '" + text.toStdString() + "' is not an integer");
+  if (!ok)
+    throw UsageError("--" + name.toStdString() + ": '" + text.toStdString() +
+                     "' is not an integer");
   return v;
 }
 

@@ -15,8 +15,9 @@ namespace hybridarm::app {
 namespace {
 
 QString describeClaim(const core::Claim& c) {
-  return QStringLiteral("%1 %2%3").arg(QString::fromStdString(c.figure), QString::fromStdString(c.statement),
-                                       c.alternative ? QStringLiteral(" [alternative]") : QString());
+  return QStringLiteral("%1 %2%3").arg(
+      QString::fromStdString(c.figure), QString::fromStdString(c.statement),
+      c.alternative ? QStringLiteral(" [alternative]") : QString());
 }
 
 void printTable(const core::Reproduction& rep) {
@@ -24,13 +25,14 @@ void printTable(const core::Reproduction& rep) {
   for (const auto& f : rep.figures) {
     for (const auto& s : f.series) {
       const auto [lo, hi] = core::seriesRange(s);
-      std::printf("%-8s %-8s %12.4f %12.4f  %s\n", f.id.c_str(), s.symbol.c_str(), lo, hi, s.label.c_str());
+      std::printf("%-8s %-8s %12.4f %12.4f  %s\n", f.id.c_str(), s.symbol.c_str(), lo, hi,
+                  s.label.c_str());
     }
   }
   std::printf("\n%-66s %-7s %10s %10s  %s\n", "claim", "series", "limit", "peak", "verdict");
   for (const auto& c : rep.claims) {
-    std::printf("%-66s %-7s %10.4f %10.4f  %s\n", qPrintable(describeClaim(c)), c.series.c_str(), c.limit,
-                c.computed_peak, c.holds() ? "holds" : "does not hold");
+    std::printf("%-66s %-7s %10.4f %10.4f  %s\n", qPrintable(describeClaim(c)), c.series.c_str(),
+                c.limit, c.computed_peak, c.holds() ? "holds" : "does not hold");
   }
   std::printf("\n");
   for (const auto& n : rep.notes) std::printf("note: %s\n", n.c_str());
@@ -42,8 +44,12 @@ nlohmann::json toJson(const core::Reproduction& rep, const QDir& out) {
     nlohmann::json series = nlohmann::json::array();
     for (const auto& s : f.series) {
       const auto [lo, hi] = core::seriesRange(s);
-      series.push_back({{"symbol", s.symbol}, {"unit", s.unit}, {"label", s.label},
-                        {"alternative", s.alternative}, {"min", lo}, {"max", hi}});
+      series.push_back({{"symbol", s.symbol},
+                        {"unit", s.unit},
+                        {"label", s.label},
+                        {"alternative", s.alternative},
+                        {"min", lo},
+                        {"max", hi}});
     }
     const QString id = QString::fromStdString(f.id);
     figures.push_back({{"id", f.id},
@@ -55,9 +61,14 @@ nlohmann::json toJson(const core::Reproduction& rep, const QDir& out) {
   }
   nlohmann::json claims = nlohmann::json::array();
   for (const auto& c : rep.claims) {
-    claims.push_back({{"figure", c.figure}, {"statement", c.statement}, {"series", c.series},
-                      {"alternative", c.alternative}, {"limit", c.limit},
-                      {"computed_peak", c.computed_peak}, {"unit", c.unit}, {"holds", c.holds()}});
+    claims.push_back({{"figure", c.figure},
+                      {"statement", c.statement},
+                      {"series", c.series},
+                      {"alternative", c.alternative},
+                      {"limit", c.limit},
+                      {"computed_peak", c.computed_peak},
+                      {"unit", c.unit},
+                      {"holds", c.holds()}});
   }
   return {{"figures", figures}, {"claims", claims}, {"notes", rep.notes}};
 }
@@ -70,13 +81,17 @@ bool writeFigures(const core::Reproduction& rep, const QDir& out);
 int runReproduceCommand(const QStringList& args) {
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral(
-      "Reproduces the paper's section 4: writes figN.csv and figN.png for Figures 5a, 5b, 6, 7, 8, 9, "
+      "Reproduces the paper's section 4: writes figN.csv and figN.png for Figures 5a, 5b, 6, 7, 8, "
+      "9, "
       "10a, 10b and prints each series' range and the check of the paper's claims."));
   parser.addHelpOption();
-  parser.addOption({QStringLiteral("out"), QStringLiteral("Directory for the CSV and PNG files (created)."),
+  parser.addOption({QStringLiteral("out"),
+                    QStringLiteral("Directory for the CSV and PNG files (created)."),
                     QStringLiteral("DIR")});
-  parser.addOption({QStringLiteral("json"), QStringLiteral("Print the summary as JSON instead of a table.")});
-  parser.addOption({QStringLiteral("profile"), QStringLiteral("Device profile (default: built-in paper-j2)."),
+  parser.addOption(
+      {QStringLiteral("json"), QStringLiteral("Print the summary as JSON instead of a table.")});
+  parser.addOption({QStringLiteral("profile"),
+                    QStringLiteral("Device profile (default: built-in paper-j2)."),
                     QStringLiteral("FILE")});
   if (!parseOrHelp(parser, args)) return kExitOk;
   if (!parser.isSet(QStringLiteral("out"))) throw UsageError("--out DIR is required");
@@ -131,7 +146,8 @@ bool writeFigures(const core::Reproduction& rep, const QDir& out) {
       return false;
     }
     QString error;
-    if (!ui::renderFigurePng(f, out.filePath(id + ".png"), ui::kFigureWidthPx, ui::kFigureHeightPx, &error)) {
+    if (!ui::renderFigurePng(f, out.filePath(id + ".png"), ui::kFigureWidthPx, ui::kFigureHeightPx,
+                             &error)) {
       std::fprintf(stderr, "hybridarm-cli reproduce: %s\n", qPrintable(error));
       return false;
     }

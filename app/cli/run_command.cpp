@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -55,8 +55,8 @@ class StopSignals {
   struct sigaction old_term_ {};
 };
 
-void addOption(QCommandLineParser& p, const char* name, const char* help, const char* value = nullptr,
-               const char* fallback = nullptr) {
+void addOption(QCommandLineParser& p, const char* name, const char* help,
+               const char* value = nullptr, const char* fallback = nullptr) {
   QCommandLineOption o(QString::fromLatin1(name), QString::fromUtf8(help));
   if (value != nullptr) o.setValueName(QString::fromLatin1(value));
   if (fallback != nullptr) o.setDefaultValue(QString::fromLatin1(fallback));
@@ -64,10 +64,11 @@ void addOption(QCommandLineParser& p, const char* name, const char* help, const 
 }
 
 void addRunOptions(QCommandLineParser& p) {
-  addOption(p, "plant",
-            "Exoskeleton: sim (default), can-emulated (the CANopen path to emulated nodes backed by "
-            "the simulation) or can (the profile's CAN interface).",
-            "KIND", "sim");
+  addOption(
+      p, "plant",
+      "Exoskeleton: sim (default), can-emulated (the CANopen path to emulated nodes backed by "
+      "the simulation) or can (the profile's CAN interface).",
+      "KIND", "sim");
   addOption(p, "mode", "passive (drives off), patient, robot or assist.", "MODE", "passive");
   addOption(p, "duration", "Session length [s] of plant time.", "S");
   addOption(p, "realtime", "Run at 1 kHz on the wall clock (default: simulation clock).");
@@ -79,23 +80,26 @@ void addRunOptions(QCommandLineParser& p) {
             "with the session's motion), resisting (holds the start), spasm (a relaxed arm that "
             "contracts at --spasm-at).",
             "KIND");
-  addOption(p, "patient-lag", "Cooperative patient: how late they go with the device [s] (0.15).", "S");
+  addOption(p, "patient-lag", "Cooperative patient: how late they go with the device [s] (0.15).",
+            "S");
   addOption(p, "patient-weakness", "The patient's weakness, 0 (full strength) .. 1 (none).", "F");
   addOption(p, "spasm-at", "A spasm at this plant time [s] (spasm: 3).", "S");
-  addOption(p, "spasm-torque", "The spasm's torque [N m], its sign the direction (spasm: -15).", "NM");
+  addOption(p, "spasm-torque", "The spasm's torque [N m], its sign the direction (spasm: -15).",
+            "NM");
   addOption(p, "spasm-duration", "The spasm's duration [s] (spasm: 1).", "S");
   addOption(p, "kd", "Stiffness Kd [N m/rad].", "V");
   addOption(p, "bd", "Damping Bd [N m s/rad].", "V");
   addOption(p, "q0", "Centre of the sweep [deg] (235).", "DEG");
   addOption(p, "qm", "Amplitude of the sweep [deg] (55 patient, 40 robot).", "DEG");
   addOption(p, "omega-max", "Final frequency of the sweep [rad/s] (6).", "W");
-  addOption(p, "pneumatics", "lowfreq (default), balance (gravity at q0), fixed (--pa/--pb) or off.",
-            "KIND");
+  addOption(p, "pneumatics",
+            "lowfreq (default), balance (gravity at q0), fixed (--pa/--pb) or off.", "KIND");
   addOption(p, "pa", "Bundle a pressure with --pneumatics fixed [kPa].", "KPA");
   addOption(p, "pb", "Bundle b pressure with --pneumatics fixed [kPa].", "KPA");
   addOption(p, "cocontraction", "Co-contraction pressure [kPa].", "KPA");
   addOption(p, "velocity-limit",
-            "Supervisor's joint-velocity limit [rad/s] (default pi; the paper's sweep needs 6.5).", "W");
+            "Supervisor's joint-velocity limit [rad/s] (default pi; the paper's sweep needs 6.5).",
+            "W");
   addOption(p, "interaction-limit",
             "The interaction reflex's yield threshold for this patient [N m] (default: the "
             "profile's, 6; it may be lowered, never raised).",
@@ -114,7 +118,8 @@ E choice(const QCommandLineParser& p, const char* name, std::optional<E> (*parse
          const char* choices) {
   const std::string text = p.value(QString::fromLatin1(name)).toStdString();
   const auto parsed = parse(text);
-  if (!parsed) throw UsageError(std::string("--") + name + ": '" + text + "' is not one of " + choices);
+  if (!parsed)
+    throw UsageError(std::string("--") + name + ": '" + text + "' is not one of " + choices);
   return *parsed;
 }
 
@@ -146,23 +151,27 @@ RunRequest requestFrom(const QCommandLineParser& p) {
   r.mode = choice<RunMode>(p, "mode", parseRunMode, "passive, patient, robot, assist");
   r.plant = choice<PlantKind>(p, "plant", core::parseDeviceKind, "sim, can-emulated, can");
   if (p.isSet(QStringLiteral("can-log"))) {
-    if (r.plant == PlantKind::kSimulated) throw UsageError("--can-log needs --plant can-emulated or can");
+    if (r.plant == PlantKind::kSimulated)
+      throw UsageError("--can-log needs --plant can-emulated or can");
     r.can_log_path = p.value(QStringLiteral("can-log")).toStdString();
     if (r.can_log_path.empty()) throw UsageError("--can-log needs a file name");
   }
   r.duration_s = requireNumber(p, QStringLiteral("duration"));
-  if (!(r.duration_s > 0.0) || r.duration_s > 24.0 * 3600.0) throw UsageError("--duration must lie in (0, 86400] s");
+  if (!(r.duration_s > 0.0) || r.duration_s > 24.0 * 3600.0)
+    throw UsageError("--duration must lie in (0, 86400] s");
   const QString seed = p.value(QStringLiteral("seed"));
   bool ok = false;
   r.seed = seed.toULongLong(&ok);
   if (!ok) throw UsageError("--seed: '" + seed.toStdString() + "' is not a non-negative integer");
   r.realtime = p.isSet(QStringLiteral("realtime"));
   if (p.isSet(QStringLiteral("patient"))) {
-    r.patient = choice<PatientKind>(p, "patient", parsePatientKind,
-                                    "none, relaxed (passive), active, cooperative, resisting, spasm");
+    r.patient =
+        choice<PatientKind>(p, "patient", parsePatientKind,
+                            "none, relaxed (passive), active, cooperative, resisting, spasm");
   }
   if (p.isSet(QStringLiteral("pneumatics"))) {
-    r.pneumatics = choice<PneumaticsKind>(p, "pneumatics", parsePneumaticsKind, "lowfreq, balance, fixed, off");
+    r.pneumatics = choice<PneumaticsKind>(p, "pneumatics", parsePneumaticsKind,
+                                          "lowfreq, balance, fixed, off");
   }
   readNumbers(p, r);
   return r;
@@ -270,7 +279,8 @@ void printLoopAndRange(const RunOutcome& o) {
         s.loop.rt_priority_granted ? "granted" : "refused (normal priority)",
         s.loop.memory_locked ? "locked" : "not locked");
   }
-  std::printf("range reached: %.2f .. %.2f deg\n", deg(o.figures.q_min_rad), deg(o.figures.q_max_rad));
+  std::printf("range reached: %.2f .. %.2f deg\n", deg(o.figures.q_min_rad),
+              deg(o.figures.q_max_rad));
 }
 
 void printTorques(const RunOutcome& o) {
@@ -301,8 +311,8 @@ void printTorques(const RunOutcome& o) {
 void printRecordAndLogs(const RunOutcome& o) {
   const core::SessionEventSummary events = o.session.eventSummary();
   std::printf("supervisor: final state %s, faults %llu%s%s\n", finalStateName(o.session).c_str(),
-              static_cast<unsigned long long>(events.faults), events.first_fault.empty() ? "" : ", first: ",
-              events.first_fault.c_str());
+              static_cast<unsigned long long>(events.faults),
+              events.first_fault.empty() ? "" : ", first: ", events.first_fault.c_str());
   if (const auto rs = o.session.recorderStatus()) {
     for (const std::int64_t id : o.db->recovered) {
       std::printf("database: session %lld had been left open by a crash; closed as crashed\n",
@@ -311,7 +321,8 @@ void printRecordAndLogs(const RunOutcome& o) {
     std::printf("recorded: session %lld in %s, %llu samples written, %llu dropped%s%s\n",
                 static_cast<long long>(o.session.sessionId()), qPrintable(o.db_path),
                 static_cast<unsigned long long>(rs->samples_written),
-                static_cast<unsigned long long>(rs->samples_dropped), rs->incomplete ? "; INCOMPLETE: " : "",
+                static_cast<unsigned long long>(rs->samples_dropped),
+                rs->incomplete ? "; INCOMPLETE: " : "",
                 rs->incomplete ? rs->incomplete_reason.c_str() : "");
     if (const std::string e = o.session.lastRecordError(); !e.empty()) {
       std::printf("recording error: %s\n", e.c_str());
@@ -329,10 +340,11 @@ std::unique_ptr<core::TherapySession> openSession(const QCommandLineParser& pars
                                                   std::optional<CliRecording>& db,
                                                   DevicePlantFactory& factory) {
   const LoadedProfile loaded = loadProfileOption(parser.value(QStringLiteral("profile")));
-  core::SessionRequest session = sessionRequestFor(request, loaded.profile, loaded.json,
-                                                   loaded.source.toStdString());
+  core::SessionRequest session =
+      sessionRequestFor(request, loaded.profile, loaded.json, loaded.source.toStdString());
   if (parser.isSet(QStringLiteral("db"))) {
-    db = openRecording(parser.value(QStringLiteral("db")), parser.value(QStringLiteral("patient-code")));
+    db = openRecording(parser.value(QStringLiteral("db")),
+                       parser.value(QStringLiteral("patient-code")));
     session.record = {db->store.get(), db->patient_id,
                       parser.value(QStringLiteral("therapist")).toStdString()};
   }
@@ -348,9 +360,11 @@ std::unique_ptr<core::TherapySession> openSession(const QCommandLineParser& pars
 int runRunCommand(const QStringList& args) {
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral(
-      "Runs a session on the simulated exoskeleton (or through the emulated CAN bus, or on the real "
+      "Runs a session on the simulated exoskeleton (or through the emulated CAN bus, or on the "
+      "real "
       "one) and prints its figures: cycles, latency (with --realtime), peak and RMS interaction "
-      "torque Qh, tracking error, peak motor torque, the pneumatic share, the supervisor's faults."));
+      "torque Qh, tracking error, peak motor torque, the pneumatic share, the supervisor's "
+      "faults."));
   parser.addHelpOption();
   addRunOptions(parser);
   if (!parseOrHelp(parser, args)) return kExitOk;
@@ -370,15 +384,17 @@ int runRunCommand(const QStringList& args) {
     summary = session->run([&](const core::TelemetrySample& s) { figures.add(s); }, &g_stop_signal);
   }
   if (summary.cancelled) {
-    std::fprintf(stderr, "hybridarm-cli run: stopped by %s: the device was brought to rest and the record closed\n",
-                 g_signal_number.load() == SIGTERM ? "SIGTERM" : "SIGINT");
+    std::fprintf(
+        stderr,
+        "hybridarm-cli run: stopped by %s: the device was brought to rest and the record closed\n",
+        g_signal_number.load() == SIGTERM ? "SIGTERM" : "SIGINT");
   }
   for (const std::string& e : session->plantReport().errors) {
     std::fprintf(stderr, "hybridarm-cli run: %s\n", e.c_str());
   }
   const core::ControlFigures f = figures.figures();
-  const RunOutcome outcome{request, *session, summary, f, db ? &*db : nullptr,
-                           parser.value(QStringLiteral("db"))};
+  const RunOutcome outcome{
+      request, *session, summary, f, db ? &*db : nullptr, parser.value(QStringLiteral("db"))};
   if (parser.isSet(QStringLiteral("json"))) {
     std::printf("%s\n", outcomeJson(outcome).dump(4).c_str());
     return kExitOk;

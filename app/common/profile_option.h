@@ -10,7 +10,7 @@ namespace hybridarm::app {
 
 struct LoadedProfile {
   core::DeviceProfile profile;
-  QString source;  ///< the file path, or "built-in paper-j2"
+  QString source;    ///< the file path, or "built-in paper-j2"
   std::string json;  ///< the profile's text as loaded (what a recorded session keeps)
 };
 

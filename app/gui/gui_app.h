@@ -1,10 +1,10 @@
 #pragma once
 /// The application's objects, built in one place and passed to each other by constructor: the
-/// plant factory of the session service (the same the CLI uses), the session database, the facade adapter, the session
-/// controller, the application-wide e-stop keys and the main window. main() builds one; the UI
-/// tests and benchmarks build the same thing around a temporary database. Declared in
-/// construction order, so they are destroyed in reverse: the window first, then the controller
-/// (which ends a running session and its record), then the database. GUI thread only.
+/// plant factory of the session service (the same the CLI uses), the session database, the facade
+/// adapter, the session controller, the application-wide e-stop keys and the main window. main()
+/// builds one; the UI tests and benchmarks build the same thing around a temporary database.
+/// Declared in construction order, so they are destroyed in reverse: the window first, then the
+/// controller (which ends a running session and its record), then the database. GUI thread only.
 
 #include <filesystem>
 #include <memory>

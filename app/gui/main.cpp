@@ -67,11 +67,13 @@ void addOptions(QCommandLineParser& parser) {
     if (fallback != nullptr) option.setDefaultValue(QString::fromLatin1(fallback));
     parser.addOption(option);
   };
-  add("profile", QStringLiteral("Device profile (default: the last one chosen, else built-in paper-j2)."),
+  add("profile",
+      QStringLiteral("Device profile (default: the last one chosen, else built-in paper-j2)."),
       "FILE");
   add("plant",
-      QStringLiteral("Exoskeleton the device box starts on: sim (default), can-emulated (the CANopen "
-                     "path to emulated nodes) or can (the profile's CAN interface)."),
+      QStringLiteral(
+          "Exoskeleton the device box starts on: sim (default), can-emulated (the CANopen "
+          "path to emulated nodes) or can (the profile's CAN interface)."),
       "KIND", "sim");
   add("db",
       QStringLiteral("Session database (default: %1).")
@@ -91,7 +93,8 @@ void addOptions(QCommandLineParser& parser) {
 std::optional<int> checkOptions(const QCommandLineParser& parser, GuiOptions& out) {
   const QString plant = parser.value(QStringLiteral("plant"));
   const auto device = hybridarm::core::parseDeviceKind(plant.toStdString());
-  if (!device) return usage("--plant", plant, "is not available; the choices are: sim, can-emulated, can");
+  if (!device)
+    return usage("--plant", plant, "is not available; the choices are: sim, can-emulated, can");
   out.device = *device;
   if (parser.isSet(QStringLiteral("quit-after"))) {
     bool ok = false;
@@ -123,16 +126,24 @@ std::optional<int> checkArguments(const QCommandLineParser& parser, GuiOptions& 
 /// Options that QGuiApplication and QApplication take out of argv themselves (Qt's documentation
 /// of their constructors).
 bool isQtGuiOption(const QString& name) {
-  static const QStringList qt_options{
-      QStringLiteral("platform"),     QStringLiteral("platformpluginpath"),
-      QStringLiteral("platformtheme"), QStringLiteral("plugin"),
-      QStringLiteral("qwindowgeometry"), QStringLiteral("qwindowicon"),
-      QStringLiteral("qwindowtitle"), QStringLiteral("reverse"),
-      QStringLiteral("session"),      QStringLiteral("display"),
-      QStringLiteral("geometry"),     QStringLiteral("style"),
-      QStringLiteral("stylesheet"),   QStringLiteral("widgetcount"),
-      QStringLiteral("nograb"),       QStringLiteral("dograb"),
-      QStringLiteral("sync"),         QStringLiteral("qmljsdebugger")};
+  static const QStringList qt_options{QStringLiteral("platform"),
+                                      QStringLiteral("platformpluginpath"),
+                                      QStringLiteral("platformtheme"),
+                                      QStringLiteral("plugin"),
+                                      QStringLiteral("qwindowgeometry"),
+                                      QStringLiteral("qwindowicon"),
+                                      QStringLiteral("qwindowtitle"),
+                                      QStringLiteral("reverse"),
+                                      QStringLiteral("session"),
+                                      QStringLiteral("display"),
+                                      QStringLiteral("geometry"),
+                                      QStringLiteral("style"),
+                                      QStringLiteral("stylesheet"),
+                                      QStringLiteral("widgetcount"),
+                                      QStringLiteral("nograb"),
+                                      QStringLiteral("dograb"),
+                                      QStringLiteral("sync"),
+                                      QStringLiteral("qmljsdebugger")};
   return qt_options.contains(name);
 }
 
@@ -226,9 +237,9 @@ int runGui(QApplication& app, const GuiOptions& o, const QElapsedTimer& since_ma
   auto profile = loadProfile(o.profile_path);
   if (!profile) return kExitUsage;
 
-  hybridarm::app::GuiApp gui(std::move(*profile),
-                             o.db.isEmpty() ? hybridarm::app::defaultDatabasePath()
-                                            : std::filesystem::path(o.db.toStdString()));
+  hybridarm::app::GuiApp gui(std::move(*profile), o.db.isEmpty()
+                                                      ? hybridarm::app::defaultDatabasePath()
+                                                      : std::filesystem::path(o.db.toStdString()));
   hybridarm::ui::MainWindow& window = gui.window();
   window.sessionBar()->setDevice(o.device);
   window.resize(1440, 900);

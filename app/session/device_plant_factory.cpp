@@ -44,11 +44,16 @@ bool movesOnItsOwn(core::SimulatedPatientKind kind) {
 }
 
 nlohmann::json trajectoryJson(const core::TrajectorySpec& t) {
-  return {{"kind", core::trajectoryRecordName(t.kind)}, {"q0_rad", t.q0_rad},
-          {"qm_rad", t.qm_rad},           {"omega_start_rad_s", t.omega_start_rad_s},
-          {"omega_end_rad_s", t.omega_end_rad_s}, {"duration_s", t.duration_s},
-          {"q_from_rad", t.q_from_rad},   {"q_to_rad", t.q_to_rad},
-          {"fade_in_s", t.fade_in_s},     {"fade_out_s", t.fade_out_s}};
+  return {{"kind", core::trajectoryRecordName(t.kind)},
+          {"q0_rad", t.q0_rad},
+          {"qm_rad", t.qm_rad},
+          {"omega_start_rad_s", t.omega_start_rad_s},
+          {"omega_end_rad_s", t.omega_end_rad_s},
+          {"duration_s", t.duration_s},
+          {"q_from_rad", t.q_from_rad},
+          {"q_to_rad", t.q_to_rad},
+          {"fade_in_s", t.fade_in_s},
+          {"fade_out_s", t.fade_out_s}};
 }
 
 /// What the simulated patient resolved to: what acts, and only that.
@@ -112,7 +117,8 @@ void setUpSimulation(device::SimulatedPlant& plant, const SessionRequest& r) {
   const std::size_t j = plant.jointIndex(joint.params.name);
   const core::SimulatedPatient& p = r.patient;
   const bool arm = core::carriesArmWeight(p.kind);
-  plant.setLoad(j, arm ? device::LoadChoice::kExoskeletonWithArm : device::LoadChoice::kExoskeleton);
+  plant.setLoad(j,
+                arm ? device::LoadChoice::kExoskeletonWithArm : device::LoadChoice::kExoskeleton);
   device::HumanParams human;
   human.mode = movesOnItsOwn(p.kind) ? device::HumanMode::kActivePatient
                : arm                 ? device::HumanMode::kPassiveArm
@@ -156,7 +162,9 @@ class CanLog {
     master.setRecorder(recorder_.get());
   }
 
-  [[nodiscard]] nlohmann::json path() const { return path_.empty() ? nlohmann::json() : nlohmann::json(path_); }
+  [[nodiscard]] nlohmann::json path() const {
+    return path_.empty() ? nlohmann::json() : nlohmann::json(path_);
+  }
   [[nodiscard]] std::vector<std::string> startNotes() const {
     if (!recorder_) return {};
     return {"raw CAN traffic (candump log): " + std::filesystem::absolute(path_).string()};
@@ -199,19 +207,22 @@ class SimulatedSessionPlant final : public core::SessionPlant {
     }
   }
 
-  core::Plant& plant() override { return emulated_ ? static_cast<core::Plant&>(*emulated_) : *sim_; }
+  core::Plant& plant() override {
+    return emulated_ ? static_cast<core::Plant&>(*emulated_) : *sim_;
+  }
   [[nodiscard]] std::size_t drivenJointIndex() const override { return driven_; }
   [[nodiscard]] std::vector<std::string> jointNames() const override {
     return {request_.profile.drivenJoint().params.name};
   }
   [[nodiscard]] nlohmann::json parameters() const override {
     const core::Plant& p = emulated_ ? static_cast<const core::Plant&>(*emulated_) : *sim_;
-    return {{"kind", core::deviceKindName(request_.device)},
-            {"name", p.name()},
-            {"sensor_seed", request_.sensor_seed},
-            {"simulated_patient", patientJson(request_)},
-            {"start", {{"q_rad", start_.q_rad}, {"pa_kpa", start_.pa_kpa}, {"pb_kpa", start_.pb_kpa}}},
-            {"can_log", log_ ? log_->path() : nlohmann::json()}};
+    return {
+        {"kind", core::deviceKindName(request_.device)},
+        {"name", p.name()},
+        {"sensor_seed", request_.sensor_seed},
+        {"simulated_patient", patientJson(request_)},
+        {"start", {{"q_rad", start_.q_rad}, {"pa_kpa", start_.pa_kpa}, {"pb_kpa", start_.pb_kpa}}},
+        {"can_log", log_ ? log_->path() : nlohmann::json()}};
   }
   [[nodiscard]] std::vector<std::string> startNotes() const override {
     return log_ ? log_->startNotes() : std::vector<std::string>{};
@@ -271,7 +282,8 @@ core::TrajectorySpec simulatedPatientMotion(const SessionRequest& r) {
   if (r.patient.motion) return *r.patient.motion;
   if (r.controller) {
     const core::TrajectorySpec& t = r.controller->trajectory;
-    if (t.kind == core::TrajectoryKind::kHarmonic || t.kind == core::TrajectoryKind::kSweep) return t;
+    if (t.kind == core::TrajectoryKind::kHarmonic || t.kind == core::TrajectoryKind::kSweep)
+      return t;
   }
   core::TrajectorySpec t;
   t.kind = core::TrajectoryKind::kHarmonic;
@@ -290,7 +302,8 @@ std::unique_ptr<device::SimulatedPlant> makeSimulation(const SessionRequest& r) 
   sim.sensors.seed = r.sensor_seed;
   // The profile's period, integrated at the default's RK4 sub-step (0.5 ms) or finer: the stiffest
   // parts of the model (the end stops) are stable only up to it (docs/simulation.md).
-  const double substep_s = device::IntegratorParams{}.period_s / device::IntegratorParams{}.substeps;
+  const double substep_s =
+      device::IntegratorParams{}.period_s / device::IntegratorParams{}.substeps;
   sim.integrator.period_s = r.profile.control_period_s;
   sim.integrator.substeps =
       std::max(1, static_cast<int>(std::ceil(r.profile.control_period_s / substep_s - 1e-9)));

@@ -13,8 +13,10 @@ struct Named {
   std::string_view name;
 };
 
-constexpr std::array<Named<RunMode>, 4> kModes{
-    {{RunMode::kPassive, "passive"}, {RunMode::kPatient, "patient"}, {RunMode::kRobot, "robot"}, {RunMode::kAssist, "assist"}}};
+constexpr std::array<Named<RunMode>, 4> kModes{{{RunMode::kPassive, "passive"},
+                                                {RunMode::kPatient, "patient"},
+                                                {RunMode::kRobot, "robot"},
+                                                {RunMode::kAssist, "assist"}}};
 // The scenarios by core's names, and the CLI's older spellings of two of them.
 constexpr std::array<Named<PatientKind>, 7> kPatients{{{PatientKind::kNobody, "none"},
                                                        {PatientKind::kRelaxedArm, "relaxed"},
@@ -23,10 +25,11 @@ constexpr std::array<Named<PatientKind>, 7> kPatients{{{PatientKind::kNobody, "n
                                                        {PatientKind::kCooperative, "cooperative"},
                                                        {PatientKind::kResisting, "resisting"},
                                                        {PatientKind::kSpasm, "spasm"}}};
-constexpr std::array<Named<PneumaticsKind>, 4> kPneumatics{{{PneumaticsKind::kLowFrequency, "lowfreq"},
-                                                            {PneumaticsKind::kBalance, "balance"},
-                                                            {PneumaticsKind::kFixed, "fixed"},
-                                                            {PneumaticsKind::kOff, "off"}}};
+constexpr std::array<Named<PneumaticsKind>, 4> kPneumatics{
+    {{PneumaticsKind::kLowFrequency, "lowfreq"},
+     {PneumaticsKind::kBalance, "balance"},
+     {PneumaticsKind::kFixed, "fixed"},
+     {PneumaticsKind::kOff, "off"}}};
 
 template <typename E, std::size_t N>
 std::optional<E> lookup(const std::array<Named<E>, N>& table, std::string_view name) {
@@ -37,7 +40,8 @@ std::optional<E> lookup(const std::array<Named<E>, N>& table, std::string_view n
 }
 
 PatientKind patientOf(const RunRequest& r) {
-  return r.patient.value_or(r.mode == RunMode::kRobot ? PatientKind::kRelaxedArm : PatientKind::kActive);
+  return r.patient.value_or(r.mode == RunMode::kRobot ? PatientKind::kRelaxedArm
+                                                      : PatientKind::kActive);
 }
 
 core::TrajectorySpec sweepOf(const RunRequest& r) {
@@ -57,8 +61,12 @@ core::TrajectorySpec sweepOf(const RunRequest& r) {
 }  // namespace
 
 std::optional<RunMode> parseRunMode(std::string_view name) { return lookup(kModes, name); }
-std::optional<PatientKind> parsePatientKind(std::string_view name) { return lookup(kPatients, name); }
-std::optional<PneumaticsKind> parsePneumaticsKind(std::string_view name) { return lookup(kPneumatics, name); }
+std::optional<PatientKind> parsePatientKind(std::string_view name) {
+  return lookup(kPatients, name);
+}
+std::optional<PneumaticsKind> parsePneumaticsKind(std::string_view name) {
+  return lookup(kPneumatics, name);
+}
 std::string_view runModeName(RunMode mode) {
   for (const auto& entry : kModes) {
     if (entry.value == mode) return entry.name;
@@ -92,7 +100,9 @@ core::ControllerConfig controllerConfigFor(const RunRequest& r) {
   const auto pneumatics = r.pneumatics.value_or(PneumaticsKind::kLowFrequency);
   c.pneumatic.cocontraction_kpa = r.cocontraction_kpa.value_or(c.pneumatic.cocontraction_kpa);
   switch (pneumatics) {
-    case PneumaticsKind::kLowFrequency: c.pneumatic.mode = core::PneumaticMode::kLowFrequency; break;
+    case PneumaticsKind::kLowFrequency:
+      c.pneumatic.mode = core::PneumaticMode::kLowFrequency;
+      break;
     case PneumaticsKind::kBalance:
       c.pneumatic.mode = core::PneumaticMode::kGravityBalance;
       c.pneumatic.balance_q0_rad = c.trajectory.q0_rad;

@@ -36,21 +36,21 @@ struct RunRequest {
   double duration_s = 10.0;
   std::uint64_t seed = 1;
   bool realtime = false;
-  std::optional<PatientKind> patient;   ///< default: relaxed arm for robot, active otherwise
-  std::optional<double> patient_lag_s;       ///< cooperative: how late they go with the device
-  std::optional<double> patient_weakness;    ///< 0 full strength .. 1 none
-  std::optional<double> spasm_start_s;       ///< spasm: when it starts (plant time)
-  std::optional<double> spasm_torque_nm;     ///< spasm: its torque (sign: direction)
+  std::optional<PatientKind> patient;      ///< default: relaxed arm for robot, active otherwise
+  std::optional<double> patient_lag_s;     ///< cooperative: how late they go with the device
+  std::optional<double> patient_weakness;  ///< 0 full strength .. 1 none
+  std::optional<double> spasm_start_s;     ///< spasm: when it starts (plant time)
+  std::optional<double> spasm_torque_nm;   ///< spasm: its torque (sign: direction)
   std::optional<double> spasm_duration_s;
   std::optional<double> stiffness_nm_per_rad;
   std::optional<double> damping_nms_per_rad;
-  std::optional<double> q0_rad;          ///< default 235 deg
-  std::optional<double> qm_rad;          ///< default 40 deg (robot), 55 deg (others)
-  std::optional<double> omega_max_rad_s; ///< default 6 rad/s
-  double sweep_start_s = 1.0;            ///< plant time the sweep starts (the paper: t = 1 s)
-  double sweep_duration_s = 5.0;         ///< the paper: t = 1..6 s
-  double sweep_fade_in_s = 1.0;          ///< amplitude fade-in: the motion starts at rest
-  double sweep_fade_out_s = 1.0;         ///< amplitude fade-out after the sweep: it ends at q0 at rest
+  std::optional<double> q0_rad;           ///< default 235 deg
+  std::optional<double> qm_rad;           ///< default 40 deg (robot), 55 deg (others)
+  std::optional<double> omega_max_rad_s;  ///< default 6 rad/s
+  double sweep_start_s = 1.0;             ///< plant time the sweep starts (the paper: t = 1 s)
+  double sweep_duration_s = 5.0;          ///< the paper: t = 1..6 s
+  double sweep_fade_in_s = 1.0;           ///< amplitude fade-in: the motion starts at rest
+  double sweep_fade_out_s = 1.0;  ///< amplitude fade-out after the sweep: it ends at q0 at rest
   std::optional<PneumaticsKind> pneumatics;
   std::optional<double> pa_kpa;
   std::optional<double> pb_kpa;
@@ -73,7 +73,8 @@ core::ControllerConfig controllerConfigFor(const RunRequest& request);
 /// settings, the simulated patient (following the sweep), the start (the paper's pa = 10 kPa,
 /// pb = 0 for the passive drives), the velocity limit, the clock and the duration. `profile`,
 /// `profile_text` and `profile_source` as loaded. Not recorded (the caller sets request.record).
-core::SessionRequest sessionRequestFor(const RunRequest& request, const core::DeviceProfile& profile,
-                                       std::string profile_text, std::string profile_source);
+core::SessionRequest sessionRequestFor(const RunRequest& request,
+                                       const core::DeviceProfile& profile, std::string profile_text,
+                                       std::string profile_source);
 
 }  // namespace hybridarm::app

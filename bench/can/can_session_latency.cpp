@@ -11,12 +11,12 @@
 
 #include "app/session/device_plant_factory.h"
 #include "app/session/run_request.h"
-#include "core/session/device_safety_rules.h"
-#include "core/session/event_pump.h"
-#include "core/session/therapy_session.h"
 #include "core/model/units.h"
 #include "core/rt/headless_run.h"
 #include "core/rt/latency_stats.h"
+#include "core/session/device_safety_rules.h"
+#include "core/session/event_pump.h"
+#include "core/session/therapy_session.h"
 #include "device/can/emulation/emulated_can_plant.h"
 
 namespace {
@@ -81,8 +81,8 @@ int main(int argc, char** argv) {
   const core::SessionRequest sr =
       app::sessionRequestFor(r, profile, std::string(core::defaultProfileText()), "built-in");
   auto can = device::can::makeEmulatedCanPlant(profile, app::makeSimulation(sr));
-  const auto handler = core::makeTherapyHandler(
-      sr, core::sessionSafetyLimits(profile, sr.device, sr.safety), 0);
+  const auto handler =
+      core::makeTherapyHandler(sr, core::sessionSafetyLimits(profile, sr.device, sr.safety), 0);
   TimedPlant plant(*can);
   core::HeadlessRunOptions o;
   o.duration_s = duration;

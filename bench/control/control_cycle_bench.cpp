@@ -20,7 +20,15 @@ void BM_TherapyCycleRobotInCharge(benchmark::State& state) {
   config.stiffness_nm_per_rad = 300.0;
   config.damping_nms_per_rad = 10.0;
   config.use_arm_load = true;
-  config.trajectory = {TrajectoryKind::kSweep, degToRad(235.0), degToRad(40.0), 1.0, 6.0, 5.0, degToRad(235.0), 0.0, 1.0};
+  config.trajectory = {TrajectoryKind::kSweep,
+                       degToRad(235.0),
+                       degToRad(40.0),
+                       1.0,
+                       6.0,
+                       5.0,
+                       degToRad(235.0),
+                       0.0,
+                       1.0};
   TherapyHandlerOptions options;
   options.start_on_session_start = true;
   TherapyHandler handler(profile, config, defaultSafetyLimits(j2), 1e-3, options);
@@ -46,7 +54,8 @@ void BM_TherapyCycleRobotInCharge(benchmark::State& state) {
     frame.joints[0].pb_kpa = 350.0 + 5.0 * std::sin(3.0 * t);
     frame.joints[0].motor_torque_actual_nm = out.joints[0].motor_torque_nm;
     frame.joints[0].motor_velocity_rad_s = 20.0 * 0.3 * std::cos(t);
-    frame.joints[0].drive_state = out.joints[0].enable ? DriveState::kEnabled : DriveState::kDisabled;
+    frame.joints[0].drive_state =
+        out.joints[0].enable ? DriveState::kEnabled : DriveState::kDisabled;
     in.cycle = cycle;
     in.loop_time_ns = frame.timestamp_ns;
     out = CommandFrame{};

@@ -12,9 +12,9 @@ double HarmonicSweep::omega(double t_s) const {
 JointKinematics HarmonicSweep::at(double t_s) const {
   const double w = omega(t_s);
   JointKinematics k;
-  k.q_rad = qm_rad * std::sin(w * t_s) + q0_rad;           // (6)
-  k.qd_rad_s = qm_rad * w * std::cos(w * t_s);             // (7)
-  k.qdd_rad_s2 = -w * w * (k.q_rad - q0_rad);              // (8)
+  k.q_rad = qm_rad * std::sin(w * t_s) + q0_rad;  // (6)
+  k.qd_rad_s = qm_rad * w * std::cos(w * t_s);    // (7)
+  k.qdd_rad_s2 = -w * w * (k.q_rad - q0_rad);     // (8)
   return k;
 }
 

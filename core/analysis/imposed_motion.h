@@ -7,9 +7,9 @@
 namespace hybridarm::core {
 
 struct HarmonicSweep {
-  double q0_rad = 0.0;             ///< q0, centre of the motion
-  double qm_rad = 0.0;             ///< qm, amplitude
-  double t_start_s = 1.0;          ///< the paper: t = [1 .. 6] s
+  double q0_rad = 0.0;     ///< q0, centre of the motion
+  double qm_rad = 0.0;     ///< qm, amplitude
+  double t_start_s = 1.0;  ///< the paper: t = [1 .. 6] s
   double t_end_s = 6.0;
   double omega_start_rad_s = 1.0;  ///< the paper: omega = [1 .. 6] rad/s
   double omega_end_rad_s = 6.0;
@@ -24,9 +24,7 @@ struct HarmonicSweep {
   [[nodiscard]] JointKinematics at(double t_s) const;
 
   /// The bundles' mounting used by the paper's simulations: q_max = q0 + qm, q_min = q0 - qm.
-  [[nodiscard]] BundleMounting paperMounting() const {
-    return {q0_rad - qm_rad, q0_rad + qm_rad};
-  }
+  [[nodiscard]] BundleMounting paperMounting() const { return {q0_rad - qm_rad, q0_rad + qm_rad}; }
 };
 
 }  // namespace hybridarm::core

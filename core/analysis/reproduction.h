@@ -18,8 +18,8 @@ enum class TherapyMode { kPatientInCharge, kRobotInCharge };
 struct SimulationCase {
   TherapyMode mode = TherapyMode::kPatientInCharge;
   LoadParams load;
-  double c = 1.0;           ///< efficiency function C, fixed for the run as the paper does
-  double gear_ratio = 20.0; ///< n
+  double c = 1.0;            ///< efficiency function C, fixed for the run as the paper does
+  double gear_ratio = 20.0;  ///< n
   double pa_kpa = 0.0;
   double pb_kpa = 0.0;
   HarmonicSweep motion;
@@ -42,11 +42,11 @@ std::vector<RunSample> simulateImposedMotion(const JointParams& joint, double gr
                                              const SimulationCase& run, double sample_period_s);
 
 struct Series {
-  std::string symbol;       ///< e.g. "QJm"
-  std::string unit;         ///< e.g. "N m"
-  std::string label;        ///< legend text
+  std::string symbol;  ///< e.g. "QJm"
+  std::string unit;    ///< e.g. "N m"
+  std::string label;   ///< legend text
   std::vector<double> values;
-  bool alternative = false; ///< the labelled alternative configuration, not the printed run
+  bool alternative = false;  ///< the labelled alternative configuration, not the printed run
 };
 
 /// A horizontal line drawn on a figure: a limit or a claim to compare against.
@@ -56,9 +56,9 @@ struct ReferenceLine {
 };
 
 struct Figure {
-  std::string id;           ///< "fig5a" .. "fig10b"
+  std::string id;  ///< "fig5a" .. "fig10b"
   std::string title;
-  std::string y_label;      ///< with unit
+  std::string y_label;  ///< with unit
   std::vector<double> t_s;
   std::vector<double> q_deg;
   std::vector<Series> series;
@@ -66,9 +66,9 @@ struct Figure {
 };
 
 struct Claim {
-  std::string figure;       ///< where the paper makes it
-  std::string statement;    ///< the paper's claim in words
-  std::string series;       ///< the series it is checked on
+  std::string figure;     ///< where the paper makes it
+  std::string statement;  ///< the paper's claim in words
+  std::string series;     ///< the series it is checked on
   bool alternative = false;
   double limit = 0.0;
   double computed_peak = 0.0;  ///< max |value| over the run
@@ -84,7 +84,7 @@ struct ReproductionOptions {
   double patient_pb_kpa = 0.0;
   double robot_pa_kpa = 300.0;
   double robot_pb_kpa = 0.0;
-  bool with_alternatives = true;     ///< add the swapped-bundle configuration beside the printed one
+  bool with_alternatives = true;  ///< add the swapped-bundle configuration beside the printed one
 };
 
 struct Reproduction {

@@ -28,7 +28,8 @@ constexpr std::array<ParamInfo, 6> kParams{{
 }};
 
 const ParamInfo& info(SweepParam p) {
-  return *std::find_if(kParams.begin(), kParams.end(), [p](const ParamInfo& i) { return i.param == p; });
+  return *std::find_if(kParams.begin(), kParams.end(),
+                       [p](const ParamInfo& i) { return i.param == p; });
 }
 
 /// Allowed interval of a parameter, in SI. Pressures up to the bundle's rating, amplitude such that
@@ -36,15 +37,20 @@ const ParamInfo& info(SweepParam p) {
 std::pair<double, double> allowedRange(const JointProfile& joint, SweepParam p) {
   const auto& pn = joint.params.pneumatics;
   switch (p) {
-    case SweepParam::kGearRatio: return {1.0, 500.0};
-    case SweepParam::kPa: return {0.0, pn.bundle_a.max_pressure_kpa};
-    case SweepParam::kPb: return {0.0, pn.bundle_b.max_pressure_kpa};
+    case SweepParam::kGearRatio:
+      return {1.0, 500.0};
+    case SweepParam::kPa:
+      return {0.0, pn.bundle_a.max_pressure_kpa};
+    case SweepParam::kPb:
+      return {0.0, pn.bundle_b.max_pressure_kpa};
     case SweepParam::kQm: {
       const double cmax = std::min(pn.bundle_a.max_contraction_m, pn.bundle_b.max_contraction_m);
       return {1e-6, std::min(degToRad(90.0), cmax / (2.0 * joint.params.geometry.pulley_radius_m))};
     }
-    case SweepParam::kQ0: return {0.0, degToRad(360.0)};
-    case SweepParam::kOmegaMax: return {1.0, 50.0};
+    case SweepParam::kQ0:
+      return {0.0, degToRad(360.0)};
+    case SweepParam::kOmegaMax:
+      return {1.0, 50.0};
   }
   return {0.0, 0.0};
 }
@@ -55,12 +61,24 @@ double toDisplay(SweepParam p, double si) {
 
 void apply(SimulationCase& run, SweepParam p, double v) {
   switch (p) {
-    case SweepParam::kGearRatio: run.gear_ratio = v; break;
-    case SweepParam::kPa: run.pa_kpa = v; break;
-    case SweepParam::kPb: run.pb_kpa = v; break;
-    case SweepParam::kQm: run.motion.qm_rad = v; break;
-    case SweepParam::kQ0: run.motion.q0_rad = v; break;
-    case SweepParam::kOmegaMax: run.motion.omega_end_rad_s = v; break;
+    case SweepParam::kGearRatio:
+      run.gear_ratio = v;
+      break;
+    case SweepParam::kPa:
+      run.pa_kpa = v;
+      break;
+    case SweepParam::kPb:
+      run.pb_kpa = v;
+      break;
+    case SweepParam::kQm:
+      run.motion.qm_rad = v;
+      break;
+    case SweepParam::kQ0:
+      run.motion.q0_rad = v;
+      break;
+    case SweepParam::kOmegaMax:
+      run.motion.omega_end_rad_s = v;
+      break;
   }
 }
 
@@ -79,21 +97,24 @@ double sweepParamToSi(SweepParam p, double display_value) {
   return sweepParamDisplayUnit(p) == "deg" ? degToRad(display_value) : display_value;
 }
 
-std::vector<SweepRow> runSweep(const JointProfile& joint, double gravity_m_s2, const SweepRequest& req) {
+std::vector<SweepRow> runSweep(const JointProfile& joint, double gravity_m_s2,
+                               const SweepRequest& req) {
   const std::string name(sweepParamName(req.param));
   const std::string unit(sweepParamDisplayUnit(req.param));
   if (!std::isfinite(req.from_si) || !std::isfinite(req.to_si)) {
     throw std::invalid_argument("--from and --to must be finite numbers");
   }
   if (req.from_si > req.to_si) throw std::invalid_argument("--from must not be greater than --to");
-  if (req.steps < 2) throw std::invalid_argument("--steps must be at least 2, got " + std::to_string(req.steps));
-  if (req.steps > 10000) throw std::invalid_argument("--steps must be at most 10000, got " + std::to_string(req.steps));
+  if (req.steps < 2)
+    throw std::invalid_argument("--steps must be at least 2, got " + std::to_string(req.steps));
+  if (req.steps > 10000)
+    throw std::invalid_argument("--steps must be at most 10000, got " + std::to_string(req.steps));
   const auto [lo, hi] = allowedRange(joint, req.param);
   if (req.from_si < lo || req.to_si > hi) {
     std::ostringstream msg;
-    msg << name << " must lie in [" << toDisplay(req.param, lo) << ", " << toDisplay(req.param, hi) << "]"
-        << (unit.empty() ? "" : " " + unit) << ", got [" << toDisplay(req.param, req.from_si) << ", "
-        << toDisplay(req.param, req.to_si) << "]";
+    msg << name << " must lie in [" << toDisplay(req.param, lo) << ", " << toDisplay(req.param, hi)
+        << "]" << (unit.empty() ? "" : " " + unit) << ", got [" << toDisplay(req.param, req.from_si)
+        << ", " << toDisplay(req.param, req.to_si) << "]";
     throw std::invalid_argument(msg.str());
   }
   const auto& dt = joint.params.drive_train;
@@ -105,7 +126,8 @@ std::vector<SweepRow> runSweep(const JointProfile& joint, double gravity_m_s2, c
                              ? paperPatientInChargeCase(joint, dt.gearRatio())
                              : paperRobotInChargeCase(joint);
     apply(run, req.param, v);
-    const auto samples = simulateImposedMotion(joint.params, gravity_m_s2, run, 1.0 / req.sample_rate_hz);
+    const auto samples =
+        simulateImposedMotion(joint.params, gravity_m_s2, run, 1.0 / req.sample_rate_hz);
     SweepRow row;
     row.value_si = v;
     for (const auto& s : samples) {

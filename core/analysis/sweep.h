@@ -24,26 +24,27 @@ struct SweepRequest {
   SweepParam param = SweepParam::kGearRatio;
   double from_si = 0.0;  ///< in SI (rad for angles, kPa for pressures)
   double to_si = 0.0;
-  int steps = 2;         ///< number of values, from and to included
+  int steps = 2;  ///< number of values, from and to included
   TherapyMode mode = TherapyMode::kPatientInCharge;
   double sample_rate_hz = 1000.0;
 };
 
 struct SweepRow {
   double value_si = 0.0;
-  double peak_qh_nm = 0.0;        ///< max |Qh| (14): interaction with passive drives
-  double peak_qe_nm = 0.0;        ///< max |Qe| (15): electric command at the joint
-  double peak_qm_nm = 0.0;        ///< max |Qm| (16): at the motor axis
-  double peak_gearhead_nm = 0.0;  ///< max |Qm| x gearhead ratio x eta at the gearhead output
-  bool motor_nominal_holds = false;   ///< peak Qm <= motor nominal torque
-  bool gearhead_holds = false;        ///< peak gearhead output <= its maximum (7 N m)
-  bool interaction_holds = false;     ///< peak Qh <= 1.6 N m (the paper's interaction target)
+  double peak_qh_nm = 0.0;           ///< max |Qh| (14): interaction with passive drives
+  double peak_qe_nm = 0.0;           ///< max |Qe| (15): electric command at the joint
+  double peak_qm_nm = 0.0;           ///< max |Qm| (16): at the motor axis
+  double peak_gearhead_nm = 0.0;     ///< max |Qm| x gearhead ratio x eta at the gearhead output
+  bool motor_nominal_holds = false;  ///< peak Qm <= motor nominal torque
+  bool gearhead_holds = false;       ///< peak gearhead output <= its maximum (7 N m)
+  bool interaction_holds = false;    ///< peak Qh <= 1.6 N m (the paper's interaction target)
 };
 
 inline constexpr double kInteractionTargetNm = 1.6;
 
 /// Validates the request against the parameter's physical range and the profile, then runs one
 /// simulation per value. Throws std::invalid_argument with a message naming the problem.
-std::vector<SweepRow> runSweep(const JointProfile& joint, double gravity_m_s2, const SweepRequest& request);
+std::vector<SweepRow> runSweep(const JointProfile& joint, double gravity_m_s2,
+                               const SweepRequest& request);
 
 }  // namespace hybridarm::core

@@ -2,8 +2,11 @@
 
 namespace hybridarm::core {
 
-ControlFacade::ControlFacade(Plant& plant, TherapyHandler& handler, const ControlLoopOptions& options)
-    : handler_(handler), loop_(plant, handler, options), period_s_(1.0 / options.rate_hz),
+ControlFacade::ControlFacade(Plant& plant, TherapyHandler& handler,
+                             const ControlLoopOptions& options)
+    : handler_(handler),
+      loop_(plant, handler, options),
+      period_s_(1.0 / options.rate_hz),
       last_config_(handler.controller().config()) {}
 
 ControlFacade::~ControlFacade() { stopLoop(); }
@@ -35,7 +38,8 @@ std::optional<std::string> ControlFacade::checkConfig(const ControllerConfig& co
 
 std::optional<std::string> ControlFacade::applyConfig(const ControllerConfig& config) {
   if (auto why = handler_.submitConfig(config)) return why;
-  if (!post(TherapyCommand::kApplyConfig)) return std::string("the control loop's command queue is full; try again");
+  if (!post(TherapyCommand::kApplyConfig))
+    return std::string("the control loop's command queue is full; try again");
   last_config_ = config;
   return std::nullopt;
 }

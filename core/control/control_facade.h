@@ -24,8 +24,8 @@ namespace hybridarm::core {
 /// own counters.
 struct FacadeStatus {
   bool loop_running = false;
-  LoopStatus loop;                 ///< cycles, overruns, latency, real-time grants, drops
-  bool have_sample = false;        ///< at least one telemetry sample arrived
+  LoopStatus loop;           ///< cycles, overruns, latency, real-time grants, drops
+  bool have_sample = false;  ///< at least one telemetry sample arrived
   SupervisorState supervisor_state = SupervisorState::kDisabled;
   FaultCode fault = FaultCode::kNone;
   std::uint32_t active_limits = 0;
@@ -72,7 +72,9 @@ class ControlFacade {
   [[nodiscard]] FacadeStatus status() const;
 
   /// The recorder's ring (core/store attaches its recorder thread to it).
-  [[nodiscard]] SpscRing<TelemetrySample>& recorderRing() noexcept { return loop_.telemetry(TelemetryChannel::kRecorder); }
+  [[nodiscard]] SpscRing<TelemetrySample>& recorderRing() noexcept {
+    return loop_.telemetry(TelemetryChannel::kRecorder);
+  }
   /// The handler's black box, frozen after a fault (consumer side).
   [[nodiscard]] BlackBox& blackBox() noexcept { return handler_.blackBox(); }
   [[nodiscard]] const JointProfile& joint() const noexcept { return handler_.joint(); }

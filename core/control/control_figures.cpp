@@ -19,7 +19,8 @@ void ControlFiguresAccumulator::add(const TelemetrySample& s) noexcept {
   ++f_.samples;
   f_.q_min_rad = std::min(f_.q_min_rad, q);
   f_.q_max_rad = std::max(f_.q_max_rad, q);
-  const double qh = s.sensors.truth_valid ? s.sensors.truth[joint_].interaction_torque_nm : out.qh_estimate_nm;
+  const double qh =
+      s.sensors.truth_valid ? s.sensors.truth[joint_].interaction_torque_nm : out.qh_estimate_nm;
   f_.qh_from_truth = f_.qh_from_truth && s.sensors.truth_valid;
   f_.peak_qh_nm = std::max(f_.peak_qh_nm, std::abs(qh));
   sum_qh2_ += qh * qh;
@@ -33,7 +34,8 @@ void ControlFiguresAccumulator::add(const TelemetrySample& s) noexcept {
   sum_qm2_ += qm * qm;
   if (s.command.joints[joint_].enable && s.outputs.supervisor_state == SupervisorState::kRunning) {
     ++f_.driven_samples;
-    if (out.phase == static_cast<std::uint32_t>(ControllerPhase::kFollowing)) {  // not ramp or approach
+    if (out.phase ==
+        static_cast<std::uint32_t>(ControllerPhase::kFollowing)) {  // not ramp or approach
       ++f_.following_samples;
       const double err = q - out.target_q_rad;
       f_.peak_tracking_error_rad = std::max(f_.peak_tracking_error_rad, std::abs(err));
@@ -49,7 +51,9 @@ void ControlFiguresAccumulator::add(const TelemetrySample& s) noexcept {
 
 ControlFigures ControlFiguresAccumulator::figures() const noexcept {
   ControlFigures f = f_;
-  const auto rms = [](double sum, std::uint64_t n) { return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0; };
+  const auto rms = [](double sum, std::uint64_t n) {
+    return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+  };
   f.rms_qh_nm = rms(sum_qh2_, f.samples);
   f.rms_qh_free_nm = rms(sum_qh2_free_, f.free_samples);
   f.rms_motor_torque_nm = rms(sum_qm2_, f.samples);

@@ -13,19 +13,19 @@ namespace hybridarm::core {
 
 struct ControlFigures {
   std::uint64_t samples = 0;
-  std::uint64_t driven_samples = 0;   ///< samples in which the controller drove the joint
+  std::uint64_t driven_samples = 0;     ///< samples in which the controller drove the joint
   std::uint64_t following_samples = 0;  ///< driven and on the trajectory (tracking is measured)
-  bool qh_from_truth = true;          ///< Qh from the simulation's truth, else the estimate
-  double peak_qh_nm = 0.0;            ///< max |Qh|
+  bool qh_from_truth = true;            ///< Qh from the simulation's truth, else the estimate
+  double peak_qh_nm = 0.0;              ///< max |Qh|
   double rms_qh_nm = 0.0;
-  std::uint64_t free_samples = 0;     ///< samples inside the free range (no wall, no end stop)
-  double peak_qh_free_nm = 0.0;       ///< max |Qh| inside the free range: the transparency figure
+  std::uint64_t free_samples = 0;  ///< samples inside the free range (no wall, no end stop)
+  double peak_qh_free_nm = 0.0;    ///< max |Qh| inside the free range: the transparency figure
   double rms_qh_free_nm = 0.0;
   double peak_tracking_error_rad = 0.0;  ///< max |q - q_target| while following the trajectory
   double rms_tracking_error_rad = 0.0;
   double peak_motor_torque_nm = 0.0;  ///< max |Qm| commanded
   double rms_motor_torque_nm = 0.0;
-  double rms_qp_nm = 0.0;             ///< Qp on the measurements while driven
+  double rms_qp_nm = 0.0;  ///< Qp on the measurements while driven
   double rms_qe_nm = 0.0;
   /// <Qp, Q> / <Q, Q> over the driven samples, Q = Qp + Qe: the share of the joint torque's mean
   /// square the pneumatic drive carries; with the electric share it sums to 1 (either may be

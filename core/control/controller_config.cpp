@@ -12,7 +12,8 @@ std::optional<std::string> outside(std::string_view field, double value, double 
                                    std::string_view unit) {
   if (std::isfinite(value) && value >= lo && value <= hi) return std::nullopt;
   std::ostringstream s;
-  s << field << " = " << value << " is outside the allowed range [" << lo << ", " << hi << "] " << unit;
+  s << field << " = " << value << " is outside the allowed range [" << lo << ", " << hi << "] "
+    << unit;
   return s.str();
 }
 
@@ -24,14 +25,16 @@ std::optional<std::string> checkTrajectory(const TrajectorySpec& t, const JointP
     return outside(field, radToDeg(q_rad), lo, hi, "deg (the joint's range)");
   };
   switch (t.kind) {
-    case TrajectoryKind::kHold: return in_range("hold position", t.q_from_rad);
+    case TrajectoryKind::kHold:
+      return in_range("hold position", t.q_from_rad);
     case TrajectoryKind::kMinimumJerk:
       if (auto e = in_range("move start", t.q_from_rad)) return e;
       if (auto e = in_range("move target", t.q_to_rad)) return e;
       return outside("move duration", t.duration_s, 0.05, 3600.0, "s");
     case TrajectoryKind::kHarmonic:
     case TrajectoryKind::kSweep:
-      if (auto e = outside("amplitude qm", radToDeg(t.qm_rad), 0.0, 0.5 * (hi - lo), "deg")) return e;
+      if (auto e = outside("amplitude qm", radToDeg(t.qm_rad), 0.0, 0.5 * (hi - lo), "deg"))
+        return e;
       if (auto e = in_range("lowest angle q0 - qm", t.q0_rad - t.qm_rad)) return e;
       if (auto e = in_range("highest angle q0 + qm", t.q0_rad + t.qm_rad)) return e;
       if (auto e = outside("frequency", t.omega_start_rad_s, 0.01, 12.0, "rad/s")) return e;
@@ -49,23 +52,32 @@ std::optional<std::string> checkTrajectory(const TrajectorySpec& t, const JointP
 
 std::string_view controlModeName(ControlMode m) {
   switch (m) {
-    case ControlMode::kPatientInCharge: return "patient";
-    case ControlMode::kRobotInCharge: return "robot";
-    case ControlMode::kAssistResist: return "assist";
+    case ControlMode::kPatientInCharge:
+      return "patient";
+    case ControlMode::kRobotInCharge:
+      return "robot";
+    case ControlMode::kAssistResist:
+      return "assist";
   }
   return "?";
 }
 
-std::optional<std::string> checkControllerConfig(const ControllerConfig& c, const JointProfile& joint) {
-  const double kd_max = c.mode == ControlMode::kPatientInCharge ? kPatientInChargeMaxStiffness : kMaxStiffness;
+std::optional<std::string> checkControllerConfig(const ControllerConfig& c,
+                                                 const JointProfile& joint) {
+  const double kd_max =
+      c.mode == ControlMode::kPatientInCharge ? kPatientInChargeMaxStiffness : kMaxStiffness;
   if (auto e = outside("stiffness Kd", c.stiffness_nm_per_rad, 0.0, kd_max, "N m/rad")) return e;
-  if (auto e = outside("damping Bd", c.damping_nms_per_rad, 0.0, kMaxDamping, "N m s/rad")) return e;
+  if (auto e = outside("damping Bd", c.damping_nms_per_rad, 0.0, kMaxDamping, "N m s/rad"))
+    return e;
   if (auto e = outside("inertia compensation", c.inertia_compensation, 0.0, 1.0, "")) return e;
   if (auto e = outside("blend time", c.blend_time_s, 0.01, 5.0, "s")) return e;
   if (auto e = outside("approach speed", c.approach_speed_rad_s, 0.05, 2.0, "rad/s")) return e;
-  if (auto e = outside("resistive viscosity", c.resist.viscous_nms_per_rad, 0.0, 20.0, "N m s/rad")) return e;
+  if (auto e = outside("resistive viscosity", c.resist.viscous_nms_per_rad, 0.0, 20.0, "N m s/rad"))
+    return e;
   if (auto e = outside("resistive torque", c.resist.constant_nm, 0.0, 10.0, "N m")) return e;
-  if (auto e = outside("resistive velocity band", c.resist.velocity_band_rad_s, 0.001, 1.0, "rad/s")) return e;
+  if (auto e =
+          outside("resistive velocity band", c.resist.velocity_band_rad_s, 0.001, 1.0, "rad/s"))
+    return e;
   const auto& pn = joint.params.pneumatics;
   const double p_max = std::min(pn.bundle_a.max_pressure_kpa, pn.bundle_b.max_pressure_kpa);
   const auto& p = c.pneumatic;
@@ -75,12 +87,14 @@ std::optional<std::string> checkControllerConfig(const ControllerConfig& c, cons
   if (auto e = outside("pa", p.pa_kpa, 0.0, pn.bundle_a.max_pressure_kpa, "kPa")) return e;
   if (auto e = outside("pb", p.pb_kpa, 0.0, pn.bundle_b.max_pressure_kpa, "kPa")) return e;
   if (p.mode == PneumaticMode::kGravityBalance) {
-    if (auto e = outside("balance position q0", radToDeg(p.balance_q0_rad), radToDeg(joint.params.geometry.range_min_rad),
+    if (auto e = outside("balance position q0", radToDeg(p.balance_q0_rad),
+                         radToDeg(joint.params.geometry.range_min_rad),
                          radToDeg(joint.params.geometry.range_max_rad), "deg")) {
       return e;
     }
   }
-  if (c.mode != ControlMode::kPatientInCharge || c.stiffness_nm_per_rad > 0.0) return checkTrajectory(c.trajectory, joint);
+  if (c.mode != ControlMode::kPatientInCharge || c.stiffness_nm_per_rad > 0.0)
+    return checkTrajectory(c.trajectory, joint);
   return std::nullopt;
 }
 

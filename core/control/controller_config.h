@@ -41,9 +41,9 @@ struct PneumaticConfig {
 };
 
 struct ResistiveLoad {
-  double viscous_nms_per_rad = 0.0;  ///< torque -B q' against the patient's motion
-  double constant_nm = 0.0;          ///< a constant torque against the motion (smoothed at rest)
-  double velocity_band_rad_s = 0.05; ///< tanh smoothing of the constant torque's sign
+  double viscous_nms_per_rad = 0.0;   ///< torque -B q' against the patient's motion
+  double constant_nm = 0.0;           ///< a constant torque against the motion (smoothed at rest)
+  double velocity_band_rad_s = 0.05;  ///< tanh smoothing of the constant torque's sign
 };
 
 struct ControllerConfig {
@@ -52,7 +52,7 @@ struct ControllerConfig {
   double damping_nms_per_rad = 0.0;   ///< Bd: the damping the paper omits (docs/control.md)
   TrajectorySpec trajectory;          ///< the target motion (robot in charge, assist/resist)
   ResistiveLoad resist;               ///< assist/resist only
-  bool use_arm_load = false;          ///< model the exoskeleton + arm (true) or the exoskeleton alone
+  bool use_arm_load = false;  ///< model the exoskeleton + arm (true) or the exoskeleton alone
   double inertia_compensation = 1.0;  ///< share of QJm + QJl compensated in Qf, 0..1
   PneumaticConfig pneumatic;
   double blend_time_s = 0.5;          ///< bumpless transfer of a mode or parameter change
@@ -72,6 +72,7 @@ inline constexpr double kMaxDamping = 50.0;                  ///< N m s/rad
 
 /// The first problem with a configuration for this joint, as a sentence naming the field, its value
 /// and the allowed range (the UI shows it beside the field); nullopt when it can be applied.
-std::optional<std::string> checkControllerConfig(const ControllerConfig& config, const JointProfile& joint);
+std::optional<std::string> checkControllerConfig(const ControllerConfig& config,
+                                                 const JointProfile& joint);
 
 }  // namespace hybridarm::core

@@ -37,15 +37,16 @@ HybridController::HybridController(const JointProfile& joint, double gravity_m_s
 
 void HybridController::refreshLoad() noexcept {
   load_ = config_.use_arm_load ? loads_.exoskeleton_with_arm : loads_.exoskeleton;
-  lowpass_alpha_ = 1.0 - std::exp(-2.0 * std::numbers::pi * config_.pneumatic.lowpass_hz * period_s_);
-  balance_ = balanceGravity(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_, load_, gravity_m_s2_,
-                            config_.pneumatic.balance_q0_rad, config_.pneumatic.cocontraction_kpa);
+  lowpass_alpha_ =
+      1.0 - std::exp(-2.0 * std::numbers::pi * config_.pneumatic.lowpass_hz * period_s_);
+  balance_ = balanceGravity(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_, load_,
+                            gravity_m_s2_, config_.pneumatic.balance_q0_rad,
+                            config_.pneumatic.cocontraction_kpa);
 }
 
 bool HybridController::configure(const ControllerConfig& config) noexcept {
   if (!std::isfinite(config.blend_time_s) || config.blend_time_s <= 0.0) return false;
-  const bool new_motion = config.mode != config_.mode ||
-                          !(config.trajectory == config_.trajectory);
+  const bool new_motion = config.mode != config_.mode || !(config.trajectory == config_.trajectory);
   config_ = config;
   refreshLoad();
   if (new_motion) restartTrajectory(estimator_.estimate().q_rad);
@@ -59,8 +60,8 @@ void HybridController::start(const JointSensors& measured) noexcept {
   loop_b_.reset();
   setpoint_a_kpa_ = measured.pa_kpa;
   setpoint_b_kpa_ = measured.pb_kpa;
-  lowpass_q_nm_ = pneumaticTorque(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_, measured.pa_kpa,
-                                  measured.pb_kpa, measured.q_rad)
+  lowpass_q_nm_ = pneumaticTorque(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_,
+                                  measured.pa_kpa, measured.pb_kpa, measured.q_rad)
                       .torque_nm;
   restartTrajectory(measured.q_rad);
   yielding_ = false;
@@ -94,7 +95,9 @@ void HybridController::restartTrajectory(double from_q_rad) noexcept {
   trajectory_t_s_ = 0.0;
   const double start = evaluateTrajectory(config_.trajectory, 0.0).q_rad;
   approaching_ = std::abs(start - from_q_rad) > kApproachThresholdRad;
-  if (approaching_) approach_ = minimumJerkMove(from_q_rad, start, config_.approach_speed_rad_s, kApproachMinDurationS);
+  if (approaching_)
+    approach_ =
+        minimumJerkMove(from_q_rad, start, config_.approach_speed_rad_s, kApproachMinDurationS);
 }
 
 HybridController::Reference HybridController::reference() noexcept {
@@ -110,11 +113,13 @@ HybridController::Reference HybridController::reference() noexcept {
 
 double HybridController::feedForward(const JointKinematics& k, double c) const noexcept {
   const auto& dt = joint_.drive_train;
-  const double inertia = motorInertiaTorque(dt, dt.gearRatio(), c, k.qdd_rad_s2) +   // (12)
-                         loadInertiaTorque(load_, k.qdd_rad_s2);                      // (13)
-  const double friction = dt.viscous_friction_nms * k.qd_rad_s +
-                          dt.coulomb_friction_nm * std::tanh(k.qd_rad_s / kFrictionBandRadS);  // (11)
-  return config_.inertia_compensation * inertia + friction + gravityTorque(load_, gravity_m_s2_, k.q_rad);  // (10)
+  const double inertia = motorInertiaTorque(dt, dt.gearRatio(), c, k.qdd_rad_s2) +  // (12)
+                         loadInertiaTorque(load_, k.qdd_rad_s2);                    // (13)
+  const double friction =
+      dt.viscous_friction_nms * k.qd_rad_s +
+      dt.coulomb_friction_nm * std::tanh(k.qd_rad_s / kFrictionBandRadS);  // (11)
+  return config_.inertia_compensation * inertia + friction +
+         gravityTorque(load_, gravity_m_s2_, k.q_rad);  // (10)
 }
 
 void HybridController::updatePneumatics(const JointSensors& measured, double q_command_nm,
@@ -124,8 +129,9 @@ void HybridController::updatePneumatics(const JointSensors& measured, double q_c
   double target_b = p.pb_kpa;
   if (p.mode == PneumaticMode::kLowFrequency) {
     lowpass_q_nm_ += lowpass_alpha_ * (q_command_nm - lowpass_q_nm_);
-    const PressurePair pair = allocatePressures(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_,
-                                                measured.q_rad, lowpass_q_nm_, p.cocontraction_kpa);
+    const PressurePair pair =
+        allocatePressures(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_,
+                          measured.q_rad, lowpass_q_nm_, p.cocontraction_kpa);
     target_a = pair.pa_kpa;
     target_b = pair.pb_kpa;
   } else if (p.mode == PneumaticMode::kGravityBalance) {
@@ -150,7 +156,8 @@ double HybridController::impedanceTorque(const JointEstimate& est, const Referen
   double load_term = 0.0;
   if (config_.mode == ControlMode::kAssistResist && !yielding_) {
     const auto& r = config_.resist;
-    load_term = -(r.viscous_nms_per_rad * est.qd_rad_s + r.constant_nm * std::tanh(est.qd_rad_s / r.velocity_band_rad_s));
+    load_term = -(r.viscous_nms_per_rad * est.qd_rad_s +
+                  r.constant_nm * std::tanh(est.qd_rad_s / r.velocity_band_rad_s));
   }
   return qd_term + load_term;
 }
@@ -177,7 +184,8 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
   const double n = dt.gearRatio();
   const JointEstimate& est = estimator_.update(measured.q_rad);
   const bool tracks = tracking();
-  const Reference ref = tracks ? reference() : Reference{est.q_rad, est.qd_rad_s, est.qdd_rad_s2, false};
+  const Reference ref =
+      tracks ? reference() : Reference{est.q_rad, est.qd_rad_s, est.qdd_rad_s2, false};
   trajectory_t_s_ += period_s_;
 
   // Feed-forward Qf = Qr (9): on the reference when the robot leads the motion, on the estimate
@@ -190,21 +198,23 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
                                : config_.mode == ControlMode::kRobotInCharge
                                    ? JointKinematics{ref.q_rad, ref.qd_rad_s, ref.qdd_rad_s2}
                                    : k_est;
-  const double c_drive = efficiencyFunction(powerFlowDirection(last_qe_nm_, est.qd_rad_s), dt.gearhead_efficiency);
+  const double c_drive =
+      efficiencyFunction(powerFlowDirection(last_qe_nm_, est.qd_rad_s), dt.gearhead_efficiency);
   // (4) Q = Qd + Qf - Qh: the device has no interaction torque sensor, so the Qh term is zero,
   // as in both of the paper's simulated modes (docs/control.md).
   const double q_cmd = blended(impedanceTorque(est, ref, tracks) + feedForward(k_ff, c_drive));
 
   updatePneumatics(measured, q_cmd, command);
-  const double qp = pneumaticTorque(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_, measured.pa_kpa,
-                                    measured.pb_kpa, measured.q_rad)
+  const double qp = pneumaticTorque(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_,
+                                    measured.pa_kpa, measured.pb_kpa, measured.q_rad)
                         .torque_nm;  // (1)-(3) on the measurements
   // (5) Qe = Q - Qp. The enable ramp scales the motor's share only: at the first cycle the drives
   // together still give the Qp the joint had while disabled, so enabling is bumpless.
   ramp_ = std::min(1.0, ramp_ + period_s_ / tuning_.enable_ramp_s);
   const double qe = ramp_ * (q_cmd - qp);
   const double c = efficiencyFunction(powerFlowDirection(qe, est.qd_rad_s), dt.gearhead_efficiency);
-  const double qm = std::clamp(motorTorqueFromJoint(qe, c, n), -motor_limit_nm_, motor_limit_nm_);  // (16)
+  const double qm =
+      std::clamp(motorTorqueFromJoint(qe, c, n), -motor_limit_nm_, motor_limit_nm_);  // (16)
   last_qe_nm_ = qe;
 
   command.enable = true;
@@ -216,19 +226,23 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
   outputs.qm_nm = qm;
   reportModel(measured, k_est, c_drive, qp, outputs);
   ControllerPhase phase = ControllerPhase::kFollowing;
-  if (yielding_) phase = ControllerPhase::kYielded;
-  else if (ramp_ < 1.0 || approaching_) phase = ControllerPhase::kEngaging;
-  else if (ref.finished) phase = ControllerPhase::kFinished;
+  if (yielding_)
+    phase = ControllerPhase::kYielded;
+  else if (ramp_ < 1.0 || approaching_)
+    phase = ControllerPhase::kEngaging;
+  else if (ref.finished)
+    phase = ControllerPhase::kFinished;
   outputs.phase = static_cast<std::uint32_t>(phase);
 }
 
 void HybridController::reportModel(const JointSensors& measured, const JointKinematics& k_est,
-                                   double c_drive, double qp, JointControllerOutputs& outputs) const noexcept {
+                                   double c_drive, double qp,
+                                   JointControllerOutputs& outputs) const noexcept {
   // The model's Qr on the estimate, and Qh estimated as what the model cannot explain.
   const auto& dt = joint_.drive_train;
   const double n = dt.gearRatio();
-  const double c_actual = efficiencyFunction(powerFlowDirection(measured.motor_torque_actual_nm, k_est.qd_rad_s),
-                                             dt.gearhead_efficiency);
+  const double c_actual = efficiencyFunction(
+      powerFlowDirection(measured.motor_torque_actual_nm, k_est.qd_rad_s), dt.gearhead_efficiency);
   const EvaluationConditions cond{n, c_drive, gravity_m_s2_, mounting_, 0.0, 0.0};
   const double qr_model = resistanceTorque(joint_, load_, cond, k_est).total_nm;
   outputs.qr_nm = qr_model;

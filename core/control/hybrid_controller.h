@@ -17,17 +17,17 @@ namespace hybridarm::core {
 
 /// Where the controller stands, reported as JointControllerOutputs::phase.
 enum class ControllerPhase : std::uint32_t {
-  kIdle = 0,        ///< not driving
-  kEngaging = 1,    ///< enable ramp or the approach move to the trajectory's start
-  kFollowing = 2,   ///< on the trajectory (or transparent, patient in charge)
-  kFinished = 3,    ///< past the trajectory's end, holding its final point
-  kYielded = 4,     ///< the interaction reflex made it yield: transparent until a resume (#16)
+  kIdle = 0,       ///< not driving
+  kEngaging = 1,   ///< enable ramp or the approach move to the trajectory's start
+  kFollowing = 2,  ///< on the trajectory (or transparent, patient in charge)
+  kFinished = 3,   ///< past the trajectory's end, holding its final point
+  kYielded = 4,    ///< the interaction reflex made it yield: transparent until a resume (#16)
 };
 
 class HybridController {
  public:
-  HybridController(const JointProfile& joint, double gravity_m_s2, double period_s, const ControllerConfig& config,
-                   const ControllerTuning& tuning = {});
+  HybridController(const JointProfile& joint, double gravity_m_s2, double period_s,
+                   const ControllerConfig& config, const ControllerTuning& tuning = {});
 
   /// Takes a new configuration; the change blends in over config.blend_time_s (bumpless).
   /// The configuration must have passed checkControllerConfig() on the non-real-time side (it
@@ -53,7 +53,8 @@ class HybridController {
   [[nodiscard]] bool tracking() const noexcept;
 
   /// One control period: fills the joint's command and the telemetry outputs.
-  void update(const JointSensors& measured, JointCommand& command, JointControllerOutputs& outputs) noexcept;
+  void update(const JointSensors& measured, JointCommand& command,
+              JointControllerOutputs& outputs) noexcept;
   /// A cycle without fresh sensors while driving: the estimate is predicted and the trajectory's
   /// time advances, so the next update sees one period of motion, not two.
   void coast() noexcept;
@@ -79,7 +80,8 @@ class HybridController {
   /// Qr of the model and the estimate of Qh, into `outputs`.
   void reportModel(const JointSensors& measured, const JointKinematics& k_est, double c_drive,
                    double qp, JointControllerOutputs& outputs) const noexcept;
-  void updatePneumatics(const JointSensors& measured, double q_command_nm, JointCommand& command) noexcept;
+  void updatePneumatics(const JointSensors& measured, double q_command_nm,
+                        JointCommand& command) noexcept;
   void refreshLoad() noexcept;
 
   double last_qd_nm_ = 0.0;  // Qd of the last update

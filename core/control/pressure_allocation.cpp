@@ -47,17 +47,19 @@ PressurePair allocatePressures(const PneumaticDriveParams& drive, double pulley_
 }
 
 PressurePair balanceGravity(const PneumaticDriveParams& drive, double pulley_radius_m,
-                            const BundleMounting& mount, const LoadParams& load, double gravity_m_s2,
-                            double q0_rad, double cocontraction_kpa) {
-  return allocatePressures(drive, pulley_radius_m, mount, q0_rad, gravityTorque(load, gravity_m_s2, q0_rad),
-                           cocontraction_kpa);
+                            const BundleMounting& mount, const LoadParams& load,
+                            double gravity_m_s2, double q0_rad, double cocontraction_kpa) {
+  return allocatePressures(drive, pulley_radius_m, mount, q0_rad,
+                           gravityTorque(load, gravity_m_s2, q0_rad), cocontraction_kpa);
 }
 
-double pneumaticStiffness(const PneumaticDriveParams& drive, double pulley_radius_m, const BundleMounting& mount,
-                          double pa_kpa, double pb_kpa, double q_rad) {
+double pneumaticStiffness(const PneumaticDriveParams& drive, double pulley_radius_m,
+                          const BundleMounting& mount, double pa_kpa, double pb_kpa, double q_rad) {
   constexpr double kStep = 1e-5;  // rad; central difference of the quadratic force model
-  const double up = pneumaticTorque(drive, pulley_radius_m, mount, pa_kpa, pb_kpa, q_rad + kStep).torque_nm;
-  const double down = pneumaticTorque(drive, pulley_radius_m, mount, pa_kpa, pb_kpa, q_rad - kStep).torque_nm;
+  const double up =
+      pneumaticTorque(drive, pulley_radius_m, mount, pa_kpa, pb_kpa, q_rad + kStep).torque_nm;
+  const double down =
+      pneumaticTorque(drive, pulley_radius_m, mount, pa_kpa, pb_kpa, q_rad - kStep).torque_nm;
   return -(up - down) / (2.0 * kStep);
 }
 

@@ -34,11 +34,11 @@ PressurePair allocatePressures(const PneumaticDriveParams& drive, double pulley_
 /// Gravity balance at q0 (the paper: "in another position of the workspace, such compensation can
 /// be achieved by other pressures"): the pressures whose Qp equals Qg (10) of the load at q0.
 PressurePair balanceGravity(const PneumaticDriveParams& drive, double pulley_radius_m,
-                            const BundleMounting& mount, const LoadParams& load, double gravity_m_s2,
-                            double q0_rad, double cocontraction_kpa);
+                            const BundleMounting& mount, const LoadParams& load,
+                            double gravity_m_s2, double q0_rad, double cocontraction_kpa);
 
 /// The pneumatic drive's passive stiffness -dQp/dq at q for fixed pressures [N m/rad].
-double pneumaticStiffness(const PneumaticDriveParams& drive, double pulley_radius_m, const BundleMounting& mount,
-                          double pa_kpa, double pb_kpa, double q_rad);
+double pneumaticStiffness(const PneumaticDriveParams& drive, double pulley_radius_m,
+                          const BundleMounting& mount, double pa_kpa, double pb_kpa, double q_rad);
 
 }  // namespace hybridarm::core

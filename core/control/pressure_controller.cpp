@@ -8,8 +8,8 @@ namespace hybridarm::core {
 
 PressureController::PressureController(const PressureLoopParams& params, double period_s)
     : params_(params), period_s_(period_s) {
-  if (!(params.proportional_band_kpa > 0.0) || params.integral_time_s < 0.0 || params.deadband_kpa < 0.0 ||
-      !(period_s > 0.0)) {
+  if (!(params.proportional_band_kpa > 0.0) || params.integral_time_s < 0.0 ||
+      params.deadband_kpa < 0.0 || !(period_s > 0.0)) {
     throw std::invalid_argument(
         "pressure loop: proportional_band_kpa and the period must be positive, integral_time_s and "
         "deadband_kpa not negative");

@@ -10,7 +10,8 @@ JointStateEstimator::JointStateEstimator(const EstimatorParams& params, double p
     : period_s_(period_s) {
   if (!(period_s > 0.0)) throw std::invalid_argument("estimator: period must be positive");
   if (!(params.bandwidth_hz > 0.0) || params.bandwidth_hz * period_s >= 0.5) {
-    throw std::invalid_argument("estimator: bandwidth_hz must be positive and below half the sample rate");
+    throw std::invalid_argument(
+        "estimator: bandwidth_hz must be positive and below half the sample rate");
   }
   // Error dynamics of predict-then-correct on [q, v T, a T^2]: (w + d)^3 with w = z - 1 and
   // d = 1 - p gives the gains below (docs/control.md).

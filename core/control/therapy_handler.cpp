@@ -7,15 +7,16 @@ namespace hybridarm::core {
 namespace {
 
 const JointProfile& jointAt(const DeviceProfile& profile, std::size_t index) {
-  if (index >= profile.joints.size()) throw std::invalid_argument("therapy handler: no such joint in the profile");
+  if (index >= profile.joints.size())
+    throw std::invalid_argument("therapy handler: no such joint in the profile");
   return profile.joints[index];
 }
 
 }  // namespace
 
 TherapyHandler::TherapyHandler(const DeviceProfile& profile, const ControllerConfig& initial,
-                               const SafetyLimits& limits, double period_s, const TherapyHandlerOptions& options,
-                               const ControllerTuning& tuning)
+                               const SafetyLimits& limits, double period_s,
+                               const TherapyHandlerOptions& options, const ControllerTuning& tuning)
     : joint_(jointAt(profile, options.joint_index)),
       options_(options),
       controller_(joint_, profile.gravity_m_s2, period_s, initial, tuning),
@@ -23,7 +24,8 @@ TherapyHandler::TherapyHandler(const DeviceProfile& profile, const ControllerCon
       black_box_(period_s),
       mailbox_(8),
       events_(nextPowerOfTwo(options.event_capacity)) {
-  arm_retry_cycles_ = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(options.arm_retry_s / period_s)));
+  arm_retry_cycles_ = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(options.arm_retry_s / period_s)));
   lease_ns_ = static_cast<std::int64_t>(std::llround(limits.watchdog.operator_lease_s * 1e9));
 }
 
@@ -33,7 +35,8 @@ std::optional<std::string> TherapyHandler::checkConfig(const ControllerConfig& c
 
 std::optional<std::string> TherapyHandler::submitConfig(const ControllerConfig& config) {
   if (auto why = checkConfig(config)) return why;
-  if (!mailbox_.push(config)) return std::string("the controller has not taken the previous settings yet; try again");
+  if (!mailbox_.push(config))
+    return std::string("the controller has not taken the previous settings yet; try again");
   return std::nullopt;
 }
 
@@ -54,7 +57,9 @@ void TherapyHandler::onCommand(const LoopCommand& command) noexcept {
       run_intent_ = false;
       supervisor_.request(SupervisorRequest::kStop);
       break;
-    case TherapyCommand::kReset: supervisor_.request(SupervisorRequest::kReset); break;
+    case TherapyCommand::kReset:
+      supervisor_.request(SupervisorRequest::kReset);
+      break;
     case TherapyCommand::kDisarm:
       run_intent_ = false;
       supervisor_.request(SupervisorRequest::kDisarm);
@@ -64,7 +69,8 @@ void TherapyHandler::onCommand(const LoopCommand& command) noexcept {
       while (mailbox_.pop(config)) controller_.configure(config);
       break;
     }
-    case TherapyCommand::kNone: break;
+    case TherapyCommand::kNone:
+      break;
   }
 }
 
@@ -84,11 +90,12 @@ void TherapyHandler::pursueRunIntent(std::uint64_t cycle) noexcept {
   }
 }
 
-void TherapyHandler::passiveOutputs(const JointSensors& s, JointControllerOutputs& o) const noexcept {
+void TherapyHandler::passiveOutputs(const JointSensors& s,
+                                    JointControllerOutputs& o) const noexcept {
   const auto& g = joint_.params.geometry;
   o.target_q_rad = s.q_rad;
-  o.qp_nm = pneumaticTorque(joint_.params.pneumatics, g.pulley_radius_m, {g.bundle_q_min_rad, g.bundle_q_max_rad},
-                            s.pa_kpa, s.pb_kpa, s.q_rad)
+  o.qp_nm = pneumaticTorque(joint_.params.pneumatics, g.pulley_radius_m,
+                            {g.bundle_q_min_rad, g.bundle_q_max_rad}, s.pa_kpa, s.pb_kpa, s.q_rad)
                 .torque_nm;
 }
 
@@ -102,14 +109,16 @@ void TherapyHandler::checkOperatorLease(std::int64_t loop_time_ns) noexcept {
   supervisor_.setOperatorLeaseExpired(armed && loop_time_ns - lease_seen_ns_ > lease_ns_);
 }
 
-void TherapyHandler::onCycle(const CycleInput& in, CommandFrame& out, ControllerOutputs& outputs) noexcept {
+void TherapyHandler::onCycle(const CycleInput& in, CommandFrame& out,
+                             ControllerOutputs& outputs) noexcept {
   const std::size_t j = options_.joint_index;
   const JointSensors& sensors = in.sensors->joints[j];
   pursueRunIntent(in.cycle);
   checkOperatorLease(in.loop_time_ns);
   // A late frame still carries fresh sensors: driving on it avoids a one-cycle torque drop; the
   // supervisor counts late exchanges against its watchdog.
-  const bool fresh = in.read_status == ExchangeStatus::kOk || in.read_status == ExchangeStatus::kLate;
+  const bool fresh =
+      in.read_status == ExchangeStatus::kOk || in.read_status == ExchangeStatus::kLate;
   if (supervisor_.controllerMayDrive() && fresh) {
     drive(sensors, out.joints[j], outputs.joints[j]);
   } else {
@@ -139,7 +148,8 @@ void TherapyHandler::drive(const JointSensors& sensors, JointCommand& out,
   supervisor_.observeInteraction(outputs.qh_estimate_nm, outputs.qd_nm, controller_.tracking());
 }
 
-void TherapyHandler::publish(const CycleInput& in, const CommandFrame& out, const ControllerOutputs& outputs) noexcept {
+void TherapyHandler::publish(const CycleInput& in, const CommandFrame& out,
+                             const ControllerOutputs& outputs) noexcept {
   const SupervisorStatus& status = supervisor_.status();
   for (std::size_t i = 0; i < status.events_this_cycle && i < status.events.size(); ++i) {
     const SupervisorEvent& e = status.events[i];

@@ -38,16 +38,17 @@ enum class TherapyCommand : std::uint32_t {
 }
 
 struct TherapyHandlerOptions {
-  std::size_t joint_index = 0;        ///< which plant joint the controller drives
+  std::size_t joint_index = 0;          ///< which plant joint the controller drives
   bool start_on_session_start = false;  ///< behave as if kStart arrived before the first cycle
   std::size_t event_capacity = 1024;
-  double arm_retry_s = 0.05;          ///< pause between arm attempts while the sensors settle
+  double arm_retry_s = 0.05;  ///< pause between arm attempts while the sensors settle
 };
 
 class TherapyHandler final : public CycleHandler {
  public:
-  TherapyHandler(const DeviceProfile& profile, const ControllerConfig& initial, const SafetyLimits& limits,
-                 double period_s, const TherapyHandlerOptions& options = {}, const ControllerTuning& tuning = {});
+  TherapyHandler(const DeviceProfile& profile, const ControllerConfig& initial,
+                 const SafetyLimits& limits, double period_s,
+                 const TherapyHandlerOptions& options = {}, const ControllerTuning& tuning = {});
 
   // Non-real-time side (one thread).
   /// Checks a configuration against the joint; the reason when it cannot be applied.
@@ -68,7 +69,8 @@ class TherapyHandler final : public CycleHandler {
   // CycleHandler (real-time thread).
   void onStart(const LoopStartInfo& info) noexcept override;
   void onCommand(const LoopCommand& command) noexcept override;
-  void onCycle(const CycleInput& in, CommandFrame& out, ControllerOutputs& outputs) noexcept override;
+  void onCycle(const CycleInput& in, CommandFrame& out,
+               ControllerOutputs& outputs) noexcept override;
   /// The session ends: a Running device is stopped by the supervisor's stop (brake, ramp,
   /// hold); ready once it holds (Ready, Disabled, or a fault past its ramp).
   bool readyToEnd() noexcept override;
@@ -82,8 +84,10 @@ class TherapyHandler final : public CycleHandler {
   void checkOperatorLease(std::int64_t loop_time_ns) noexcept;
   void pursueRunIntent(std::uint64_t cycle) noexcept;
   void passiveOutputs(const JointSensors& s, JointControllerOutputs& o) const noexcept;
-  void drive(const JointSensors& sensors, JointCommand& out, JointControllerOutputs& outputs) noexcept;
-  void publish(const CycleInput& in, const CommandFrame& out, const ControllerOutputs& outputs) noexcept;
+  void drive(const JointSensors& sensors, JointCommand& out,
+             JointControllerOutputs& outputs) noexcept;
+  void publish(const CycleInput& in, const CommandFrame& out,
+               const ControllerOutputs& outputs) noexcept;
 
   JointProfile joint_;
   TherapyHandlerOptions options_;
@@ -93,8 +97,8 @@ class TherapyHandler final : public CycleHandler {
   SpscRing<ControllerConfig> mailbox_;
   SpscRing<SupervisorEvent> events_;
   std::atomic<std::uint64_t> lease_renewals_{0};  // 0: no operator screen has taken telemetry
-  std::uint64_t lease_seen_renewals_ = 0;          // control thread only
-  std::int64_t lease_seen_ns_ = 0;                 // loop time it saw the last renewal
+  std::uint64_t lease_seen_renewals_ = 0;         // control thread only
+  std::int64_t lease_seen_ns_ = 0;                // loop time it saw the last renewal
   std::int64_t lease_ns_ = 0;
   bool run_intent_ = false;
   bool driving_ = false;

@@ -39,7 +39,8 @@ Envelope fadeOut(const TrajectorySpec& s, double tau) {
 }
 
 /// q0 + a sin(phi) with phi' = w, phi'' = dw and the envelope e: product rule, exact.
-TrajectorySample modulated(const TrajectorySpec& s, const Envelope& e, double phi, double w, double dw) {
+TrajectorySample modulated(const TrajectorySpec& s, const Envelope& e, double phi, double w,
+                           double dw) {
   const double sn = std::sin(phi);
   const double cs = std::cos(phi);
   return {s.q0_rad + e.a * sn, e.da * sn + e.a * w * cs,
@@ -53,7 +54,8 @@ TrajectorySample modulated(const TrajectorySpec& s, double t, double phi, double
 /// Past the motion's end (t >= duration): the fade-out at the final frequency w_end from the
 /// phase phi_end, then the final position at rest (q0 once faded out).
 TrajectorySample ending(const TrajectorySpec& s, double t, double phi_end, double w_end) {
-  if (s.fade_out_s <= 0.0) return holdAt(s.q0_rad + envelope(s, s.duration_s).a * std::sin(phi_end));
+  if (s.fade_out_s <= 0.0)
+    return holdAt(s.q0_rad + envelope(s, s.duration_s).a * std::sin(phi_end));
   const double tau = t - s.duration_s;
   if (tau >= s.fade_out_s) return holdAt(s.q0_rad);
   return modulated(s, fadeOut(s, tau), phi_end + w_end * tau, w_end, 0.0);
@@ -91,32 +93,41 @@ TrajectorySample minimumJerk(const TrajectorySpec& s, double t) {
 
 TrajectorySample evaluateTrajectory(const TrajectorySpec& spec, double t_s) noexcept {
   switch (spec.kind) {
-    case TrajectoryKind::kHold: return {spec.q_from_rad, 0.0, 0.0, false};
-    case TrajectoryKind::kHarmonic: return harmonic(spec, std::max(0.0, t_s));
-    case TrajectoryKind::kSweep: return sweep(spec, std::max(0.0, t_s));
-    case TrajectoryKind::kMinimumJerk: return minimumJerk(spec, t_s);
+    case TrajectoryKind::kHold:
+      return {spec.q_from_rad, 0.0, 0.0, false};
+    case TrajectoryKind::kHarmonic:
+      return harmonic(spec, std::max(0.0, t_s));
+    case TrajectoryKind::kSweep:
+      return sweep(spec, std::max(0.0, t_s));
+    case TrajectoryKind::kMinimumJerk:
+      return minimumJerk(spec, t_s);
   }
   return holdAt(spec.q_from_rad);
 }
 
 void fadeOverOnePeriod(TrajectorySpec& spec) noexcept {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  const double w_end = spec.kind == TrajectoryKind::kSweep ? spec.omega_end_rad_s : spec.omega_start_rad_s;
+  const double w_end =
+      spec.kind == TrajectoryKind::kSweep ? spec.omega_end_rad_s : spec.omega_start_rad_s;
   spec.fade_in_s = spec.omega_start_rad_s > 0.0 ? kTwoPi / spec.omega_start_rad_s : 0.0;
   spec.fade_out_s = w_end > 0.0 ? kTwoPi / w_end : 0.0;
 }
 
 double trajectoryEndS(const TrajectorySpec& spec) noexcept {
   switch (spec.kind) {
-    case TrajectoryKind::kHold: return 0.0;
+    case TrajectoryKind::kHold:
+      return 0.0;
     case TrajectoryKind::kHarmonic:
-    case TrajectoryKind::kSweep: return spec.duration_s + std::max(spec.fade_out_s, 0.0);
-    case TrajectoryKind::kMinimumJerk: return spec.duration_s;
+    case TrajectoryKind::kSweep:
+      return spec.duration_s + std::max(spec.fade_out_s, 0.0);
+    case TrajectoryKind::kMinimumJerk:
+      return spec.duration_s;
   }
   return 0.0;
 }
 
-TrajectorySpec minimumJerkMove(double from_rad, double to_rad, double speed_rad_s, double min_duration_s) {
+TrajectorySpec minimumJerkMove(double from_rad, double to_rad, double speed_rad_s,
+                               double min_duration_s) {
   TrajectorySpec s;
   s.kind = TrajectoryKind::kMinimumJerk;
   s.q_from_rad = from_rad;

@@ -58,6 +58,7 @@ TrajectorySample evaluateTrajectory(const TrajectorySpec& spec, double t_s) noex
 
 /// Minimum-jerk move from `from` to `to` at a peak speed of at most `speed_rad_s` (duration
 /// 1.875 |to - from| / speed, at least min_duration_s).
-TrajectorySpec minimumJerkMove(double from_rad, double to_rad, double speed_rad_s, double min_duration_s);
+TrajectorySpec minimumJerkMove(double from_rad, double to_rad, double speed_rad_s,
+                               double min_duration_s);
 
 }  // namespace hybridarm::core

@@ -13,7 +13,8 @@ double efficiencyFunction(PowerFlow flow, double gearhead_efficiency) {
 
 double frictionTorque(const DriveTrainParams& drive, double joint_velocity_rad_s) {
   const double sign = joint_velocity_rad_s > 0.0 ? 1.0 : (joint_velocity_rad_s < 0.0 ? -1.0 : 0.0);
-  return drive.viscous_friction_nms * joint_velocity_rad_s + drive.coulomb_friction_nm * sign;  // (11)
+  return drive.viscous_friction_nms * joint_velocity_rad_s +
+         drive.coulomb_friction_nm * sign;  // (11)
 }
 
 double motorInertiaTorque(const DriveTrainParams& drive, double gear_ratio, double c,

@@ -7,16 +7,16 @@
 namespace hybridarm::core {
 
 struct DriveTrainParams {
-  double rotor_inertia_kgm2 = 0.0;         ///< Jm
-  double gearhead_inertia_kgm2 = 0.0;      ///< Jtr
-  double gearhead_ratio = 0.0;             ///< 10 (:1)
-  double belt_ratio = 0.0;                 ///< 2 (:1)
-  double gearhead_efficiency = 0.0;        ///< eta, in (0, 1]
-  double motor_efficiency = 0.0;           ///< eta_m (Table 1; not used by the paper's equations)
-  double coulomb_friction_nm = 0.0;        ///< Tc, at the joint
-  double viscous_friction_nms = 0.0;       ///< N [N m s/rad], at the joint
-  double motor_nominal_torque_nm = 0.0;    ///< continuous limit at the motor axis (434 mNm)
-  double motor_peak_torque_nm = 0.0;       ///< the drive's configured peak limit, motor axis
+  double rotor_inertia_kgm2 = 0.0;       ///< Jm
+  double gearhead_inertia_kgm2 = 0.0;    ///< Jtr
+  double gearhead_ratio = 0.0;           ///< 10 (:1)
+  double belt_ratio = 0.0;               ///< 2 (:1)
+  double gearhead_efficiency = 0.0;      ///< eta, in (0, 1]
+  double motor_efficiency = 0.0;         ///< eta_m (Table 1; not used by the paper's equations)
+  double coulomb_friction_nm = 0.0;      ///< Tc, at the joint
+  double viscous_friction_nms = 0.0;     ///< N [N m s/rad], at the joint
+  double motor_nominal_torque_nm = 0.0;  ///< continuous limit at the motor axis (434 mNm)
+  double motor_peak_torque_nm = 0.0;     ///< the drive's configured peak limit, motor axis
   double gearhead_max_output_torque_nm = 0.0;  ///< 7 N m at the gearhead's output shaft
   double nominal_power_w = 0.0;
   double nominal_voltage_v = 0.0;

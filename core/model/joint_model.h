@@ -39,19 +39,19 @@ struct ResistanceTorque {
 
 /// The conditions of one evaluation: what the paper keeps fixed per simulation.
 struct EvaluationConditions {
-  double gear_ratio = 20.0;        ///< n (the profile's, or a study value such as 90)
-  double c = 1.0;                  ///< efficiency function C, see efficiencyFunction()
+  double gear_ratio = 20.0;  ///< n (the profile's, or a study value such as 90)
+  double c = 1.0;            ///< efficiency function C, see efficiencyFunction()
   double gravity_m_s2 = 9.81;
-  BundleMounting mounting;         ///< q_min, q_max used in (1), (2)
+  BundleMounting mounting;  ///< q_min, q_max used in (1), (2)
   double pa_kpa = 0.0;
   double pb_kpa = 0.0;
 };
 
 struct JointTorques {
-  ResistanceTorque resistance;     ///< Qr and its parts (9)-(13)
-  PneumaticTorque pneumatic;       ///< Pa, Pb, Qp (1)-(3)
-  double net_nm = 0.0;             ///< Qr - Qp: Qh in (14) when passive, Qe in (15) when active
-  double motor_nm = 0.0;           ///< Qm = (Qr - Qp) C / n (16), at the motor axis
+  ResistanceTorque resistance;  ///< Qr and its parts (9)-(13)
+  PneumaticTorque pneumatic;    ///< Pa, Pb, Qp (1)-(3)
+  double net_nm = 0.0;          ///< Qr - Qp: Qh in (14) when passive, Qe in (15) when active
+  double motor_nm = 0.0;        ///< Qm = (Qr - Qp) C / n (16), at the motor axis
 };
 
 /// (9) Qr = QJm + QJl + Qfr + Qg

@@ -7,9 +7,9 @@
 namespace hybridarm::core {
 
 struct LoadParams {
-  double mass_kg = 0.0;                              ///< M
-  Eigen::Vector2d com_m = Eigen::Vector2d::Zero();   ///< rho = [rho1; rho2] [m]
-  double inertia_kgm2 = 0.0;                         ///< Jl about the joint axis
+  double mass_kg = 0.0;                             ///< M
+  Eigen::Vector2d com_m = Eigen::Vector2d::Zero();  ///< rho = [rho1; rho2] [m]
+  double inertia_kgm2 = 0.0;                        ///< Jl about the joint axis
 };
 
 /// (10) Qg = M g (-rho1 sin q + rho2 cos q) [N m]

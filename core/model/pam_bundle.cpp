@@ -24,7 +24,8 @@ BundleForce bundleForce(const PamBundleParams& bundle, double pressure_kpa, doub
     if (out.validity == BundleValidity::kValid) out.validity = BundleValidity::kNegativePressure;
   }
   const double stiffness = bundle.k0_n_per_m2 + bundle.k1_n_per_m2_kpa * p;  // N/m^2
-  out.force_n = std::max(0.0, stiffness * (bundle.rest_length_m - x) * (bundle.max_contraction_m - x));
+  out.force_n =
+      std::max(0.0, stiffness * (bundle.rest_length_m - x) * (bundle.max_contraction_m - x));
   return out;
 }
 

@@ -7,13 +7,13 @@ namespace hybridarm::core {
 
 /// Parameters of one PAM bundle (paper section 2: D, Ln, Cmax and the empirical k coefficients).
 struct PamBundleParams {
-  int muscle_count = 0;           ///< muscles in parallel in the bundle (a: 2, b: 4)
-  double k0_n_per_m2 = 0.0;       ///< k_ao / k_bo: passive coefficient [N/m^2]
-  double k1_n_per_m2_kpa = 0.0;   ///< k_a1 / k_b1: pressure coefficient [N/(m^2 kPa)]
-  double diameter_m = 0.0;        ///< D, muscle diameter [m]
-  double rest_length_m = 0.0;     ///< Ln, initial (rest) length [m]
-  double max_contraction_m = 0.0; ///< Cmax, maximum contraction [m]
-  double max_pressure_kpa = 0.0;  ///< highest gauge pressure the muscles are rated for [kPa]
+  int muscle_count = 0;            ///< muscles in parallel in the bundle (a: 2, b: 4)
+  double k0_n_per_m2 = 0.0;        ///< k_ao / k_bo: passive coefficient [N/m^2]
+  double k1_n_per_m2_kpa = 0.0;    ///< k_a1 / k_b1: pressure coefficient [N/(m^2 kPa)]
+  double diameter_m = 0.0;         ///< D, muscle diameter [m]
+  double rest_length_m = 0.0;      ///< Ln, initial (rest) length [m]
+  double max_contraction_m = 0.0;  ///< Cmax, maximum contraction [m]
+  double max_pressure_kpa = 0.0;   ///< highest gauge pressure the muscles are rated for [kPa]
 };
 
 /// Where the model stands for a given contraction and pressure.

@@ -13,8 +13,10 @@ double contractionB(double pulley_radius_m, const BundleMounting& mount, double 
 PneumaticTorque pneumaticTorque(const PneumaticDriveParams& drive, double pulley_radius_m,
                                 const BundleMounting& mount, double pa_kpa, double pb_kpa,
                                 double q_rad) {
-  const BundleForce a = bundleForce(drive.bundle_a, pa_kpa, contractionA(pulley_radius_m, mount, q_rad));
-  const BundleForce b = bundleForce(drive.bundle_b, pb_kpa, contractionB(pulley_radius_m, mount, q_rad));
+  const BundleForce a =
+      bundleForce(drive.bundle_a, pa_kpa, contractionA(pulley_radius_m, mount, q_rad));
+  const BundleForce b =
+      bundleForce(drive.bundle_b, pb_kpa, contractionB(pulley_radius_m, mount, q_rad));
   PneumaticTorque out;
   out.force_a_n = a.force_n;
   out.force_b_n = b.force_n;

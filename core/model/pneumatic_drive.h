@@ -20,9 +20,9 @@ struct BundleMounting {
 };
 
 struct PneumaticTorque {
-  double force_a_n = 0.0;   ///< Pa (1) [N]
-  double force_b_n = 0.0;   ///< Pb (2) [N]
-  double torque_nm = 0.0;   ///< Qp (3) [N m], positive towards increasing q
+  double force_a_n = 0.0;  ///< Pa (1) [N]
+  double force_b_n = 0.0;  ///< Pb (2) [N]
+  double torque_nm = 0.0;  ///< Qp (3) [N m], positive towards increasing q
   BundleValidity validity_a = BundleValidity::kValid;
   BundleValidity validity_b = BundleValidity::kValid;
   [[nodiscard]] bool valid() const {

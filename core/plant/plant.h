@@ -1,9 +1,9 @@
 #pragma once
-/// The plant interface: what the control loop sees of an exoskeleton, simulated (device/sim) or real
-/// (device/can). One exchange per control cycle: read() the sensors, then write() the commands.
-/// Units SI at the interface (rad, N m, s) with pressures in kPa gauge as equations (1)-(2) use.
-/// Thread: both calls come from the real-time thread only; implementations must not allocate, lock
-/// or block beyond the device I/O itself, and never throw.
+/// The plant interface: what the control loop sees of an exoskeleton, simulated (device/sim) or
+/// real (device/can). One exchange per control cycle: read() the sensors, then write() the
+/// commands. Units SI at the interface (rad, N m, s) with pressures in kPa gauge as equations
+/// (1)-(2) use. Thread: both calls come from the real-time thread only; implementations must not
+/// allocate, lock or block beyond the device I/O itself, and never throw.
 
 #include <array>
 #include <cstddef>
@@ -16,10 +16,10 @@ inline constexpr std::size_t kMaxJoints = 4;  ///< J1..J4 of the exoskeleton
 
 /// The motor drive's state, summarised from the CiA 402 statusword (or the simulated drive's).
 enum class DriveState : std::uint8_t {
-  kDisabled,  ///< power stage off (switch on disabled / ready to switch on / switched on)
-  kEnabled,   ///< operation enabled: the torque command is applied
-  kQuickStop, ///< quick stop active
-  kFault,     ///< fault (the drive's own protection tripped)
+  kDisabled,   ///< power stage off (switch on disabled / ready to switch on / switched on)
+  kEnabled,    ///< operation enabled: the torque command is applied
+  kQuickStop,  ///< quick stop active
+  kFault,      ///< fault (the drive's own protection tripped)
 };
 
 /// Readings of one joint, as the sensors give them (quantised, noisy, possibly stale).
@@ -30,7 +30,7 @@ struct JointSensors {
   double motor_torque_actual_nm = 0.0;  ///< the drive's torque actual value, at the motor axis
   double motor_velocity_rad_s = 0.0;    ///< the drive's velocity actual value, at the motor axis
   DriveState drive_state = DriveState::kDisabled;
-  std::uint32_t drive_error_code = 0;   ///< the drive's error code when in kFault (0 otherwise)
+  std::uint32_t drive_error_code = 0;  ///< the drive's error code when in kFault (0 otherwise)
   /// The drive's position actual value (CiA 402 0x6064) at the motor axis [rad], counted from the
   /// drive's power-up: the joint encoder's cross-check through the gear ratios (#16). Only when
   /// motor_position_valid: a device that does not report it leaves the check off.
@@ -47,20 +47,20 @@ struct JointTruth {
   double qdd_rad_s2 = 0.0;
   double pa_kpa = 0.0;
   double pb_kpa = 0.0;
-  double motor_torque_nm = 0.0;          ///< torque the motor delivers, at the motor axis
-  double interaction_torque_nm = 0.0;    ///< Qh: torque the patient applies to the exoskeleton
-  double pneumatic_torque_nm = 0.0;      ///< Qp (3) on the true pressures
+  double motor_torque_nm = 0.0;        ///< torque the motor delivers, at the motor axis
+  double interaction_torque_nm = 0.0;  ///< Qh: torque the patient applies to the exoskeleton
+  double pneumatic_torque_nm = 0.0;    ///< Qp (3) on the true pressures
 };
 
 struct SensorFrame {
-  std::int64_t timestamp_ns = 0;   ///< plant time of the sample (sim) or receive time (device)
-  std::uint64_t sequence = 0;      ///< increments by one per exchange
+  std::int64_t timestamp_ns = 0;  ///< plant time of the sample (sim) or receive time (device)
+  std::uint64_t sequence = 0;     ///< increments by one per exchange
   std::size_t joint_count = 0;
   std::array<JointSensors, kMaxJoints> joints{};
   /// The hardware e-stop contact (the pneumatic node's input, #16): true while it is pressed or
   /// its circuit is open. The supervisor faults in the same cycle; a reset needs it released.
   bool emergency_stop_contact = false;
-  bool truth_valid = false;        ///< true only for a simulated plant
+  bool truth_valid = false;  ///< true only for a simulated plant
   std::array<JointTruth, kMaxJoints> truth{};
 };
 
@@ -72,14 +72,14 @@ enum class BundleCommandMode : std::uint8_t {
 
 struct BundleCommand {
   BundleCommandMode mode = BundleCommandMode::kValves;
-  double inlet_opening = 0.0;         ///< 0 closed .. 1 fully open (kValves)
-  double exhaust_opening = 0.0;       ///< 0 closed .. 1 fully open (kValves)
-  double pressure_setpoint_kpa = 0.0; ///< gauge (kPressureSetpoint)
+  double inlet_opening = 0.0;          ///< 0 closed .. 1 fully open (kValves)
+  double exhaust_opening = 0.0;        ///< 0 closed .. 1 fully open (kValves)
+  double pressure_setpoint_kpa = 0.0;  ///< gauge (kPressureSetpoint)
 };
 
 struct JointCommand {
-  bool enable = false;                ///< motor drive enabled; false: power stage off
-  double motor_torque_nm = 0.0;       ///< torque command at the motor axis
+  bool enable = false;           ///< motor drive enabled; false: power stage off
+  double motor_torque_nm = 0.0;  ///< torque command at the motor axis
   BundleCommand bundle_a;
   BundleCommand bundle_b;
 };
@@ -93,9 +93,9 @@ struct CommandFrame {
 /// Outcome of one read() or write().
 enum class ExchangeStatus : std::uint8_t {
   kOk,
-  kLate,     ///< data arrived, but after its deadline
-  kMissed,   ///< no data this cycle (the previous frame is kept)
-  kFault,    ///< the device reports a fault or the link is down
+  kLate,    ///< data arrived, but after its deadline
+  kMissed,  ///< no data this cycle (the previous frame is kept)
+  kFault,   ///< the device reports a fault or the link is down
 };
 
 class Plant {

@@ -39,7 +39,8 @@ class ObjectReader {
   const json& require(std::string_view key, std::string_view expected) {
     seen_.insert(std::string(key));
     const auto it = node_.find(std::string(key));
-    if (it == node_.end()) fail(child(key), std::string("is missing (expected ") + std::string(expected) + ")");
+    if (it == node_.end())
+      fail(child(key), std::string("is missing (expected ") + std::string(expected) + ")");
     return *it;
   }
 
@@ -58,7 +59,8 @@ class ObjectReader {
       fail(child(key), "must be an integer in " + range + ", got " + typeName(v) + " " + v.dump());
     }
     const auto i = v.get<long long>();
-    if (i < lo || i > hi) fail(child(key), "value " + v.dump() + " is out of range, allowed " + range);
+    if (i < lo || i > hi)
+      fail(child(key), "value " + v.dump() + " is out of range, allowed " + range);
     return static_cast<int>(i);
   }
 
@@ -70,7 +72,9 @@ class ObjectReader {
     return s;
   }
 
-  std::string optionalString(std::string_view key) { return has(key) ? string(key, true) : std::string(); }
+  std::string optionalString(std::string_view key) {
+    return has(key) ? string(key, true) : std::string();
+  }
 
   /// Call after reading every known key.
   void rejectUnknown() const {
@@ -86,7 +90,8 @@ class ObjectReader {
   double checkedNumber(const json& v, const std::string& path, const Range& range,
                        std::string_view unit) const {
     if (!v.is_number()) {
-      fail(path, "must be a number in " + describe(range, unit) + ", got " + typeName(v) + " " + v.dump());
+      fail(path, "must be a number in " + describe(range, unit) + ", got " + typeName(v) + " " +
+                     v.dump());
     }
     const double d = v.get<double>();
     if (!std::isfinite(d)) fail(path, "must be a finite number, got " + formatNumber(d));
@@ -97,7 +102,8 @@ class ObjectReader {
   }
 
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw ProfileError(path, std::string(source_) + ": " + (path.empty() ? "profile" : path) + " " + what);
+    throw ProfileError(
+        path, std::string(source_) + ": " + (path.empty() ? "profile" : path) + " " + what);
   }
 
   static std::string typeName(const json& v) {
@@ -138,11 +144,13 @@ LoadParams readLoad(ObjectReader& parent, std::string_view key, std::string_view
   l.mass_kg = r.number("mass_kg", {0.0, 50.0, true}, "kg");
   const json& com = r.require("com_m", "an array of two numbers [rho1, rho2] in m");
   if (!com.is_array() || com.size() != 2) {
-    r.fail(r.child("com_m"), "must be an array of two numbers [rho1, rho2] in m, got " + com.dump());
+    r.fail(r.child("com_m"),
+           "must be an array of two numbers [rho1, rho2] in m, got " + com.dump());
   }
   for (int i = 0; i < 2; ++i) {
-    l.com_m[i] = r.checkedNumber(com[static_cast<std::size_t>(i)],
-                                 r.child("com_m") + "[" + std::to_string(i) + "]", {-1.0, 1.0}, "m");
+    l.com_m[i] =
+        r.checkedNumber(com[static_cast<std::size_t>(i)],
+                        r.child("com_m") + "[" + std::to_string(i) + "]", {-1.0, 1.0}, "m");
   }
   l.inertia_kgm2 = r.number("inertia_kgm2", {0.0, 10.0, true}, "kg m^2");
   r.rejectUnknown();
@@ -161,9 +169,10 @@ DriveTrainParams readDriveTrain(ObjectReader& parent, std::string_view source) {
   d.coulomb_friction_nm = r.number("coulomb_friction_nm", {0.0, 10.0}, "N m");
   d.viscous_friction_nms = r.number("viscous_friction_nms_per_rad", {0.0, 10.0}, "N m s/rad");
   d.motor_nominal_torque_nm = r.number("motor_nominal_torque_nm", {0.0, 10.0, true}, "N m");
-  d.motor_peak_torque_nm =
-      r.number("motor_peak_torque_nm", {d.motor_nominal_torque_nm, 50.0}, "N m (at least the nominal torque)");
-  d.gearhead_max_output_torque_nm = r.number("gearhead_max_output_torque_nm", {0.0, 500.0, true}, "N m");
+  d.motor_peak_torque_nm = r.number("motor_peak_torque_nm", {d.motor_nominal_torque_nm, 50.0},
+                                    "N m (at least the nominal torque)");
+  d.gearhead_max_output_torque_nm =
+      r.number("gearhead_max_output_torque_nm", {0.0, 500.0, true}, "N m");
   d.nominal_power_w = r.number("nominal_power_w", kPositive, "W");
   d.nominal_voltage_v = r.number("nominal_voltage_v", {0.0, 1000.0, true}, "V");
   r.rejectUnknown();
@@ -182,13 +191,14 @@ JointGeometry readGeometry(ObjectReader& parent, std::string_view source) {
   if (g.bundle_q_max_rad <= g.bundle_q_min_rad) {
     r.fail(r.child("bundle_q_max_deg"), "must be greater than bundle_q_min_deg");
   }
-  if (g.range_max_rad <= g.range_min_rad) r.fail(r.child("range_max_deg"), "must be greater than range_min_deg");
+  if (g.range_max_rad <= g.range_min_rad)
+    r.fail(r.child("range_max_deg"), "must be greater than range_min_deg");
   constexpr double kEps = 1e-9;
   if (g.range_min_rad < g.bundle_q_min_rad - kEps || g.range_max_rad > g.bundle_q_max_rad + kEps) {
-    r.fail(r.child("range_min_deg"),
-           "the joint range [" + formatNumber(radToDeg(g.range_min_rad)) + ", " +
-               formatNumber(radToDeg(g.range_max_rad)) +
-               "] deg must lie inside the bundles' mounted range [bundle_q_min_deg, bundle_q_max_deg]");
+    r.fail(r.child("range_min_deg"), "the joint range [" + formatNumber(radToDeg(g.range_min_rad)) +
+                                         ", " + formatNumber(radToDeg(g.range_max_rad)) +
+                                         "] deg must lie inside the bundles' mounted range "
+                                         "[bundle_q_min_deg, bundle_q_max_deg]");
   }
   r.rejectUnknown();
   return g;
@@ -216,9 +226,11 @@ JointProfile readJoint(const json& node, const std::string& path, std::string_vi
     const auto& b = std::string_view(key) == "bundle_a" ? j.params.pneumatics.bundle_a
                                                         : j.params.pneumatics.bundle_b;
     if (span_m > b.max_contraction_m) {
-      r.fail(r.child(key) + ".max_contraction_m",
-             "value " + formatNumber(b.max_contraction_m) + " m is smaller than the contraction the mounted range needs, r (q_max - q_min) = " +
-                 formatNumber(span_m) + " m");
+      r.fail(
+          r.child(key) + ".max_contraction_m",
+          "value " + formatNumber(b.max_contraction_m) +
+              " m is smaller than the contraction the mounted range needs, r (q_max - q_min) = " +
+              formatNumber(span_m) + " m");
     }
   }
   r.rejectUnknown();
@@ -306,8 +318,8 @@ CanNodeProfile readCanNode(ObjectReader& parent, std::string_view key, std::stri
 ProfileSafety readSafety(ObjectReader& parent, std::string_view source) {
   ObjectReader r(parent.require("safety", "an object"), "safety", source);
   ProfileSafety s;
-  const auto number = [&r](std::string_view key, double& into, const Range& range, std::string_view unit,
-                           double scale) {
+  const auto number = [&r](std::string_view key, double& into, const Range& range,
+                           std::string_view unit, double scale) {
     if (r.has(key)) into = scale * r.number(key, range, unit);
   };
   const auto count = [&r](std::string_view key, std::uint32_t& into) {
@@ -324,7 +336,8 @@ ProfileSafety readSafety(ObjectReader& parent, std::string_view source) {
   number("position_disagreement_deg", s.position_disagreement_rad, {0.2, 20.0}, "deg", kDeg);
   number("operator_lease_ms", s.operator_lease_s, {100.0, 5000.0}, "ms", 1e-3);
   if (s.interaction_stop_nm <= s.interaction_yield_nm) {
-    r.fail("safety.interaction_stop_nm", "must exceed interaction_yield_nm: the safe stop comes after the yield");
+    r.fail("safety.interaction_stop_nm",
+           "must exceed interaction_yield_nm: the safe stop comes after the yield");
   }
   r.rejectUnknown();
   return s;
@@ -449,6 +462,8 @@ DeviceProfile loadProfileFile(const std::filesystem::path& path) {
   return parseProfile(text.str(), path.string());
 }
 
-DeviceProfile defaultProfile() { return parseProfile(defaultProfileText(), "<built-in paper-j2.json>"); }
+DeviceProfile defaultProfile() {
+  return parseProfile(defaultProfileText(), "<built-in paper-j2.json>");
+}
 
 }  // namespace hybridarm::core

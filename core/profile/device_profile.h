@@ -16,7 +16,8 @@
 
 namespace hybridarm::core {
 
-/// A profile that cannot be used. what() names the source, the field, its value and what is allowed.
+/// A profile that cannot be used. what() names the source, the field, its value and what is
+/// allowed.
 class ProfileError : public std::runtime_error {
  public:
   ProfileError(std::string field, const std::string& message)
@@ -30,8 +31,8 @@ class ProfileError : public std::runtime_error {
 
 /// The loads a joint can carry (paper section 4).
 struct JointLoads {
-  LoadParams exoskeleton;            ///< 4.1 patient in charge: the exoskeleton alone
-  LoadParams exoskeleton_with_arm;   ///< 4.2 robot in charge: exoskeleton + arm of a 70 kg person
+  LoadParams exoskeleton;           ///< 4.1 patient in charge: the exoskeleton alone
+  LoadParams exoskeleton_with_arm;  ///< 4.2 robot in charge: exoskeleton + arm of a 70 kg person
 };
 
 struct JointProfile {

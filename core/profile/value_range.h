@@ -26,7 +26,8 @@ struct ValueRange {
     return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   }
   [[nodiscard]] std::string describe() const {
-    return (lo_open ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) + (hi_open ? ")" : "]");
+    return (lo_open ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) +
+           (hi_open ? ")" : "]");
   }
 };
 

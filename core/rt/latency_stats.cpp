@@ -18,9 +18,7 @@ void relaxedAdd(A& atomic, V delta) noexcept {
 
 }  // namespace
 
-LatencyStats::LatencyStats() : bins_(kLatencyBinCount + 1) {
-  reset();
-}
+LatencyStats::LatencyStats() : bins_(kLatencyBinCount + 1) { reset(); }
 
 void LatencyStats::record(std::int64_t value_ns) noexcept {
   const std::size_t bin = value_ns <= 0 ? 0

@@ -31,10 +31,10 @@ enum class FaultCode : std::uint8_t {
   kJointHardLimit,     ///< the joint beyond a hard limit while the device drives it
   kJointOverspeed,     ///< the supervisor's velocity estimate above the fault threshold
   kControllerOutput,   ///< the controller's command non-finite or with an invalid mode
-  kPneumaticHold,      ///< a bundle's valves keep working while the joint is still (detail: 1 a, 2 b)
+  kPneumaticHold,  ///< a bundle's valves keep working while the joint is still (detail: 1 a, 2 b)
   // Added in #16, after the others so that recorded codes keep their meaning.
-  kInteractionTorque,  ///< the patient pushed against the device beyond its reflex's stop
-  kOperatorLease,      ///< the operator's screen stopped taking telemetry while the device drove
+  kInteractionTorque,     ///< the patient pushed against the device beyond its reflex's stop
+  kOperatorLease,         ///< the operator's screen stopped taking telemetry while the device drove
   kPositionDisagreement,  ///< the joint encoder and the drive's motor position (0x6064) disagree
 };
 

@@ -32,7 +32,8 @@ struct ControllerOutputs {
   /// The supervisor's state; kDisabled for a handler without one (passive: the drives are off).
   SupervisorState supervisor_state = SupervisorState::kDisabled;
   FaultCode fault = FaultCode::kNone;  ///< the latched fault; kNone for none
-  std::uint32_t active_limits = 0;  ///< bits of SafetyLimit (supervisor_status.h) that acted this cycle
+  std::uint32_t active_limits =
+      0;  ///< bits of SafetyLimit (supervisor_status.h) that acted this cycle
 };
 
 struct TelemetrySample {

@@ -22,7 +22,9 @@ std::uint32_t windowCycles(double window_s, double period_s) noexcept {
 }  // namespace
 
 WindowCounter::WindowCounter(std::uint32_t window) noexcept
-    : window_(window < 1 ? 1 : (window > kMaxWatchdogWindowCycles ? kMaxWatchdogWindowCycles : window)) {}
+    : window_(window < 1
+                  ? 1
+                  : (window > kMaxWatchdogWindowCycles ? kMaxWatchdogWindowCycles : window)) {}
 
 std::uint32_t WindowCounter::push(bool marked) noexcept {
   // head_ is the slot of the oldest mark in the window, which this cycle's mark replaces.

@@ -30,8 +30,8 @@ struct InteractionSample {
 
 /// This cycle's verdict.
 struct InteractionAssessment {
-  bool yield_now = false;  ///< the yield began this cycle
-  bool stop = false;       ///< a safe stop is needed (FaultCode::kInteractionTorque)
+  bool yield_now = false;    ///< the yield began this cycle
+  bool stop = false;         ///< a safe stop is needed (FaultCode::kInteractionTorque)
   double filtered_nm = 0.0;  ///< the filtered estimate of Qh
 };
 
@@ -61,7 +61,8 @@ class InteractionMonitor {
   double filtered_nm_ = 0.0;
   bool yielding_ = false;
   std::uint64_t above_cycles_ = 0;
-  std::uint32_t settle_left_ = 0;  // cycles still to skip after an invalid sample  // consecutive cycles above yield_nm while yielding
+  std::uint32_t settle_left_ = 0;  // cycles still to skip after an invalid sample  // consecutive
+                                   // cycles above yield_nm while yielding
   double yield_torque_nm_ = 0.0;
 };
 

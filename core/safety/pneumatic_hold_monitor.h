@@ -25,10 +25,10 @@ class PneumaticHoldMonitor {
   PneumaticHoldMonitor(const PneumaticHoldLimits& limits, double period_s) noexcept;
 
   /// One cycle: `driving` when the controller drives (and the frame is fresh), `qd_rad_s` the
-  /// joint's velocity estimate, `command` the joint's command as it was sent last cycle. Judged only while
-  /// driving and still (|qd| at most limits.still_velocity_rad_s) for longer than settle_s;
-  /// otherwise it starts afresh. Returns 0, or the bundle (1 = a, 2 = b) whose activity stayed
-  /// above the limit for `windows` windows in a row.
+  /// joint's velocity estimate, `command` the joint's command as it was sent last cycle. Judged
+  /// only while driving and still (|qd| at most limits.still_velocity_rad_s) for longer than
+  /// settle_s; otherwise it starts afresh. Returns 0, or the bundle (1 = a, 2 = b) whose activity
+  /// stayed above the limit for `windows` windows in a row.
   std::uint32_t assess(bool driving, double qd_rad_s, const JointCommand& command) noexcept;
   void reset() noexcept;
 

@@ -159,8 +159,9 @@ void validateWatchdog(const WatchdogLimits& w) {
   positive("watchdog.window_s", w.window_s);
   atLeastOne("watchdog.max_bad_in_window", w.max_bad_in_window);
   atLeastOne("watchdog.max_overruns_in_window", w.max_overruns_in_window);
-  require(std::isfinite(w.operator_lease_s) && w.operator_lease_s >= 0.0, "watchdog.operator_lease_s",
-          w.operator_lease_s, "finite and >= 0 (0: no operator lease, the simulation clock)");
+  require(std::isfinite(w.operator_lease_s) && w.operator_lease_s >= 0.0,
+          "watchdog.operator_lease_s", w.operator_lease_s,
+          "finite and >= 0 (0: no operator lease, the simulation clock)");
 }
 
 void validateInteraction(const InteractionLimits& i, const TorqueLimits& t) {
@@ -234,15 +235,20 @@ RangeLimits defaultRangeLimits(const JointProfile& joint, double joint_torque_nm
   const double n = d.gearRatio();
   const double soft = degToRad(kSoftMarginDeg);
   const double hard = degToRad(kHardMarginDeg);
-  RangeLimits r{g.range_min_rad + soft, g.range_max_rad - soft, g.range_min_rad + hard,
-                g.range_max_rad - hard, 0.0,                    0.0};
+  RangeLimits r{g.range_min_rad + soft,
+                g.range_max_rad - soft,
+                g.range_min_rad + hard,
+                g.range_max_rad - hard,
+                0.0,
+                0.0};
   // The wall starts soft (its stiffness rises from zero over the onset) and then stiffens, so that
   // up to the hard limit it stores what a linear spring reaching the joint torque limit at the
   // hard limit would; damped critically for that linear spring with the heaviest load
   // (exoskeleton + arm) and the motor's inertia reflected through n.
   const double linear_stiffness = joint_torque_nm / (soft - hard);
   r.wall_onset_rad = degToRad(kWallOnsetDeg);
-  r.wall_stiffness_nm_per_rad = equalEnergyWallStiffness(joint_torque_nm, soft - hard, r.wall_onset_rad);
+  r.wall_stiffness_nm_per_rad =
+      equalEnergyWallStiffness(joint_torque_nm, soft - hard, r.wall_onset_rad);
   const double inertia = joint.loads.exoskeleton_with_arm.inertia_kgm2 +
                          (d.rotor_inertia_kgm2 + d.gearhead_inertia_kgm2) * n * n;
   r.wall_damping_nms_per_rad = 2.0 * std::sqrt(linear_stiffness * inertia);

@@ -13,13 +13,13 @@ namespace hybridarm::core {
 
 /// Joint soft limits (a virtual wall) and hard limits (a fault while driving).
 struct RangeLimits {
-  double soft_min_rad = 0.0;               ///< below it the lower wall pushes back into the range
-  double soft_max_rad = 0.0;               ///< above it the upper wall pushes back
-  double hard_min_rad = 0.0;               ///< below it, while driving: FaultCode::kJointHardLimit
-  double hard_max_rad = 0.0;               ///< above it, while driving: FaultCode::kJointHardLimit
+  double soft_min_rad = 0.0;  ///< below it the lower wall pushes back into the range
+  double soft_max_rad = 0.0;  ///< above it the upper wall pushes back
+  double hard_min_rad = 0.0;  ///< below it, while driving: FaultCode::kJointHardLimit
+  double hard_max_rad = 0.0;  ///< above it, while driving: FaultCode::kJointHardLimit
   /// The wall's stiffness beyond its onset [joint N m per rad of penetration]: wallSpringTorque().
   double wall_stiffness_nm_per_rad = 0.0;
-  double wall_damping_nms_per_rad = 0.0;   ///< joint torque per rad/s, only while moving outward
+  double wall_damping_nms_per_rad = 0.0;  ///< joint torque per rad/s, only while moving outward
   /// Depth over which the wall's stiffness rises from zero to wall_stiffness [rad]; 0: a linear
   /// spring from the wall's start. Less than either wall zone (soft to hard limit).
   double wall_onset_rad = 0.0;
@@ -87,9 +87,9 @@ struct PlausibilityLimits {
 /// Rule 16: a bundle that does not hold its pressure (pneumatic_hold_monitor.h). In-class defaults
 /// are the documented ones (docs/safety.md "Limits").
 struct PneumaticHoldLimits {
-  double still_velocity_rad_s = 0.02;   ///< |qd| at most this (1.1 deg/s): the joint stands still
-  double settle_s = 3.0;                ///< still this long before the rule judges
-  double window_s = 1.0;                ///< activity is summed over windows this long
+  double still_velocity_rad_s = 0.02;  ///< |qd| at most this (1.1 deg/s): the joint stands still
+  double settle_s = 3.0;               ///< still this long before the rule judges
+  double window_s = 1.0;               ///< activity is summed over windows this long
   double max_valve_activity_s = 0.003;  ///< Σ (inlet + exhaust opening) × dt per window, per bundle
   std::uint32_t windows = 3;            ///< windows in a row above it: FaultCode::kPneumaticHold
 };
@@ -116,10 +116,10 @@ inline constexpr std::uint32_t kMaxWatchdogWindowCycles = 16384;
 /// controller's estimate of Qh filtered at filter_hz and on the torque it commands toward the
 /// target, while the device tracks a target [N m at the joint, s, Hz].
 struct InteractionLimits {
-  double yield_nm = 0.0;    ///< above it the device yields: stiffness to zero, transparent
-  double stop_nm = 0.0;     ///< above it: a safe stop (FaultCode::kInteractionTorque)
-  double persist_s = 0.0;   ///< still above yield_nm this long after yielding: a safe stop
-  double filter_hz = 0.0;   ///< first-order low-pass on the estimate
+  double yield_nm = 0.0;   ///< above it the device yields: stiffness to zero, transparent
+  double stop_nm = 0.0;    ///< above it: a safe stop (FaultCode::kInteractionTorque)
+  double persist_s = 0.0;  ///< still above yield_nm this long after yielding: a safe stop
+  double filter_hz = 0.0;  ///< first-order low-pass on the estimate
 };
 
 /// How the e-stop stops the motor (docs/safety.md "The e-stop").

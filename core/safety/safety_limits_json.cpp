@@ -10,13 +10,13 @@ namespace hybridarm::core {
 // be missing from the record: the size checks below fail first and point here.
 static_assert(sizeof(RangeLimits) == 7 * sizeof(double));
 static_assert(sizeof(VelocityLimits) == 4 * sizeof(double));
-static_assert(sizeof(TorqueLimits) == 7 * sizeof(double));          // 6 doubles, 1 count, padding
+static_assert(sizeof(TorqueLimits) == 7 * sizeof(double));  // 6 doubles, 1 count, padding
 static_assert(sizeof(PressureLimits) == 5 * sizeof(double));
-static_assert(sizeof(PlausibilityLimits) == 9 * sizeof(double));    // 7 doubles, 3 counts, padding
-static_assert(sizeof(PneumaticHoldLimits) == 5 * sizeof(double));   // 4 doubles, 1 count, padding
-static_assert(sizeof(WatchdogLimits) == 5 * sizeof(double));   // 5 counts, 2 durations, padding
+static_assert(sizeof(PlausibilityLimits) == 9 * sizeof(double));   // 7 doubles, 3 counts, padding
+static_assert(sizeof(PneumaticHoldLimits) == 5 * sizeof(double));  // 4 doubles, 1 count, padding
+static_assert(sizeof(WatchdogLimits) == 5 * sizeof(double));       // 5 counts, 2 durations, padding
 static_assert(sizeof(InteractionLimits) == 4 * sizeof(double));
-static_assert(sizeof(SafeStateParams) == 8 * sizeof(double));       // 7 doubles, the reaction
+static_assert(sizeof(SafeStateParams) == 8 * sizeof(double));  // 7 doubles, the reaction
 NLOHMANN_JSON_SERIALIZE_ENUM(EmergencyStopReaction,
                              {{EmergencyStopReaction::kBrakeThenRamp, "brake_then_ramp"},
                               {EmergencyStopReaction::kCutMotor, "cut_motor"}})
@@ -26,14 +26,14 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RangeLimits, soft_min_rad, soft_max_rad, hard
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(VelocityLimits, limit_rad_s, fault_rad_s,
                                    brake_damping_nms_per_rad, filter_cutoff_hz)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TorqueLimits, motor_nominal_nm, motor_peak_nm,
-                                   motor_peak_duration_s, thermal_release_fraction,
-                                   joint_torque_nm, drive_follow_margin_nm, drive_follow_cycles)
+                                   motor_peak_duration_s, thermal_release_fraction, joint_torque_nm,
+                                   drive_follow_margin_nm, drive_follow_cycles)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PressureLimits, max_a_kpa, max_b_kpa, relief_hysteresis_kpa,
                                    fault_margin_kpa, relief_exhaust_opening)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PlausibilityLimits, angle_margin_rad, pressure_min_kpa,
-                                   pressure_max_kpa, max_angle_rate_rad_s,
-                                   max_pressure_rate_kpa_s, frozen_cycles, frozen_torque_nm,
-                                   stale_cycles, arm_plausible_frames, position_disagreement_rad)
+                                   pressure_max_kpa, max_angle_rate_rad_s, max_pressure_rate_kpa_s,
+                                   frozen_cycles, frozen_torque_nm, stale_cycles,
+                                   arm_plausible_frames, position_disagreement_rad)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PneumaticHoldLimits, still_velocity_rad_s, settle_s, window_s,
                                    max_valve_activity_s, windows)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(WatchdogLimits, max_bad_exchanges, max_overrun_cycles,

@@ -12,10 +12,9 @@ namespace {
 // only while the device drives (a therapist may move a disabled arm by hand), the controller's
 // command only while it is used.
 // The operator's lease too: a screen that stops while nothing moves harms no one.
-constexpr std::uint32_t kMotionConditions = faultBit(FaultCode::kJointHardLimit) |
-                                            faultBit(FaultCode::kJointOverspeed) |
-                                            faultBit(FaultCode::kOperatorLease) |
-                                            faultBit(FaultCode::kPositionDisagreement);
+constexpr std::uint32_t kMotionConditions =
+    faultBit(FaultCode::kJointHardLimit) | faultBit(FaultCode::kJointOverspeed) |
+    faultBit(FaultCode::kOperatorLease) | faultBit(FaultCode::kPositionDisagreement);
 // The controller's command, rule 16 (a bundle that does not hold) and the interaction reflex
 // judge the controller's work: only while it drives.
 constexpr std::uint32_t kControllerCondition = faultBit(FaultCode::kControllerOutput) |
@@ -78,7 +77,8 @@ SafetySupervisor::SafetySupervisor(const JointProfile& joint, const SafetyLimits
       safe_(limits.safe_state, limits.torque.motor_peak_nm, period_s),
       hold_(limits.pneumatic_hold, period_s),
       interaction_(limits.interaction, period_s),
-      encoders_(joint.params.drive_train.gearRatio(), limits.plausibility.position_disagreement_rad) {
+      encoders_(joint.params.drive_train.gearRatio(),
+                limits.plausibility.position_disagreement_rad) {
   status_.phase = safe_.phase();
 }
 
@@ -200,7 +200,7 @@ void SafetySupervisor::trip(std::uint32_t conditions) noexcept {
   const FaultCode code = firstFault(t);
   // The interaction fault ramps without the brake: the patient moves the arm, and a damper would
   // push back on them.
-  const StopKind kind = cut                                    ? StopKind::kCut
+  const StopKind kind = cut                                     ? StopKind::kCut
                         : code == FaultCode::kInteractionTorque ? StopKind::kRamp
                                                                 : StopKind::kBrake;
   safe_.engage(SafeStateGoal::kVent, sent_torque_nm_, kind);

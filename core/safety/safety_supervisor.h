@@ -30,11 +30,11 @@
 #include "core/safety/exchange_watchdog.h"
 #include "core/safety/interaction_monitor.h"
 #include "core/safety/motor_thermal_budget.h"
+#include "core/safety/pneumatic_hold_monitor.h"
 #include "core/safety/safe_state_sequencer.h"
 #include "core/safety/safety_limits.h"
 #include "core/safety/sensor_monitor.h"
 #include "core/safety/supervisor_status.h"
-#include "core/safety/pneumatic_hold_monitor.h"
 
 namespace hybridarm::core {
 
@@ -111,7 +111,7 @@ class SafetySupervisor {
   std::uint32_t hold_detail_ = 0;  // the bundle rule 16 found
   InteractionMonitor interaction_;
   EncoderCrossCheck encoders_;
-  double observed_qh_nm_ = 0.0;    // observeInteraction(), for this cycle
+  double observed_qh_nm_ = 0.0;  // observeInteraction(), for this cycle
   double observed_push_nm_ = 0.0;
   bool observed_tracking_ = false;
   bool observed_ = false;

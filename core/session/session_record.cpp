@@ -33,14 +33,16 @@ nlohmann::json sessionParametersJson(const SessionRequest& r, const SessionPlant
   nlohmann::json o;
   o["controller"] = r.controller ? controllerConfigJson(*r.controller) : nlohmann::json();
   o["device"] = plant.parameters();
-  o["safety"] = {{"rule", rule.name},
-                 {"reason", rule.reason},
-                 {"overrides", {{"velocity_limit_rad_s", optionalNumber(r.safety.velocity_limit_rad_s)}}}};
+  o["safety"] = {
+      {"rule", rule.name},
+      {"reason", rule.reason},
+      {"overrides", {{"velocity_limit_rad_s", optionalNumber(r.safety.velocity_limit_rad_s)}}}};
   o["run"] = {{"clock", r.clock == ClockMode::kRealtime ? "realtime" : "simulated"},
               {"duration_s", r.duration_s > 0.0 ? nlohmann::json(r.duration_s) : nlohmann::json()},
               {"drive_at_start", r.drive_at_start},
               {"control_period_s", r.profile.control_period_s}};
-  o["profile"] = {{"name", r.profile.name}, {"source", r.profile_source}, {"sha256", profile_sha256}};
+  o["profile"] = {
+      {"name", r.profile.name}, {"source", r.profile_source}, {"sha256", profile_sha256}};
   return o;
 }
 

@@ -61,19 +61,19 @@ struct SimulatedPatient {
   SimulatedPatientKind kind = SimulatedPatientKind::kActive;
   double stiffness_nm_per_rad = 300.0;  ///< the muscles' PD toward the motion
   double damping_nms_per_rad = 9.0;
-  double max_torque_nm = 30.0;          ///< saturation of the muscle torque
+  double max_torque_nm = 30.0;  ///< saturation of the muscle torque
   double reaction_delay_s = 0.0;
-  double weakness = 0.0;                ///< 0 full strength .. 1 none
+  double weakness = 0.0;  ///< 0 full strength .. 1 none
   /// What the patient tries to do; nullopt: the session's trajectory when it moves (harmonic,
   /// sweep), else a gentle harmonic around its start (+-25 deg at 0.25 Hz, faded in and out);
   /// a resisting patient holds the start.
   std::optional<TrajectorySpec> motion;
-  double motion_start_s = 1.0;          ///< plant time at which the motion starts
+  double motion_start_s = 1.0;  ///< plant time at which the motion starts
   /// The motion starts when the device starts driving, lag_s later (motion_start_s unused).
   bool start_with_device = false;
   double lag_s = 0.0;
-  double spasm_torque_nm = 0.0;         ///< 0: no spasm
-  double spasm_start_s = 0.0;           ///< plant time
+  double spasm_torque_nm = 0.0;  ///< 0: no spasm
+  double spasm_start_s = 0.0;    ///< plant time
   double spasm_duration_s = 0.0;
 };
 

@@ -22,7 +22,8 @@ double peakTrajectoryVelocity(const TrajectorySpec& t) {
     case TrajectoryKind::kHarmonic:
       return std::abs(t.qm_rad) * std::abs(t.omega_start_rad_s);
     case TrajectoryKind::kSweep:
-      return std::abs(t.qm_rad) * std::max(std::abs(t.omega_start_rad_s), std::abs(t.omega_end_rad_s));
+      return std::abs(t.qm_rad) *
+             std::max(std::abs(t.omega_start_rad_s), std::abs(t.omega_end_rad_s));
     default:
       return 0.0;
   }
@@ -90,7 +91,8 @@ std::unique_ptr<TherapySession> TherapySession::open(SessionRequest request,
   s->period_s_ = r.profile.control_period_s;
   // The request is checked before any plant is made: a bad one never starts a bus.
   if (r.controller) {
-    if (auto why = checkControllerConfig(*r.controller, s->joint_)) throw std::invalid_argument(*why);
+    if (auto why = checkControllerConfig(*r.controller, s->joint_))
+      throw std::invalid_argument(*why);
   }
   s->limits_ = sessionSafetyLimits(r.profile, r.device, r.safety);
   // The operator lease guards a screen that froze while a patient's arm moves in real time; on
@@ -111,8 +113,8 @@ void TherapySession::build(PlantFactory& factory) {
   Plant& plant = plant_->plant();
   if (std::abs(plant.periodSeconds() - period_s_) > 1e-12) {
     throw std::invalid_argument("the device " + std::string(plant.name()) + " runs at " +
-                                formatMs(plant.periodSeconds()) + ", the profile's control period is " +
-                                formatMs(period_s_));
+                                formatMs(plant.periodSeconds()) +
+                                ", the profile's control period is " + formatMs(period_s_));
   }
   joints_ = plant_->jointNames();
   driven_index_ = plant_->drivenJointIndex();
@@ -131,8 +133,8 @@ void TherapySession::beginRecord() {
   SessionRecording* recording = nullptr;
   if (request_.record.store != nullptr) {
     const SessionInfo info = sessionInfoFor(request_, *plant_, *this);
-    SpscRing<TelemetrySample>& ring = facade_ ? facade_->recorderRing()
-                                              : passive_loop_->telemetry(TelemetryChannel::kRecorder);
+    SpscRing<TelemetrySample>& ring =
+        facade_ ? facade_->recorderRing() : passive_loop_->telemetry(TelemetryChannel::kRecorder);
     recording_ = SessionRecording::begin(*request_.record.store, info, ring);
     session_id_ = recording_->sessionId();
     recording = recording_.get();

@@ -75,9 +75,11 @@ constexpr std::array kChannels{
                 sizeof(CommandFrame::sequence), "CommandFrame sequence"),
     sampleField("command_joint_count", "-", T::kU64, kCommand + offsetof(CommandFrame, joint_count),
                 sizeof(CommandFrame::joint_count), "joints in the CommandFrame"),
-    sampleField("state_code", "-", T::kU64, kOutputs + offsetof(ControllerOutputs, supervisor_state),
+    sampleField("state_code", "-", T::kU64,
+                kOutputs + offsetof(ControllerOutputs, supervisor_state),
                 sizeof(ControllerOutputs::supervisor_state),
-                "the supervisor's state (SupervisorState: 0 disabled, 1 ready, 2 running, 3 stopping, 4 fault)"),
+                "the supervisor's state (SupervisorState: 0 disabled, 1 ready, 2 running, 3 "
+                "stopping, 4 fault)"),
     sampleField("fault_code", "-", T::kU64, kOutputs + offsetof(ControllerOutputs, fault),
                 sizeof(ControllerOutputs::fault), "the latched fault (FaultCode); 0 for none"),
     sampleField("active_limits", "-", T::kU64,
@@ -168,7 +170,8 @@ constexpr std::array kChannels{
     jointField("motor_position_valid", "-", T::kU64,
                kSensorJoints + offsetof(JointSensors, motor_position_valid), kJs,
                sizeof(JointSensors::motor_position_valid), "1: the device reports motor_position"),
-    sampleField("estop_contact", "-", T::kU64, kSensors + offsetof(SensorFrame, emergency_stop_contact),
+    sampleField("estop_contact", "-", T::kU64,
+                kSensors + offsetof(SensorFrame, emergency_stop_contact),
                 sizeof(SensorFrame::emergency_stop_contact),
                 "1: the hardware e-stop contact was pressed or open"),
 };

@@ -6,8 +6,7 @@
 
 namespace hybridarm::core {
 
-std::vector<SessionEvent> sessionEventsFor(const SupervisorEvent& ev,
-                                                 std::int64_t t_ns) {
+std::vector<SessionEvent> sessionEventsFor(const SupervisorEvent& ev, std::int64_t t_ns) {
   std::vector<SessionEvent> out;
   SessionEvent e;
   e.t_ns = t_ns;
@@ -16,8 +15,8 @@ std::vector<SessionEvent> sessionEventsFor(const SupervisorEvent& ev,
     case SupervisorEventKind::kFaultLatched:
       e.kind = EventKind::kFault;
       e.code = static_cast<std::int64_t>(ev.fault);
-      e.text = std::string(technicalName(ev.fault)) + ": " +
-               std::string(clinicianMessage(ev.fault));
+      e.text =
+          std::string(technicalName(ev.fault)) + ": " + std::string(clinicianMessage(ev.fault));
       out.push_back(e);
       break;
     case SupervisorEventKind::kLimitEngaged:
@@ -31,8 +30,8 @@ std::vector<SessionEvent> sessionEventsFor(const SupervisorEvent& ev,
       break;
     case SupervisorEventKind::kStateChanged:
       e.kind = EventKind::kNote;
-      e.text = "supervisor: " + std::string(stateName(ev.from)) + " -> " +
-               std::string(stateName(ev.to));
+      e.text =
+          "supervisor: " + std::string(stateName(ev.from)) + " -> " + std::string(stateName(ev.to));
       out.push_back(e);
       break;
     case SupervisorEventKind::kRequestRejected:
@@ -62,9 +61,9 @@ std::int64_t unixNowNs() {
       .count();
 }
 
-std::unique_ptr<SessionRecording> SessionRecording::begin(
-    SessionStore& store, const SessionInfo& info,
-    SpscRing<TelemetrySample>& ring) {
+std::unique_ptr<SessionRecording> SessionRecording::begin(SessionStore& store,
+                                                          const SessionInfo& info,
+                                                          SpscRing<TelemetrySample>& ring) {
   const std::int64_t id = store.beginSession(info);
   std::unique_ptr<SessionRecording> r(new SessionRecording(store, id, ring));
   try {

@@ -27,8 +27,7 @@ namespace hybridarm::core {
 class SessionRecording {
  public:
   /// Begins the session in `store` and starts recording `ring` (before the loop starts).
-  static std::unique_ptr<SessionRecording> begin(SessionStore& store,
-                                                 const SessionInfo& info,
+  static std::unique_ptr<SessionRecording> begin(SessionStore& store, const SessionInfo& info,
                                                  SpscRing<TelemetrySample>& ring);
   SessionRecording(const SessionRecording&) = delete;
   SessionRecording& operator=(const SessionRecording&) = delete;
@@ -54,8 +53,7 @@ class SessionRecording {
   void finish(EndReason reason, std::int64_t ended_unix_ns, BlackBox* box);
 
  private:
-  SessionRecording(SessionStore& store, std::int64_t session_id,
-                   SpscRing<TelemetrySample>& ring);
+  SessionRecording(SessionStore& store, std::int64_t session_id, SpscRing<TelemetrySample>& ring);
   // The *Locked functions expect mutex_ held.
   void failedLocked(const std::exception& e);
   void logEventLocked(const SessionEvent& event);
@@ -76,7 +74,7 @@ class SessionRecording {
 
 /// The session events a supervisor event becomes (none for the ones not recorded).
 [[nodiscard]] std::vector<SessionEvent> sessionEventsFor(const SupervisorEvent& event,
-                                                               std::int64_t t_ns);
+                                                         std::int64_t t_ns);
 
 /// Wall-clock now as the store takes it [ns since 1970, UTC].
 [[nodiscard]] std::int64_t unixNowNs();

@@ -100,11 +100,11 @@ std::vector<SessionSummary> SessionReview::listSessions(const SessionFilter& fil
 }
 
 SessionDetails SessionReview::session(std::int64_t session_id) {
-  auto& st = db_.cached(
-      std::string("SELECT ") + kSummaryColumns +
-      ", s.profile_json, s.parameters_json, s.profile_sha256, s.safety_limits_json "
-      "FROM session s JOIN patient p ON p.id = s.patient_id "
-      "WHERE s.id = ?1");
+  auto& st =
+      db_.cached(std::string("SELECT ") + kSummaryColumns +
+                 ", s.profile_json, s.parameters_json, s.profile_sha256, s.safety_limits_json "
+                 "FROM session s JOIN patient p ON p.id = s.patient_id "
+                 "WHERE s.id = ?1");
   st.bind(1, session_id);
   if (!st.step()) noSession(db_, session_id);
   SessionDetails d;

@@ -1,13 +1,12 @@
 #pragma once
 /// The review API: what the UI and the CLI read from a session database. Opens its own
-/// query_only connection (no writer lock; docs/storage.md says when it is read-write), so it reads beside a recording
-/// SessionStore in the same or another process (WAL) and from read-only media; each call sees
-/// the last commit at its start.
-/// Channels are named as in channels.h ("loop_time", "J2.q"); the time axis is the loop clock
-/// (loop_time, ns). Raw loads are bit-exact; decimated loads give min/max per bucket for plots.
-/// Thread: one thread at a time per object (open one per thread). Throws StoreError: kNotFound
-/// for an unknown session or channel name, kCorrupt for an undecodable chunk, and what
-/// openStoreDatabase() throws from open().
+/// query_only connection (no writer lock; docs/storage.md says when it is read-write), so it reads
+/// beside a recording SessionStore in the same or another process (WAL) and from read-only media;
+/// each call sees the last commit at its start. Channels are named as in channels.h ("loop_time",
+/// "J2.q"); the time axis is the loop clock (loop_time, ns). Raw loads are bit-exact; decimated
+/// loads give min/max per bucket for plots. Thread: one thread at a time per object (open one per
+/// thread). Throws StoreError: kNotFound for an unknown session or channel name, kCorrupt for an
+/// undecodable chunk, and what openStoreDatabase() throws from open().
 
 #include <cstddef>
 #include <cstdint>

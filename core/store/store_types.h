@@ -114,7 +114,7 @@ struct SessionSummary {
 struct SessionDetails {
   SessionSummary summary;
   std::string profile_json;
-  std::string profile_sha256;      ///< "" for sessions recorded before schema 2
+  std::string profile_sha256;  ///< "" for sessions recorded before schema 2
   std::string parameters_json;
   std::string safety_limits_json;  ///< "" for sessions recorded before schema 2
   std::vector<std::string> joint_names;

@@ -50,8 +50,9 @@ void HumanModel::configure(const HumanParams& params, double period_s) {
   requireNonNegative("reaction_delay_s", params.reaction_delay_s, 1.0);
   requireNonNegative("weakness", params.weakness, 1.0);
   if (!std::isfinite(params.spasm_torque_nm) || std::abs(params.spasm_torque_nm) > 200.0) {
-    throw std::invalid_argument("HumanParams.spasm_torque_nm = " + std::to_string(params.spasm_torque_nm) +
-                                " is out of range, allowed [-200, 200]");
+    throw std::invalid_argument(
+        "HumanParams.spasm_torque_nm = " + std::to_string(params.spasm_torque_nm) +
+        " is out of range, allowed [-200, 200]");
   }
   requireNonNegative("spasm_start_s", params.spasm_start_s, 1.0e6);
   requireNonNegative("spasm_duration_s", params.spasm_duration_s, 1.0e6);
@@ -94,7 +95,8 @@ double HumanModel::torqueNm(double q_rad, double qd_rad_s,
   }
   const double muscle = params_.stiffness_nm_per_rad * (target.q_rad - q_fb) +
                         params_.damping_nms_per_rad * (target.qd_rad_s - qd_fb);
-  return (1.0 - params_.weakness) * std::clamp(muscle, -params_.max_torque_nm, params_.max_torque_nm) +
+  return (1.0 - params_.weakness) *
+             std::clamp(muscle, -params_.max_torque_nm, params_.max_torque_nm) +
          passive;
 }
 

@@ -85,7 +85,8 @@ class HumanModel {
   /// The device drives from plant time t: a target that starts with the device starts now (plus
   /// its lag), once. Real-time safe.
   void deviceStarted(double t_s) noexcept {
-    if (target_.start_with_device && target_.start_s == kNotStarted) target_.start_s = t_s + target_.lag_s;
+    if (target_.start_with_device && target_.start_s == kNotStarted)
+      target_.start_s = t_s + target_.lag_s;
   }
   /// Fills the delay line with a state at rest in q (call with the joint's initial state).
   void reset(double q_rad, double qd_rad_s) noexcept;

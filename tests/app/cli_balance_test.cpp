@@ -16,8 +16,9 @@ TEST(BalanceCommand, PrintsThePressuresTheCoreComputes) {
   const auto r = runProcess({HYBRIDARM_CLI, "balance", "--q0", "235", "--load", "robot"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j2 = core::defaultProfile().joints.front();
-  const auto p = core::balanceGravity(j2.params.pneumatics, 0.0315, {core::degToRad(180.0), core::degToRad(290.0)},
-                                      j2.loads.exoskeleton_with_arm, 9.81, core::degToRad(235.0), 0.0);
+  const auto p = core::balanceGravity(
+      j2.params.pneumatics, 0.0315, {core::degToRad(180.0), core::degToRad(290.0)},
+      j2.loads.exoskeleton_with_arm, 9.81, core::degToRad(235.0), 0.0);
   char expected[64];
   std::snprintf(expected, sizeof expected, "pb = %.2f kPa", p.pb_kpa);
   EXPECT_NE(r.out.find(expected), std::string::npos) << r.out;
@@ -26,7 +27,8 @@ TEST(BalanceCommand, PrintsThePressuresTheCoreComputes) {
 }
 
 TEST(BalanceCommand, OutOfReachIsReportedWithExitCodeOne) {
-  const auto r = runProcess({HYBRIDARM_CLI, "balance", "--q0", "285", "--load", "robot", "--cocontraction", "50"});
+  const auto r = runProcess(
+      {HYBRIDARM_CLI, "balance", "--q0", "285", "--load", "robot", "--cocontraction", "50"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.out.find("not balanced"), std::string::npos) << r.out;
 }
@@ -34,7 +36,8 @@ TEST(BalanceCommand, OutOfReachIsReportedWithExitCodeOne) {
 TEST(BalanceCommand, BadArgumentsAreUsageErrors) {
   const auto range = runProcess({HYBRIDARM_CLI, "balance", "--q0", "300"});
   EXPECT_EQ(range.exit_code, 2);
-  EXPECT_NE(range.err.find("outside the joint's range [180, 290] deg"), std::string::npos) << range.err;
+  EXPECT_NE(range.err.find("outside the joint's range [180, 290] deg"), std::string::npos)
+      << range.err;
   const auto load = runProcess({HYBRIDARM_CLI, "balance", "--q0", "235", "--load", "heavy"});
   EXPECT_EQ(load.exit_code, 2);
   const auto missing = runProcess({HYBRIDARM_CLI, "balance"});

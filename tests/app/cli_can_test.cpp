@@ -19,7 +19,8 @@ using test::runProcess;
 class CanCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("hybridarm-can-cli-" + std::to_string(::getpid()));
+    dir_ = std::filesystem::temp_directory_path() /
+           ("hybridarm-can-cli-" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
@@ -45,7 +46,8 @@ TEST_F(CanCli, LoadOfTheDefaultProfileAndARefusedSlowBus) {
   EXPECT_NE(r.out.find("SYNC"), std::string::npos) << r.out;
 
   // The same profile at 500 kbit/s carries the same PDOs at 1 kHz over twice the load: refused.
-  std::string profile = slurp(std::filesystem::path(HYBRIDARM_SOURCE_DIR) / "resources/profiles/paper-j2.json");
+  std::string profile =
+      slurp(std::filesystem::path(HYBRIDARM_SOURCE_DIR) / "resources/profiles/paper-j2.json");
   const auto at = profile.find("1000000");
   ASSERT_NE(at, std::string::npos) << "the default profile's bitrate";
   profile.replace(at, 7, "500000");
@@ -60,8 +62,9 @@ TEST_F(CanCli, LoadOfTheDefaultProfileAndARefusedSlowBus) {
 TEST_F(CanCli, ARecordedEmulatedSessionDecodesWithTheProjectsDbc) {
   const auto log = dir_ / "bus.log";
   const auto db = dir_ / "s.sqlite";
-  const auto r = runProcess({HYBRIDARM_CLI, "run", "--plant", "can-emulated", "--mode", "robot", "--duration", "1",
-                             "--qm", "10", "--omega-max", "2", "--can-log", log.string(), "--db", db.string()});
+  const auto r = runProcess({HYBRIDARM_CLI, "run", "--plant", "can-emulated", "--mode", "robot",
+                             "--duration", "1", "--qm", "10", "--omega-max", "2", "--can-log",
+                             log.string(), "--db", db.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("dropped"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(", 0 dropped"), std::string::npos) << r.out;
@@ -97,11 +100,14 @@ TEST_F(CanCli, BadCapturesAndOptionsAreRefusedClearly) {
   const auto r = runProcess({HYBRIDARM_CLI, "can", "decode", bad.string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("line 2"), std::string::npos) << r.err;
-  EXPECT_EQ(runProcess({HYBRIDARM_CLI, "can", "decode", (dir_ / "missing.log").string()}).exit_code, 2);
+  EXPECT_EQ(runProcess({HYBRIDARM_CLI, "can", "decode", (dir_ / "missing.log").string()}).exit_code,
+            2);
   EXPECT_EQ(runProcess({HYBRIDARM_CLI, "can", "frobnicate"}).exit_code, 2);
-  const auto simlog = runProcess({HYBRIDARM_CLI, "run", "--duration", "1", "--can-log", (dir_ / "x.log").string()});
+  const auto simlog =
+      runProcess({HYBRIDARM_CLI, "run", "--duration", "1", "--can-log", (dir_ / "x.log").string()});
   EXPECT_EQ(simlog.exit_code, 2);
-  EXPECT_NE(simlog.err.find("--can-log needs --plant can-emulated or can"), std::string::npos) << simlog.err;
+  EXPECT_NE(simlog.err.find("--can-log needs --plant can-emulated or can"), std::string::npos)
+      << simlog.err;
 }
 
 }  // namespace

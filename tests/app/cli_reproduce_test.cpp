@@ -13,7 +13,8 @@ namespace {
 namespace fs = std::filesystem;
 using test::runProcess;
 
-const std::vector<std::string> kFigures{"fig5a", "fig5b", "fig6", "fig7", "fig8", "fig9", "fig10a", "fig10b"};
+const std::vector<std::string> kFigures{"fig5a", "fig5b", "fig6",   "fig7",
+                                        "fig8",  "fig9",  "fig10a", "fig10b"};
 
 /// Width and height from a PNG's IHDR chunk; {0, 0} if the file is not a PNG.
 std::pair<std::uint32_t, std::uint32_t> pngSize(const fs::path& file) {
@@ -23,7 +24,8 @@ std::pair<std::uint32_t, std::uint32_t> pngSize(const fs::path& file) {
   const std::array<unsigned char, 8> signature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (!in || !std::equal(signature.begin(), signature.end(), h.begin())) return {0, 0};
   const auto be32 = [&](std::size_t o) {
-    return (std::uint32_t{h[o]} << 24) | (std::uint32_t{h[o + 1]} << 16) | (std::uint32_t{h[o + 2]} << 8) | h[o + 3];
+    return (std::uint32_t{h[o]} << 24) | (std::uint32_t{h[o + 1]} << 16) |
+           (std::uint32_t{h[o + 2]} << 8) | h[o + 3];
   };
   return {be32(16), be32(20)};
 }
@@ -31,8 +33,9 @@ std::pair<std::uint32_t, std::uint32_t> pngSize(const fs::path& file) {
 class ReproduceCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hybridarm-reproduce-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("hybridarm-reproduce-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -103,7 +106,8 @@ TEST_F(ReproduceCommand, OutDirThatCannotBeCreatedIsAUsageError) {
   // A directory below a regular file cannot exist, whatever the user's permissions (CI is root).
   fs::create_directories(dir_);
   std::ofstream(dir_ / "file") << "x";
-  const auto r = runProcess({HYBRIDARM_CLI, "reproduce", "--out", (dir_ / "file" / "sub").string()});
+  const auto r =
+      runProcess({HYBRIDARM_CLI, "reproduce", "--out", (dir_ / "file" / "sub").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("cannot create the directory"), std::string::npos) << r.err;
 }
@@ -122,7 +126,8 @@ TEST_F(ReproduceCommand, InvalidProfileNamesTheField) {
   fs::create_directories(dir_);
   const auto profile = dir_ / "bad.json";
   std::ofstream(profile) << j.dump();
-  const auto r = runProcess({HYBRIDARM_CLI, "reproduce", "--out", dir_.string(), "--profile", profile.string()});
+  const auto r = runProcess(
+      {HYBRIDARM_CLI, "reproduce", "--out", dir_.string(), "--profile", profile.string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("joints[0].loads.exoskeleton.mass_kg"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "fig5a.csv"));

@@ -18,7 +18,8 @@ namespace {
 using test::runProcess;
 
 TEST(RunCommand, PassiveSessionOnTheSimulationClock) {
-  const auto r = runProcess({HYBRIDARM_CLI, "run", "--plant", "sim", "--mode", "passive", "--duration", "2"});
+  const auto r =
+      runProcess({HYBRIDARM_CLI, "run", "--plant", "sim", "--mode", "passive", "--duration", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("2000 cycles"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("interaction torque Qh (simulated)"), std::string::npos) << r.out;
@@ -26,8 +27,8 @@ TEST(RunCommand, PassiveSessionOnTheSimulationClock) {
 }
 
 TEST(RunCommand, RobotInChargeFiguresAsJson) {
-  const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "7", "--velocity-limit", "6.5",
-                             "--json", "--seed", "3"});
+  const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "7",
+                             "--velocity-limit", "6.5", "--json", "--seed", "3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   // 7 s of therapy, then the stop that ends every session (#16): the arm is at rest, so it takes
@@ -43,8 +44,9 @@ TEST(RunCommand, RobotInChargeFiguresAsJson) {
 // The transparency figure the acceptance is judged on, Qh between the soft limits, is printed
 // beside the whole run's; the paper's 55 deg sweep enters the walls, where the patient feels them.
 TEST(RunCommand, PatientInChargePrintsQhInsideTheSoftLimits) {
-  const std::vector<std::string> args = {HYBRIDARM_CLI, "run", "--mode", "patient", "--duration", "4",
-                                         "--velocity-limit", "6.5", "--seed", "3"};
+  const std::vector<std::string> args = {HYBRIDARM_CLI, "run", "--mode",           "patient",
+                                         "--duration",  "4",   "--velocity-limit", "6.5",
+                                         "--seed",      "3"};
   auto json_args = args;
   json_args.push_back("--json");
   const auto r = runProcess(json_args);
@@ -63,9 +65,11 @@ TEST(RunCommand, PatientInChargePrintsQhInsideTheSoftLimits) {
   ASSERT_EQ(text.exit_code, 0) << text.err;
   char expected[160];
   std::snprintf(expected, sizeof expected,
-                "  inside the soft limits (190.0 .. 280.0 deg, %lld samples, no wall acting): peak %.3f N m, RMS "
+                "  inside the soft limits (190.0 .. 280.0 deg, %lld samples, no wall acting): peak "
+                "%.3f N m, RMS "
                 "%.3f N m\n",
-                static_cast<long long>(free), j["peak_qh_free_nm"].get<double>(), j["rms_qh_free_nm"].get<double>());
+                static_cast<long long>(free), j["peak_qh_free_nm"].get<double>(),
+                j["rms_qh_free_nm"].get<double>());
   EXPECT_NE(text.out.find(expected), std::string::npos) << text.out;
 }
 
@@ -75,8 +79,9 @@ TEST(RunCommand, RecordsTheSessionSoThatSessionsShowsAndExportsIt) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string db = (dir / "s.sqlite").string();
-  const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "2", "--qm", "10", "--omega-max", "2",
-                             "--json", "--db", db, "--patient-code", "P-7", "--therapist", "T. Test"});
+  const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "2", "--qm",
+                             "10", "--omega-max", "2", "--json", "--db", db, "--patient-code",
+                             "P-7", "--therapist", "T. Test"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["recorded_session_id"], 1);
@@ -93,18 +98,21 @@ TEST(RunCommand, RecordsTheSessionSoThatSessionsShowsAndExportsIt) {
   EXPECT_NE(show.out.find("completed"), std::string::npos) << show.out;
 
   const std::string csv = (dir / "s.csv").string();
-  const auto exported = runProcess({HYBRIDARM_CLI, "sessions", "export", "1", "--db", db, "--csv", csv});
+  const auto exported =
+      runProcess({HYBRIDARM_CLI, "sessions", "export", "1", "--db", db, "--csv", csv});
   ASSERT_EQ(exported.exit_code, 0) << exported.err;
   std::ifstream in(csv);
   std::size_t rows = 0;
   std::string line;
   while (std::getline(in, line)) {
-    if (!line.empty() && (std::isdigit(static_cast<unsigned char>(line[0])) != 0 || line[0] == '-')) ++rows;
+    if (!line.empty() && (std::isdigit(static_cast<unsigned char>(line[0])) != 0 || line[0] == '-'))
+      ++rows;
   }
   EXPECT_EQ(rows, cycles) << "one CSV row per control cycle";
 
   // A database that cannot be opened is refused before the session runs.
-  const auto bad = runProcess({HYBRIDARM_CLI, "run", "--duration", "1", "--db", (dir / "no" / "such" / "x.sqlite").string()});
+  const auto bad = runProcess({HYBRIDARM_CLI, "run", "--duration", "1", "--db",
+                               (dir / "no" / "such" / "x.sqlite").string()});
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("x.sqlite"), std::string::npos) << bad.err;
   std::filesystem::remove_all(dir);
@@ -114,8 +122,9 @@ TEST(RunCommand, TheEmulatedCanPathGivesTheSimulationsFigures) {
   // The same robot-in-charge run on --plant sim and through the CANopen frames to the emulated
   // nodes: PDO quantisation (docs/can-protocol.md) is all that differs.
   const auto run = [](const char* plant) {
-    const auto r = runProcess({HYBRIDARM_CLI, "run", "--plant", plant, "--mode", "robot", "--duration", "7",
-                               "--velocity-limit", "6.5", "--json", "--seed", "3"});
+    const auto r =
+        runProcess({HYBRIDARM_CLI, "run", "--plant", plant, "--mode", "robot", "--duration", "7",
+                    "--velocity-limit", "6.5", "--json", "--seed", "3"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return nlohmann::json::parse(r.out);
   };
@@ -128,15 +137,16 @@ TEST(RunCommand, TheEmulatedCanPathGivesTheSimulationsFigures) {
   EXPECT_LE(can["rms_tracking_error_deg"].get<double>(), 1.0);
   EXPECT_LE(can["peak_tracking_error_deg"].get<double>(), 3.0);
   EXPECT_LE(can["peak_motor_torque_nm"].get<double>(), 0.7866);
-  EXPECT_NEAR(can["rms_tracking_error_deg"].get<double>(), sim["rms_tracking_error_deg"].get<double>(), 0.05);
+  EXPECT_NEAR(can["rms_tracking_error_deg"].get<double>(),
+              sim["rms_tracking_error_deg"].get<double>(), 0.05);
   EXPECT_NEAR(can["pneumatic_share"].get<double>(), sim["pneumatic_share"].get<double>(), 0.05);
 }
 
 TEST(RunCommand, TheRealCanPlantNamesTheInterfaceItCannotOpen) {
   // The built-in profile's interface is can0. This machine's kernel has no SocketCAN at all;
   // elsewhere can0 may be missing or down: every case must name the interface and the cause.
-  const auto r = runProcess({HYBRIDARM_CLI, "run", "--plant", "can", "--realtime", "--mode", "robot",
-                             "--duration", "1", "--qm", "5", "--omega-max", "1"});
+  const auto r = runProcess({HYBRIDARM_CLI, "run", "--plant", "can", "--realtime", "--mode",
+                             "robot", "--duration", "1", "--qm", "5", "--omega-max", "1"});
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.err.find("can0"), std::string::npos) << r.err;
   // Without --realtime the real bus is refused before anything is opened (#16).
@@ -152,17 +162,21 @@ TEST(RunCommand, TheRealCanPlantNamesTheInterfaceItCannotOpen) {
 TEST(RunCommand, ASweepFasterThanTheVelocityLimitIsRefused) {
   const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "7"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("exceeds the supervisor's joint-velocity limit"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("exceeds the supervisor's joint-velocity limit"), std::string::npos)
+      << r.err;
 }
 
 TEST(RunCommand, BadArgumentsAreUsageErrors) {
   const auto mode = runProcess({HYBRIDARM_CLI, "run", "--mode", "fast", "--duration", "1"});
   EXPECT_EQ(mode.exit_code, 2);
-  EXPECT_NE(mode.err.find("'fast' is not one of passive, patient, robot, assist"), std::string::npos) << mode.err;
+  EXPECT_NE(mode.err.find("'fast' is not one of passive, patient, robot, assist"),
+            std::string::npos)
+      << mode.err;
   const auto duration = runProcess({HYBRIDARM_CLI, "run", "--duration", "-1"});
   EXPECT_EQ(duration.exit_code, 2);
   EXPECT_NE(duration.err.find("--duration must lie in"), std::string::npos) << duration.err;
-  const auto kd = runProcess({HYBRIDARM_CLI, "run", "--mode", "patient", "--kd", "50", "--duration", "1"});
+  const auto kd =
+      runProcess({HYBRIDARM_CLI, "run", "--mode", "patient", "--kd", "50", "--duration", "1"});
   EXPECT_EQ(kd.exit_code, 2);
   EXPECT_NE(kd.err.find("stiffness Kd = 50"), std::string::npos) << kd.err;
 }
@@ -171,15 +185,33 @@ TEST(RunCommand, BadArgumentsAreUsageErrors) {
 // Ctrl-C ends a run as Stop does (#16): the stop ramp, the safe frame, a record closed as stopped.
 // `timeout` sends SIGINT after 2 s of a 60 s real-time run and passes the exit status on.
 TEST(RunCommand, CtrlCStopsTheRunAndClosesTheRecord) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("hybridarm-run-sigint-" + std::to_string(::getpid()));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("hybridarm-run-sigint-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
   const std::string db = (dir / "s.sqlite").string();
-  const auto r = runProcess({"/usr/bin/timeout", "--preserve-status", "-s", "INT", "2", HYBRIDARM_CLI, "run", "--realtime",
-                             "--mode", "robot", "--duration", "60", "--qm", "10", "--omega-max", "2", "--json",
-                             "--db", db, "--patient-code", "P-8"});
+  const auto r = runProcess({"/usr/bin/timeout",
+                             "--preserve-status",
+                             "-s",
+                             "INT",
+                             "2",
+                             HYBRIDARM_CLI,
+                             "run",
+                             "--realtime",
+                             "--mode",
+                             "robot",
+                             "--duration",
+                             "60",
+                             "--qm",
+                             "10",
+                             "--omega-max",
+                             "2",
+                             "--json",
+                             "--db",
+                             db,
+                             "--patient-code",
+                             "P-8"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("stopped by SIGINT"), std::string::npos) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -190,8 +222,8 @@ TEST(RunCommand, CtrlCStopsTheRunAndClosesTheRecord) {
   EXPECT_NE(show.out.find("stopped"), std::string::npos) << show.out;
   // The last recorded command is the safe frame: the drive disabled.
   const std::string csv = (dir / "s.csv").string();
-  const auto exported =
-      runProcess({HYBRIDARM_CLI, "sessions", "export", "1", "--db", db, "--channels", "J2.cmd.enable", "--csv", csv});
+  const auto exported = runProcess({HYBRIDARM_CLI, "sessions", "export", "1", "--db", db,
+                                    "--channels", "J2.cmd.enable", "--csv", csv});
   ASSERT_EQ(exported.exit_code, 0) << exported.err;
   std::ifstream in(csv);
   std::string line, last;

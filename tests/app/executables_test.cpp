@@ -55,26 +55,30 @@ TEST(Executables, CliWithoutOrWithUnknownCommandIsAUsageError) {
 // #14: a clean headless CLI run says nothing on stderr (Qt's XDG_RUNTIME_DIR warning included)
 // and leaves nothing beside its database but the database.
 TEST(Executables, CliRunIsQuietOnStderrAndLeavesOnlyTheDatabase) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("hybridarm-cli-quiet-" + std::to_string(::getpid()));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("hybridarm-cli-quiet-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   // A private folder, as patient data's belongs: a folder others may look into is warned of (#18).
   std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
-  const test::EnvChanges headless{{"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM", "XDG_RUNTIME_DIR"}, {}};
-  const auto run = runProcess({HYBRIDARM_CLI, "run", "--mode", "passive", "--duration", "1"}, headless);
+  const test::EnvChanges headless{
+      {"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM", "XDG_RUNTIME_DIR"}, {}};
+  const auto run =
+      runProcess({HYBRIDARM_CLI, "run", "--mode", "passive", "--duration", "1"}, headless);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(run.err, "");
   const std::string db = (dir / "s.sqlite").string();
   const auto rec = runProcess(
-      {HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "0.5", "--qm", "10", "--db", db}, headless);
+      {HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "0.5", "--qm", "10", "--db", db},
+      headless);
   EXPECT_EQ(rec.exit_code, 0) << rec.err;
   EXPECT_EQ(rec.err, "");
   const auto list = runProcess({HYBRIDARM_CLI, "sessions", "list", "--db", db}, headless);
   EXPECT_EQ(list.exit_code, 0) << list.err;
   EXPECT_EQ(list.err, "");
   std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) files.push_back(e.path().filename());
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    files.push_back(e.path().filename());
   EXPECT_EQ(files, std::vector<std::string>{"s.sqlite"});
   std::filesystem::remove_all(dir);
 }

@@ -69,9 +69,11 @@ TEST(GuiExecutable, RecordsADemoSessionThroughTheEmulatedCanBus) {
       std::filesystem::temp_directory_path() / ("hybridarm-gui-can-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string db = (dir / "sessions.sqlite").string();
-  const auto r = runProcess({HYBRIDARM_GUI, "--plant", "can-emulated", "--db", db, "--demo", "--quit-after", "1500"});
+  const auto r = runProcess(
+      {HYBRIDARM_GUI, "--plant", "can-emulated", "--db", db, "--demo", "--quit-after", "1500"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.err.find("--demo:"), std::string::npos) << "the demo session did not start: " << r.err;
+  EXPECT_EQ(r.err.find("--demo:"), std::string::npos)
+      << "the demo session did not start: " << r.err;
   const auto list = runProcess({HYBRIDARM_CLI, "sessions", "show", "1", "--db", db});
   EXPECT_EQ(list.exit_code, 0) << list.err;
   EXPECT_NE(list.out.find("can-emulated"), std::string::npos) << list.out;
@@ -79,11 +81,12 @@ TEST(GuiExecutable, RecordsADemoSessionThroughTheEmulatedCanBus) {
 }
 
 TEST(GuiExecutable, ExplainsWhyTheRealCanBusCannotBeOpened) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("hybridarm-gui-realcan-" + std::to_string(::getpid()));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("hybridarm-gui-realcan-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string db = (dir / "sessions.sqlite").string();
-  const auto r = runProcess({HYBRIDARM_GUI, "--plant", "can", "--db", db, "--demo", "--quit-after", "300"});
+  const auto r =
+      runProcess({HYBRIDARM_GUI, "--plant", "can", "--db", db, "--demo", "--quit-after", "300"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("could not be opened"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("can0"), std::string::npos) << r.err;

@@ -10,8 +10,8 @@
 
 #include "app/session/device_plant_factory.h"
 #include "app/session/run_request.h"
-#include "core/session/therapy_session.h"
 #include "core/model/units.h"
+#include "core/session/therapy_session.h"
 
 namespace hybridarm {
 namespace {
@@ -23,7 +23,7 @@ class ControlFacadeTest : public ::testing::Test {
   void SetUp() override {
     app::RunRequest r;
     r.mode = app::RunMode::kRobot;
-    r.velocity_limit_rad_s = 6.5;  // the robot's sweep peaks at 40 deg * 6 rad/s = 4.2 rad/s
+    r.velocity_limit_rad_s = 6.5;      // the robot's sweep peaks at 40 deg * 6 rad/s = 4.2 rad/s
     r.start_on_session_start = false;  // startTherapy() starts it
     core::SessionRequest request =
         app::sessionRequestFor(r, profile_, std::string(core::defaultProfileText()), "built-in");
@@ -66,16 +66,22 @@ TEST_F(ControlFacadeTest, StartRunEmergencyStopResetStop) {
   ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.have_sample; }));
   EXPECT_EQ(facade_->status().supervisor_state, core::SupervisorState::kDisabled);
   ASSERT_TRUE(facade_->startTherapy());
-  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.supervisor_state == core::SupervisorState::kRunning; }));
+  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) {
+    return s.supervisor_state == core::SupervisorState::kRunning;
+  }));
 
   // The e-stop from another thread, as a key handler or a watchdog thread would set it.
   std::thread([this] { facade_->emergencyStop(); }).join();
-  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.supervisor_state == core::SupervisorState::kFault; }));
+  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) {
+    return s.supervisor_state == core::SupervisorState::kFault;
+  }));
   EXPECT_EQ(facade_->status().fault, core::FaultCode::kEmergencyStop);
   EXPECT_TRUE(facade_->status().emergency_stop_latched);
 
   ASSERT_TRUE(facade_->resetFault());
-  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.supervisor_state != core::SupervisorState::kFault; }));
+  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) {
+    return s.supervisor_state != core::SupervisorState::kFault;
+  }));
   EXPECT_FALSE(facade_->status().emergency_stop_latched);
   EXPECT_GT(samples_, 0u);
   // The session's event pump has taken the supervisor's events from the loop on its own thread.
@@ -84,7 +90,8 @@ TEST_F(ControlFacadeTest, StartRunEmergencyStopResetStop) {
   const auto end = std::chrono::steady_clock::now() + 5000ms;
   while (!fault_seen && std::chrono::steady_clock::now() < end) {
     const std::size_t n = session_->takeEvents(events);
-    for (std::size_t i = 0; i < n; ++i) fault_seen |= events[i].kind == core::SupervisorEventKind::kFaultLatched;
+    for (std::size_t i = 0; i < n; ++i)
+      fault_seen |= events[i].kind == core::SupervisorEventKind::kFaultLatched;
     if (!fault_seen) std::this_thread::sleep_for(5ms);  // polling interval, not an assertion
   }
   EXPECT_TRUE(fault_seen);
@@ -103,13 +110,17 @@ TEST_F(ControlFacadeTest, RefusesAnInvalidConfigurationWithTheReason) {
 TEST_F(ControlFacadeTest, ParameterChangeWhileRunningIsTaken) {
   facade_->startLoop();
   ASSERT_TRUE(facade_->startTherapy());
-  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.supervisor_state == core::SupervisorState::kRunning; }));
+  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) {
+    return s.supervisor_state == core::SupervisorState::kRunning;
+  }));
   core::ControllerConfig c = facade_->lastAppliedConfig();
   c.stiffness_nm_per_rad = 150.0;
   EXPECT_FALSE(facade_->applyConfig(c).has_value());
   EXPECT_DOUBLE_EQ(facade_->lastAppliedConfig().stiffness_nm_per_rad, 150.0);
   ASSERT_TRUE(facade_->stopTherapy());
-  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) { return s.supervisor_state == core::SupervisorState::kReady; }));
+  ASSERT_TRUE(drainUntil([](const core::FacadeStatus& s) {
+    return s.supervisor_state == core::SupervisorState::kReady;
+  }));
 }
 
 }  // namespace

@@ -69,10 +69,11 @@ RunRequest sweep(RunMode mode, PatientKind patient, double duration_s = 8.0) {
 }
 
 void print(const char* what, const ReflexRun& r) {
-  std::printf("[figures] %s: peak Qh %.2f N m (in range %.2f N m), yield at %.3f s, faults %llu%s%s\n",
-              what, r.figures.peak_qh_nm, r.peak_qh_in_range_nm, r.first_yield_s,
-              static_cast<unsigned long long>(r.events.faults), r.events.faults ? ": " : "",
-              r.events.first_fault.c_str());
+  std::printf(
+      "[figures] %s: peak Qh %.2f N m (in range %.2f N m), yield at %.3f s, faults %llu%s%s\n",
+      what, r.figures.peak_qh_nm, r.peak_qh_in_range_nm, r.first_yield_s,
+      static_cast<unsigned long long>(r.events.faults), r.events.faults ? ": " : "",
+      r.events.first_fault.c_str());
 }
 
 // Robot in charge against a patient who performs a motion of their own: 21.4 N m before the
@@ -108,11 +109,12 @@ TEST(InteractionReflex, ASpasmIsYieldedToWithinTwentyMilliseconds) {
   const ReflexRun r = run(request);
   print("robot in charge, spasm of -15 N m at 3 s", r);
   ASSERT_GT(r.first_yield_s, 0.0) << "no yield";
-  EXPECT_GE(r.first_yield_s, 3.0);  // not before the spasm
+  EXPECT_GE(r.first_yield_s, 3.0);          // not before the spasm
   EXPECT_LE(r.first_yield_s - 3.0, 0.020);  // 16 ms from the onset, 7 ms from the crossing
   EXPECT_LE(r.first_yield_s - r.first_over_s, 0.020);
   EXPECT_EQ(r.events.faults, 1u);
-  EXPECT_NE(r.events.first_fault.find("interaction_torque"), std::string::npos) << r.events.first_fault;
+  EXPECT_NE(r.events.first_fault.find("interaction_torque"), std::string::npos)
+      << r.events.first_fault;
 }
 
 // A weaker spasm (-8 N m for 0.2 s) is yielded to within 20 ms of crossing the threshold and,
@@ -125,10 +127,11 @@ TEST(InteractionReflex, AShortSpasmUnderTheCeilingOnlyYields) {
   request.spasm_duration_s = 0.2;
   const ReflexRun r = run(request);
   print("robot in charge, spasm of -8 N m for 0.2 s", r);
-  std::printf("[figures] truth |Qh| above %.1f N m at %.3f s, the yield %.0f ms later\n", r.yield_nm,
-              r.first_over_s, (r.first_yield_s - r.first_over_s) * 1e3);
+  std::printf("[figures] truth |Qh| above %.1f N m at %.3f s, the yield %.0f ms later\n",
+              r.yield_nm, r.first_over_s, (r.first_yield_s - r.first_over_s) * 1e3);
   ASSERT_GE(r.first_over_s, 3.0);
-  EXPECT_GE(r.first_yield_s, r.first_over_s - 0.002);  // the estimate may lead the truth by its noise
+  EXPECT_GE(r.first_yield_s,
+            r.first_over_s - 0.002);  // the estimate may lead the truth by its noise
   EXPECT_LE(r.first_yield_s - r.first_over_s, 0.020);
   EXPECT_EQ(r.events.faults, 0u) << r.events.first_fault;
 }

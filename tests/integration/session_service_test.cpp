@@ -123,7 +123,8 @@ TEST(SessionLimits, AVelocityOverrideMovesTheFaultAndTheBrakeWithIt) {
   // The brake reaches the joint torque limit at the fault threshold: 14 N m / 3.25 rad/s.
   EXPECT_NEAR(l.velocity.brake_damping_nms_per_rad, l.torque.joint_torque_nm / 3.25, 1e-12);
   o.velocity_limit_rad_s = -1.0;
-  EXPECT_THROW((void)core::sessionSafetyLimits(profile, DeviceKind::kCan, o), std::invalid_argument);
+  EXPECT_THROW((void)core::sessionSafetyLimits(profile, DeviceKind::kCan, o),
+               std::invalid_argument);
 }
 
 // The profile's safety section is the ceiling a session may not raise: 401 deg/s is refused by
@@ -141,7 +142,8 @@ TEST(SessionLimits, AnOverrideAboveTheProfilesCeilingIsRefusedByName) {
   }
   o.velocity_limit_rad_s.reset();
   o.interaction_yield_nm = 3.5;
-  EXPECT_EQ(core::sessionSafetyLimits(profile, DeviceKind::kSimulated, o).interaction.yield_nm, 3.5);
+  EXPECT_EQ(core::sessionSafetyLimits(profile, DeviceKind::kSimulated, o).interaction.yield_nm,
+            3.5);
   o.interaction_yield_nm = 6.5;
   try {
     (void)core::sessionSafetyLimits(profile, DeviceKind::kSimulated, o);
@@ -331,9 +333,10 @@ TEST(SessionService, APassiveSessionRunsTheDrivesOffAndHasNoFacade) {
   r.mode = app::RunMode::kPassive;
   r.duration_s = 0.2;
   app::DevicePlantFactory plants;
-  const auto s = TherapySession::open(
-      app::sessionRequestFor(r, core::defaultProfile(), std::string(core::defaultProfileText()), ""),
-      plants);
+  const auto s =
+      TherapySession::open(app::sessionRequestFor(r, core::defaultProfile(),
+                                                  std::string(core::defaultProfileText()), ""),
+                           plants);
   EXPECT_TRUE(s->passive());
   EXPECT_THROW((void)s->facade(), std::logic_error);
   std::uint64_t enabled = 0;
@@ -368,7 +371,8 @@ TEST(SessionService, TheEndOfADurationStopsTheDeviceAndLeavesTheSafeFrame) {
   EXPECT_EQ(s->finalState(), core::SupervisorState::kReady);
   EXPECT_FALSE(last.command.joints[0].enable);
   EXPECT_EQ(last.command.joints[0].motor_torque_nm, 0.0);
-  for (const core::BundleCommand* b : {&last.command.joints[0].bundle_a, &last.command.joints[0].bundle_b}) {
+  for (const core::BundleCommand* b :
+       {&last.command.joints[0].bundle_a, &last.command.joints[0].bundle_b}) {
     EXPECT_EQ(b->inlet_opening, 0.0);
     EXPECT_EQ(b->exhaust_opening, 0.0);
   }

@@ -76,18 +76,22 @@ TEST(PatientInCharge, HybridControlCutsTheInteractionTorque) {
   const RunResult hybrid = runSession(paperSweep(RunMode::kPatient));
   const auto& p = passive.sweep;
   const auto& h = hybrid.sweep;
-  std::printf("[figures] patient in charge, the sweep t = 1..6 s, free range: passive peak Qh %.3f N m, RMS %.3f "
-              "N m; hybrid peak %.3f N m, RMS %.3f N m; peak ratio %.2f, RMS ratio %.1f; whole run, free range: "
-              "hybrid peak %.3f N m; whole run incl. walls/end stops: passive peak %.3f, hybrid peak %.3f N m; "
-              "hybrid peak Qm %.3f N m\n",
-              p.peak_qh_free_nm, p.rms_qh_free_nm, h.peak_qh_free_nm, h.rms_qh_free_nm,
-              p.peak_qh_free_nm / h.peak_qh_free_nm, p.rms_qh_free_nm / h.rms_qh_free_nm,
-              hybrid.figures.peak_qh_free_nm, passive.figures.peak_qh_nm, hybrid.figures.peak_qh_nm,
-              hybrid.figures.peak_motor_torque_nm);
+  std::printf(
+      "[figures] patient in charge, the sweep t = 1..6 s, free range: passive peak Qh %.3f N m, "
+      "RMS %.3f "
+      "N m; hybrid peak %.3f N m, RMS %.3f N m; peak ratio %.2f, RMS ratio %.1f; whole run, free "
+      "range: "
+      "hybrid peak %.3f N m; whole run incl. walls/end stops: passive peak %.3f, hybrid peak %.3f "
+      "N m; "
+      "hybrid peak Qm %.3f N m\n",
+      p.peak_qh_free_nm, p.rms_qh_free_nm, h.peak_qh_free_nm, h.rms_qh_free_nm,
+      p.peak_qh_free_nm / h.peak_qh_free_nm, p.rms_qh_free_nm / h.rms_qh_free_nm,
+      hybrid.figures.peak_qh_free_nm, passive.figures.peak_qh_nm, hybrid.figures.peak_qh_nm,
+      hybrid.figures.peak_motor_torque_nm);
   EXPECT_TRUE(p.qh_from_truth);
-  EXPECT_GT(core::radToDeg(h.q_max_rad - h.q_min_rad), 100.0);  // the whole motion
-  EXPECT_GE(p.peak_qh_free_nm / h.peak_qh_free_nm, 5.0);         // 5.79
-  EXPECT_GE(p.rms_qh_free_nm / h.rms_qh_free_nm, 20.0);          // 27.6
+  EXPECT_GT(core::radToDeg(h.q_max_rad - h.q_min_rad), 100.0);         // the whole motion
+  EXPECT_GE(p.peak_qh_free_nm / h.peak_qh_free_nm, 5.0);               // 5.79
+  EXPECT_GE(p.rms_qh_free_nm / h.rms_qh_free_nm, 20.0);                // 27.6
   EXPECT_LT(hybrid.figures.peak_qh_free_nm, p.peak_qh_free_nm / 5.0);  // the fade-out too: 0.439
   EXPECT_EQ(hybrid.events.faults, 0u) << hybrid.events.first_fault;
 }
@@ -105,16 +109,19 @@ TEST(PatientInCharge, InsideTheSoftLimitsTheHybridControlCutsThePeakMoreThanFive
   const RunResult hybrid = runSession(request);
   const auto& p = passive.figures;
   const auto& h = hybrid.figures;
-  std::printf("[figures] patient in charge, sweep qm = 44 deg (no wall reached), whole run: passive peak Qh "
-              "%.3f N m, RMS %.3f N m; hybrid peak %.3f N m, RMS %.3f N m; peak ratio %.1f, RMS ratio %.1f\n",
-              p.peak_qh_free_nm, p.rms_qh_free_nm, h.peak_qh_free_nm, h.rms_qh_free_nm,
-              p.peak_qh_free_nm / h.peak_qh_free_nm, p.rms_qh_free_nm / h.rms_qh_free_nm);
+  std::printf(
+      "[figures] patient in charge, sweep qm = 44 deg (no wall reached), whole run: passive peak "
+      "Qh "
+      "%.3f N m, RMS %.3f N m; hybrid peak %.3f N m, RMS %.3f N m; peak ratio %.1f, RMS ratio "
+      "%.1f\n",
+      p.peak_qh_free_nm, p.rms_qh_free_nm, h.peak_qh_free_nm, h.rms_qh_free_nm,
+      p.peak_qh_free_nm / h.peak_qh_free_nm, p.rms_qh_free_nm / h.rms_qh_free_nm);
   // Every sample was in the free range: no wall or end stop took part.
   EXPECT_EQ(h.free_samples, h.samples);
   EXPECT_EQ(p.free_samples, p.samples);
   EXPECT_GT(core::radToDeg(h.q_max_rad - h.q_min_rad), 87.0);  // the whole sweep
-  EXPECT_GE(p.peak_qh_free_nm / h.peak_qh_free_nm, 5.0);        // 8.8
-  EXPECT_GE(p.rms_qh_free_nm / h.rms_qh_free_nm, 25.0);         // 35
+  EXPECT_GE(p.peak_qh_free_nm / h.peak_qh_free_nm, 5.0);       // 8.8
+  EXPECT_GE(p.rms_qh_free_nm / h.rms_qh_free_nm, 25.0);        // 35
   EXPECT_EQ(hybrid.events.faults, 0u) << hybrid.events.first_fault;
 }
 
@@ -125,21 +132,26 @@ TEST(RobotInCharge, TracksThePaperSweepWithinOneDegreeRms) {
   no_air.pneumatics = app::PneumaticsKind::kOff;
   const RunResult electric = runSession(no_air);
   const auto& f = hybrid.figures;
-  std::printf("[figures] robot in charge: RMS error %.3f deg, peak %.3f deg; peak Qm %.3f N m, RMS Qm %.3f N m; "
-              "RMS Qp %.3f N m, RMS Qe %.3f N m, pneumatic share %.1f %%; without pneumatics: peak Qm %.3f N m, "
-              "RMS error %.3f deg, faults %llu\n",
-              core::radToDeg(f.rms_tracking_error_rad), core::radToDeg(f.peak_tracking_error_rad),
-              f.peak_motor_torque_nm, f.rms_motor_torque_nm, f.rms_qp_nm, f.rms_qe_nm, 100.0 * f.pneumatic_share,
-              electric.figures.peak_motor_torque_nm, core::radToDeg(electric.figures.rms_tracking_error_rad),
-              static_cast<unsigned long long>(electric.events.faults));
-  EXPECT_GT(f.following_samples, 5700u);  // the 5 s sweep and its 1 s fade-out, less the 0.2 s enable ramp
+  std::printf(
+      "[figures] robot in charge: RMS error %.3f deg, peak %.3f deg; peak Qm %.3f N m, RMS Qm %.3f "
+      "N m; "
+      "RMS Qp %.3f N m, RMS Qe %.3f N m, pneumatic share %.1f %%; without pneumatics: peak Qm %.3f "
+      "N m, "
+      "RMS error %.3f deg, faults %llu\n",
+      core::radToDeg(f.rms_tracking_error_rad), core::radToDeg(f.peak_tracking_error_rad),
+      f.peak_motor_torque_nm, f.rms_motor_torque_nm, f.rms_qp_nm, f.rms_qe_nm,
+      100.0 * f.pneumatic_share, electric.figures.peak_motor_torque_nm,
+      core::radToDeg(electric.figures.rms_tracking_error_rad),
+      static_cast<unsigned long long>(electric.events.faults));
+  EXPECT_GT(f.following_samples,
+            5700u);  // the 5 s sweep and its 1 s fade-out, less the 0.2 s enable ramp
   EXPECT_LE(core::radToDeg(f.rms_tracking_error_rad), 1.0);
   EXPECT_LE(core::radToDeg(f.peak_tracking_error_rad), 3.0);
   EXPECT_LE(f.peak_motor_torque_nm, 0.7866);  // min(drive peak, gearhead limit)
   // 0.590: the motor does not saturate. (It did, at 0.787, when the sweep stopped dead from
   // 0.9 rad/s at its end; the fade-out brings the arm to rest at q0 instead.)
   EXPECT_LT(f.peak_motor_torque_nm, 0.70);
-  EXPECT_LE(f.rms_motor_torque_nm, 0.434);    // the continuous limit
+  EXPECT_LE(f.rms_motor_torque_nm, 0.434);  // the continuous limit
   EXPECT_GT(f.pneumatic_share, 0.3);
   EXPECT_EQ(hybrid.events.faults, 0u) << hybrid.events.first_fault;
 }
@@ -155,9 +167,12 @@ TEST(AssistResist, TheAssistSpringCarriesAnArmThatDoesNotMove) {
   assist.stiffness_nm_per_rad = 30.0;
   assist.omega_max_rad_s = 2.0;
   const RunResult r = runSession(assist);
-  std::printf("[figures] assist without a patient: RMS error %.2f deg, peak %.2f deg, range %.1f..%.1f deg\n",
-              core::radToDeg(r.figures.rms_tracking_error_rad), core::radToDeg(r.figures.peak_tracking_error_rad),
-              core::radToDeg(r.figures.q_min_rad), core::radToDeg(r.figures.q_max_rad));
+  std::printf(
+      "[figures] assist without a patient: RMS error %.2f deg, peak %.2f deg, range %.1f..%.1f "
+      "deg\n",
+      core::radToDeg(r.figures.rms_tracking_error_rad),
+      core::radToDeg(r.figures.peak_tracking_error_rad), core::radToDeg(r.figures.q_min_rad),
+      core::radToDeg(r.figures.q_max_rad));
   EXPECT_LT(core::radToDeg(r.figures.rms_tracking_error_rad), 10.0);
   EXPECT_GT(core::radToDeg(r.figures.q_max_rad - r.figures.q_min_rad), 60.0);
   EXPECT_EQ(r.events.faults, 0u) << r.events.first_fault;

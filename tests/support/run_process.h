@@ -18,7 +18,8 @@ struct EnvChanges {
   std::vector<std::string> set;
 };
 
-/// Runs `argv[0]` with the given arguments (no shell). Throws std::runtime_error if it cannot start.
+/// Runs `argv[0]` with the given arguments (no shell). Throws std::runtime_error if it cannot
+/// start.
 ProcessResult runProcess(const std::vector<std::string>& argv);
 /// The same with this process's environment changed by `env` for the child.
 ProcessResult runProcess(const std::vector<std::string>& argv, const EnvChanges& env);

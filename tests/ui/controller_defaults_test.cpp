@@ -11,7 +11,8 @@ TEST(ControllerDefaults, DefaultSettingsOfEveryModeAreAccepted) {
   const core::DeviceProfile profile = core::defaultProfile();
   for (const auto m : {core::ControlMode::kPatientInCharge, core::ControlMode::kRobotInCharge,
                        core::ControlMode::kAssistResist}) {
-    EXPECT_FALSE(core::checkControllerConfig(defaultConfigFor(m), profile.drivenJoint()).has_value());
+    EXPECT_FALSE(
+        core::checkControllerConfig(defaultConfigFor(m), profile.drivenJoint()).has_value());
   }
 }
 

@@ -42,7 +42,8 @@ app::RunRequest cliRequest() {
 core::SessionDetails onlySession(const QString& path) {
   const auto review = core::SessionReview::open(path.toStdString());
   const auto sessions = review->listSessions();
-  if (sessions.size() != 1) throw std::runtime_error("expected one session in " + path.toStdString());
+  if (sessions.size() != 1)
+    throw std::runtime_error("expected one session in " + path.toStdString());
   return review->session(sessions.front().id);
 }
 
@@ -79,10 +80,10 @@ void SessionAdaptersTest::theGuiAndTheCliLeaveTheSameRecordForTheSameSession() {
     c.stop();
     QTRY_VERIFY_WITH_TIMEOUT(c.phase() == SessionPhase::kIdle, 10000);
   }
-  const auto cli = test::runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--patient", "passive",
-                                     "--qm", "10", "--realtime", "--duration", "0.3", "--db",
-                                     cli_db.toStdString(), "--patient-code", "P-SAME",
-                                     "--therapist", "Dr. Same"});
+  const auto cli =
+      test::runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--patient", "passive", "--qm",
+                        "10", "--realtime", "--duration", "0.3", "--db", cli_db.toStdString(),
+                        "--patient-code", "P-SAME", "--therapist", "Dr. Same"});
   QVERIFY2(cli.exit_code == 0, cli.err.c_str());
 
   const core::SessionDetails g = onlySession(gui_db);
@@ -98,7 +99,7 @@ void SessionAdaptersTest::theGuiAndTheCliLeaveTheSameRecordForTheSameSession() {
   }
   QCOMPARE(gp["run"]["clock"], lp["run"]["clock"]);
   QCOMPARE(gp["run"]["control_period_s"], lp["run"]["control_period_s"]);
-  QVERIFY(gp["run"]["duration_s"].is_null());        // until Stop
+  QVERIFY(gp["run"]["duration_s"].is_null());  // until Stop
   QCOMPARE(lp["run"]["duration_s"].get<double>(), 0.3);
   QCOMPARE(g.safety_limits_json, l.safety_limits_json);
   QVERIFY(!g.safety_limits_json.empty());

@@ -22,13 +22,13 @@
 #include <thread>
 
 #include "app/gui/gui_app.h"
+#include "core/safety/supervisor_status.h"
 #include "tests/ui/session_driver.h"
 #include "tests/ui/stored_session.h"
 #include "ui/field_row.h"
 #include "ui/live_plot_panel.h"
 #include "ui/mode_panel.h"
 #include "ui/parameters_panel.h"
-#include "core/safety/supervisor_status.h"
 #include "ui/patient_dialog.h"
 #include "ui/plot_style.h"
 #include "ui/review_panel.h"
@@ -381,13 +381,14 @@ void TherapistSessionTest::theDeviceGivesWayToAPatientWhoFights() {
   // Resume: at least one cycle runs without the yield (the patient may at once cause another).
   bool resumed = false;
   const std::uint32_t yield_bit = core::limitBit(core::SafetyLimit::kInteractionYield);
-  const auto watch = connect(&gui_->adapter(), &FacadeAdapter::telemetry, this,
-                             [&](std::span<const core::TelemetrySample> batch) {
-                               for (const auto& s : batch) {
-                                 resumed |= s.outputs.supervisor_state == core::SupervisorState::kRunning &&
-                                            (s.outputs.active_limits & yield_bit) == 0;
-                               }
-                             });
+  const auto watch =
+      connect(&gui_->adapter(), &FacadeAdapter::telemetry, this,
+              [&](std::span<const core::TelemetrySample> batch) {
+                for (const auto& s : batch) {
+                  resumed |= s.outputs.supervisor_state == core::SupervisorState::kRunning &&
+                             (s.outputs.active_limits & yield_bit) == 0;
+                }
+              });
   QTest::mouseClick(w.therapyControls()->startButton(), Qt::LeftButton);
   QTRY_VERIFY_WITH_TIMEOUT(resumed, 5000);
   disconnect(watch);

@@ -38,7 +38,7 @@ struct CanBusConfig {
   double period_s = 1e-3;
   CanNodeConfig drive;
   CanNodeConfig pneumatic;
-  double rated_torque_nm = 0.0;              ///< 0x6076: the scale of 0x6071 and 0x6077
+  double rated_torque_nm = 0.0;  ///< 0x6076: the scale of 0x6071 and 0x6077
   /// The pneumatic node's own watchdog (#16), written at start-up: no RPDO for 0x2200:01 [ms]
   /// (3 control periods) -> every valve closed; after 0x2200:02 [ms] more, the exhausts open at
   /// 0x2200:03 (0..10000) for a slow vent.

@@ -5,8 +5,8 @@
 #include <cstdio>
 
 #include "device/can/canopen/can_plant.h"
-#include "device/can/canopen/canopen_codec.h"
 #include "device/can/canopen/can_scaling.h"
+#include "device/can/canopen/canopen_codec.h"
 #include "device/can/canopen/sdo_client.h"
 
 namespace hybridarm::device::can {
@@ -34,7 +34,8 @@ void mapPdos(SdoClient& sdo, const std::string& who, const std::vector<PdoLayout
     const auto& l = pdos[i];
     const auto c = static_cast<std::uint16_t>(comm + i);
     const auto m = static_cast<std::uint16_t>(map + i);
-    const std::string what = std::string(kind) + std::to_string(i + 1) + " (" + hex(l.cob_id, 3) + ")";
+    const std::string what =
+        std::string(kind) + std::to_string(i + 1) + " (" + hex(l.cob_id, 3) + ")";
     // CiA 301 7.4.8: disable the PDO (COB-ID bit 31), clear the mapping, map, count, enable.
     checkSdo(who, sdo.writeU32(c, 0x01, 0x80000000U | l.cob_id), "disabling " + what);
     checkSdo(who, sdo.writeU8(m, 0x00, 0), "clearing the mapping of " + what);
@@ -46,7 +47,8 @@ void mapPdos(SdoClient& sdo, const std::string& who, const std::vector<PdoLayout
                "mapping " + hex(o.index, 4) + " (" + std::string(o.name) + ") into " + what);
     }
     checkSdo(who, sdo.writeU8(m, 0x00, l.count), "setting the object count of " + what);
-    checkSdo(who, sdo.writeU8(c, 0x02, 1), "setting " + what + " synchronous (transmission type 1)");
+    checkSdo(who, sdo.writeU8(c, 0x02, 1),
+             "setting " + what + " synchronous (transmission type 1)");
     checkSdo(who, sdo.writeU32(c, 0x01, l.cob_id), "enabling " + what);
   }
 }
@@ -156,7 +158,8 @@ void CanPlant::configureNode(BusLink& link, const CanNodeConfig& node, bool is_d
                    std::to_string(node.heartbeat_period_ms) + " ms");
 }
 
-void CanPlant::resetNode(BusLink& link, const CanNodeConfig& node, std::vector<std::string>& report) {
+void CanPlant::resetNode(BusLink& link, const CanNodeConfig& node,
+                         std::vector<std::string>& report) {
   const std::string who = whoIs(node);
   if (!link.send(encodeNmt(NmtCommand::kResetNode, node.node_id))) {
     throw CanStartupError("cannot send NMT reset node to the " + who + " on " +
@@ -166,7 +169,9 @@ void CanPlant::resetNode(BusLink& link, const CanNodeConfig& node, std::vector<s
   CanFrame f;
   const bool booted = link.waitFor(
       node.boot_timeout_ns,
-      [hb](const CanFrame& c) { return c.id == hb && c.dlc == 1 && c.data[0] == 0 && c.flags == 0; },
+      [hb](const CanFrame& c) {
+        return c.id == hb && c.dlc == 1 && c.data[0] == 0 && c.flags == 0;
+      },
       f);
   if (!booted) {
     throw CanStartupError(who + " absent: no boot-up message within " +
@@ -176,18 +181,22 @@ void CanPlant::resetNode(BusLink& link, const CanNodeConfig& node, std::vector<s
   report.push_back(who + ": boot-up after reset node");
 }
 
-void CanPlant::startNode(BusLink& link, const CanNodeConfig& node, std::vector<std::string>& report) {
+void CanPlant::startNode(BusLink& link, const CanNodeConfig& node,
+                         std::vector<std::string>& report) {
   (void)link.send(encodeNmt(NmtCommand::kStart, node.node_id));
   const std::uint32_t hb = kHeartbeatBase + node.node_id;
   CanFrame f;
   const bool up = link.waitFor(
       node.heartbeat_timeout_ns,
-      [hb](const CanFrame& c) { return c.id == hb && c.dlc == 1 && c.data[0] == 0x05 && c.flags == 0; },
+      [hb](const CanFrame& c) {
+        return c.id == hb && c.dlc == 1 && c.data[0] == 0x05 && c.flags == 0;
+      },
       f);
   const std::string who = whoIs(node);
   if (!up) {
     throw CanStartupError(who + ": no heartbeat in NMT operational within " +
-                          std::to_string(node.heartbeat_timeout_ns / 1'000'000) + " ms after NMT start");
+                          std::to_string(node.heartbeat_timeout_ns / 1'000'000) +
+                          " ms after NMT start");
   }
   dispatch(f, false);
   report.push_back(who + ": operational");
@@ -207,7 +216,8 @@ void CanPlant::firstExchange(std::vector<std::string>& report) {
                        ", q = " + std::to_string(frame.joints[0].q_rad) + " rad");
       return;
     }
-    if (s == core::ExchangeStatus::kFault) throw CanStartupError("first exchange failed: " + faultText());
+    if (s == core::ExchangeStatus::kFault)
+      throw CanStartupError("first exchange failed: " + faultText());
   }
   throw CanStartupError("no complete set of TPDOs after 100 SYNCs: the nodes do not answer SYNC");
 }

@@ -108,7 +108,6 @@ constexpr std::array<CodeText<std::uint32_t>, 31> kSdoAbortTexts{{
     {0x08000024, "no data available"},
 }};
 
-
 [[nodiscard]] bool plainFrame(const CanFrame& f) noexcept {
   return (f.flags & (CanFrame::kError | CanFrame::kRemote | CanFrame::kExtended)) == 0;
 }
@@ -319,7 +318,8 @@ std::string_view emcyText(std::uint16_t code) noexcept {
   // EPOS4 Firmware Specification, "Error code definition" (the common ones), then the error class
   // of CiA 301 Table 21.
   if (const auto* exact = findText(kEmcyTexts, code)) return *exact;
-  if (const auto* cls = findText(kEmcyClassTexts, static_cast<std::uint8_t>(code >> 8))) return *cls;
+  if (const auto* cls = findText(kEmcyClassTexts, static_cast<std::uint8_t>(code >> 8)))
+    return *cls;
   return "unknown error code";
 }
 

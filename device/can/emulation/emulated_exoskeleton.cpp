@@ -158,7 +158,8 @@ double EmulatedExoskeleton::deliveredTorqueNm() const noexcept {
   return std::clamp(target, -max_nm, max_nm);
 }
 
-core::CommandFrame EmulatedExoskeleton::commandFromRpdos(bool drive_op, bool pneu_op) const noexcept {
+core::CommandFrame EmulatedExoskeleton::commandFromRpdos(bool drive_op,
+                                                         bool pneu_op) const noexcept {
   core::CommandFrame cmd;
   cmd.joint_count = 1;
   core::JointCommand& j = cmd.joints[0];

@@ -107,25 +107,30 @@ std::string parseTime(std::string_view time, std::int64_t& out_ns) {
   }
   const std::string_view sec_text = time.substr(0, dot);
   const std::string_view usec_text = time.substr(dot + 1);
-  if (usec_text.size() != 6) return "the time '" + std::string(time) + "' must have exactly 6 decimals";
+  if (usec_text.size() != 6)
+    return "the time '" + std::string(time) + "' must have exactly 6 decimals";
   const auto digits = [](std::string_view t) {
     return t.find_first_not_of("0123456789") == std::string_view::npos;
   };
-  if (!digits(sec_text) || !digits(usec_text)) return "the time '" + std::string(time) + "' is not a number";
+  if (!digits(sec_text) || !digits(usec_text))
+    return "the time '" + std::string(time) + "' is not a number";
   std::uint64_t seconds = 0;
   std::uint32_t micros = 0;
   auto sr = std::from_chars(sec_text.data(), sec_text.data() + sec_text.size(), seconds);
   std::from_chars(usec_text.data(), usec_text.data() + usec_text.size(), micros);
   constexpr std::uint64_t kMaxSeconds =
       static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max() / 1'000'000'000) - 1;
-  if (sr.ec != std::errc() || seconds > kMaxSeconds) return "the time '" + std::string(time) + "' is out of range";
-  out_ns = static_cast<std::int64_t>(seconds) * 1'000'000'000 + static_cast<std::int64_t>(micros) * 1000;
+  if (sr.ec != std::errc() || seconds > kMaxSeconds)
+    return "the time '" + std::string(time) + "' is out of range";
+  out_ns =
+      static_cast<std::int64_t>(seconds) * 1'000'000'000 + static_cast<std::int64_t>(micros) * 1000;
   return {};
 }
 
 std::string parseIdentifier(std::string_view id_text, CanFrame& f) {
   if (id_text.size() != 3 && id_text.size() != 8) {
-    return "the identifier '" + std::string(id_text) + "' must have 3 hex digits (11-bit) or 8 (29-bit)";
+    return "the identifier '" + std::string(id_text) +
+           "' must have 3 hex digits (11-bit) or 8 (29-bit)";
   }
   std::uint32_t id = 0;
   for (char c : id_text) {
@@ -138,7 +143,8 @@ std::string parseIdentifier(std::string_view id_text, CanFrame& f) {
     f.id = id;
   } else if ((id & CAN_ERR_FLAG) != 0) {
     if ((id & (CAN_EFF_FLAG | CAN_RTR_FLAG)) != 0) {
-      return "the error frame identifier " + std::string(id_text) + " also has the extended or remote flag";
+      return "the error frame identifier " + std::string(id_text) +
+             " also has the extended or remote flag";
     }
     f.flags = CanFrame::kError;
     f.id = id & CAN_ERR_MASK;
@@ -155,14 +161,18 @@ std::string parseData(std::string_view data_text, CanFrame& f) {
   if (!data_text.empty() && (data_text.front() == 'R' || data_text.front() == 'r')) {
     if ((f.flags & CanFrame::kError) != 0) return "an error frame cannot be a remote frame";
     f.flags |= CanFrame::kRemote;
-    if (data_text.size() > 2 || (data_text.size() == 2 && (data_text[1] < '0' || data_text[1] > '8'))) {
-      return "a remote frame is 'R' with an optional length digit 0..8, not '" + std::string(data_text) + "'";
+    if (data_text.size() > 2 ||
+        (data_text.size() == 2 && (data_text[1] < '0' || data_text[1] > '8'))) {
+      return "a remote frame is 'R' with an optional length digit 0..8, not '" +
+             std::string(data_text) + "'";
     }
     f.dlc = data_text.size() == 2 ? static_cast<std::uint8_t>(data_text[1] - '0') : 0;
     return {};
   }
-  if (data_text.size() % 2 != 0) return "the data '" + std::string(data_text) + "' has an odd number of hex digits";
-  if (data_text.size() > 16) return "the data '" + std::string(data_text) + "' is longer than 8 bytes";
+  if (data_text.size() % 2 != 0)
+    return "the data '" + std::string(data_text) + "' has an odd number of hex digits";
+  if (data_text.size() > 16)
+    return "the data '" + std::string(data_text) + "' is longer than 8 bytes";
   for (std::size_t i = 0; i < data_text.size(); i += 2) {
     const int hi = hexValue(data_text[i]);
     const int lo = hexValue(data_text[i + 1]);
@@ -179,9 +189,11 @@ std::string parseFrame(std::string_view frame_text, CanFrame& f) {
     return "unexpected blank or extra field after the frame";
   }
   const std::size_t hash = frame_text.find('#');
-  if (hash == std::string_view::npos) return "the frame '" + std::string(frame_text) + "' has no '#'";
+  if (hash == std::string_view::npos)
+    return "the frame '" + std::string(frame_text) + "' has no '#'";
   const std::string_view data_text = frame_text.substr(hash + 1);
-  if (!data_text.empty() && data_text.front() == '#') return "CAN FD frames ('##') are not supported";
+  if (!data_text.empty() && data_text.front() == '#')
+    return "CAN FD frames ('##') are not supported";
   if (std::string why = parseIdentifier(frame_text.substr(0, hash), f); !why.empty()) return why;
   return parseData(data_text, f);
 }
@@ -207,13 +219,15 @@ CandumpLineResult parseCandumpLine(std::string_view line) {
   }
   rest.remove_prefix(1);
   const std::size_t space = rest.find(' ');
-  if (space == std::string_view::npos) return fail("expected '<interface> <id>#<data>' after the time");
+  if (space == std::string_view::npos)
+    return fail("expected '<interface> <id>#<data>' after the time");
   const std::string_view interface = rest.substr(0, space);
   if (!validInterface(interface)) {
     return fail("the interface name '" + std::string(interface) +
                 "' is not 1 to 15 characters without blanks");
   }
-  if (std::string why = parseFrame(rest.substr(space + 1), f); !why.empty()) return fail(std::move(why));
+  if (std::string why = parseFrame(rest.substr(space + 1), f); !why.empty())
+    return fail(std::move(why));
   r.record = CandumpRecord{f, std::string(interface)};
   return r;
 }

@@ -195,7 +195,8 @@ std::string bindTo(int fd, const std::string& interface) {
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) == 0) return {};
   const int err = errno;
   if (err == ENETDOWN) return "the interface is down";
-  if (err == EACCES || err == EPERM) return "permission denied binding to it (" + errnoText(err) + ")";
+  if (err == EACCES || err == EPERM)
+    return "permission denied binding to it (" + errnoText(err) + ")";
   return "bind failed: " + errnoText(err);
 }
 

@@ -22,9 +22,9 @@ TEST(HarmonicSweep, FrequencyRisesUniformlyAsOmegaEqualsT) {
 }
 
 TEST(HarmonicSweep, Equations6To8AsPrinted) {
-  // t = 2 s: w = 2, q = 55 deg sin(4) + 235 deg = 0.9599311 * -0.7568025 + 4.1015237 = 3.3750455 rad
-  // (7): 0.9599311 * 2 * cos(4) = 1.9198622 * -0.6536436 = -1.2549057 rad/s
-  // (8): -4 * (3.3750455 - 4.1015237) = 2.9059130 rad/s^2
+  // t = 2 s: w = 2, q = 55 deg sin(4) + 235 deg = 0.9599311 * -0.7568025 + 4.1015237 = 3.3750455
+  // rad (7): 0.9599311 * 2 * cos(4) = 1.9198622 * -0.6536436 = -1.2549057 rad/s (8): -4 *
+  // (3.3750455 - 4.1015237) = 2.9059130 rad/s^2
   const auto k = paperPatientMotion().at(2.0);
   EXPECT_NEAR(k.q_rad, 3.3750455, 1e-7);
   EXPECT_NEAR(k.qd_rad_s, -1.2549057, 1e-7);

@@ -20,7 +20,8 @@ class ReproductionTest : public ::testing::Test {
 TEST_F(ReproductionTest, HasTheEightFiguresInOrder) {
   std::vector<std::string> ids;
   for (const auto& f : rep_.figures) ids.push_back(f.id);
-  EXPECT_EQ(ids, (std::vector<std::string>{"fig5a", "fig5b", "fig6", "fig7", "fig8", "fig9", "fig10a", "fig10b"}));
+  EXPECT_EQ(ids, (std::vector<std::string>{"fig5a", "fig5b", "fig6", "fig7", "fig8", "fig9",
+                                           "fig10a", "fig10b"}));
 }
 
 TEST_F(ReproductionTest, SampledAt1kHzFrom1To6Seconds) {
@@ -54,10 +55,10 @@ TEST_F(ReproductionTest, InteractionTorqueAtTheFirstSampleByHand) {
   // t = 1 s, w = 1: q = 55 deg sin(1) + 235 deg = 281.2809 deg, q' = 0.9599311 cos(1) = 0.5186530,
   // q'' = -(q - q0) = -0.8077542.
   // QJm = 1.751e-5 * 400 / 0.89 * -0.8077542 = -0.0063568; QJl = 0.061 * -0.8077542 = -0.0492730
-  // Qfr = 0.25 * 0.5186530 + 0.36 = 0.4896632; Qg = 8.65242 * (-0.219 sin q + 0.039 cos q) = 1.9242814
-  // Qr = 2.3583149. xa = 0.0315 (290 deg - q) = 0.0047936, xb = 0.0315 (q - 180 deg) = 0.0556821
-  // Pa = 689.1 * 0.3852064 * 0.1512064 = 40.137103; Pb = 1245 * 0.1003179 * 0.3343179 = 41.754905
-  // Qp = 1.617802 * 0.0315 = 0.0509607; Qh = 2.3583149 - 0.0509607 = 2.3073541 N m
+  // Qfr = 0.25 * 0.5186530 + 0.36 = 0.4896632; Qg = 8.65242 * (-0.219 sin q + 0.039 cos q)
+  // = 1.9242814 Qr = 2.3583149. xa = 0.0315 (290 deg - q) = 0.0047936, xb = 0.0315 (q - 180 deg) =
+  // 0.0556821 Pa = 689.1 * 0.3852064 * 0.1512064 = 40.137103; Pb = 1245 * 0.1003179 * 0.3343179
+  // = 41.754905 Qp = 1.617802 * 0.0315 = 0.0509607; Qh = 2.3583149 - 0.0509607 = 2.3073541 N m
   const auto& fig7 = *rep_.find("fig7");
   EXPECT_NEAR(fig7.q_deg.front(), 281.2809042, 1e-6);
   EXPECT_NEAR(fig7.series[0].values.front(), 2.3073541, 1e-6);
@@ -76,7 +77,8 @@ TEST_F(ReproductionTest, NetTorqueIsResistanceMinusPneumatic) {
   const auto& fig6 = *rep_.find("fig6");
   const auto& fig7 = *rep_.find("fig7");
   for (std::size_t i = 0; i < fig6.t_s.size(); ++i) {
-    EXPECT_NEAR(fig7.series[0].values[i], fig6.series[0].values[i] - fig6.series[1].values[i], 1e-12);
+    EXPECT_NEAR(fig7.series[0].values[i], fig6.series[0].values[i] - fig6.series[1].values[i],
+                1e-12);
   }
 }
 
@@ -110,14 +112,17 @@ TEST_F(ReproductionTest, ClaimFollowsTheProfile) {
   DeviceProfile smooth = profile_;
   smooth.joints.front().params.drive_train.coulomb_friction_nm = 0.0;
   smooth.joints.front().params.drive_train.viscous_friction_nms = 0.0;
-  EXPECT_LT(reproducePaper(smooth.joints.front(), 9.81).claims[0].computed_peak, rep_.claims[0].computed_peak);
+  EXPECT_LT(reproducePaper(smooth.joints.front(), 9.81).claims[0].computed_peak,
+            rep_.claims[0].computed_peak);
 }
 
 TEST_F(ReproductionTest, AlternativePressurisesBundleB) {
   // At q0 the printed robot run's Qp pulls against gravity; the alternative's pushes with it.
   const auto& fig9 = *rep_.find("fig9");
   const auto mid = std::min_element(fig9.q_deg.begin(), fig9.q_deg.end(),
-                                    [](double a, double b) { return std::abs(a - 235.0) < std::abs(b - 235.0); }) -
+                                    [](double a, double b) {
+                                      return std::abs(a - 235.0) < std::abs(b - 235.0);
+                                    }) -
                    fig9.q_deg.begin();
   EXPECT_LT(fig9.series[1].values[static_cast<std::size_t>(mid)], 0.0);
   EXPECT_GT(fig9.series[2].values[static_cast<std::size_t>(mid)], 0.0);

@@ -65,9 +65,12 @@ TEST_F(SweepTest, InvalidRequestsAreRefusedWithAReason) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message(SweepParam::kPa, 100.0, 50.0, 3).find("--from must not be greater"), std::string::npos);
-  EXPECT_NE(message(SweepParam::kPa, 0.0, 50.0, 1).find("--steps must be at least 2"), std::string::npos);
-  EXPECT_NE(message(SweepParam::kPa, 0.0, 900.0, 3).find("pa must lie in [0, 600] kPa"), std::string::npos);
+  EXPECT_NE(message(SweepParam::kPa, 100.0, 50.0, 3).find("--from must not be greater"),
+            std::string::npos);
+  EXPECT_NE(message(SweepParam::kPa, 0.0, 50.0, 1).find("--steps must be at least 2"),
+            std::string::npos);
+  EXPECT_NE(message(SweepParam::kPa, 0.0, 900.0, 3).find("pa must lie in [0, 600] kPa"),
+            std::string::npos);
   EXPECT_NE(message(SweepParam::kGearRatio, 0.0, 20.0, 3).find("n must lie in"), std::string::npos);
 }
 

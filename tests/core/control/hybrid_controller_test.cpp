@@ -34,7 +34,8 @@ class HybridControllerTest : public ::testing::Test {
     return s;
   }
   /// Runs n cycles at a fixed measurement and returns the last outputs.
-  JointControllerOutputs run(HybridController& c, const JointSensors& s, int n, JointCommand* last = nullptr) {
+  JointControllerOutputs run(HybridController& c, const JointSensors& s, int n,
+                             JointCommand* last = nullptr) {
     JointCommand cmd;
     JointControllerOutputs out;
     for (int i = 0; i < n; ++i) c.update(s, cmd, out);
@@ -50,8 +51,9 @@ TEST_F(HybridControllerTest, HoldAtRestCommandsGravityThroughEquations5And16) {
   JointCommand cmd;
   const auto out = run(c, s, 1000, &cmd);
   // At rest on target: Q = Qg(235 deg) = 9.705676 N m (arm load); Qp from the measured pressures.
-  const double qp = pneumaticTorque(j2_.params.pneumatics, 0.0315, {degToRad(180.0), degToRad(290.0)}, 0.0, 100.0,
-                                    degToRad(235.0)).torque_nm;
+  const double qp = pneumaticTorque(j2_.params.pneumatics, 0.0315,
+                                    {degToRad(180.0), degToRad(290.0)}, 0.0, 100.0, degToRad(235.0))
+                        .torque_nm;
   EXPECT_NEAR(out.qp_nm, qp, 1e-12);
   EXPECT_NEAR(out.qe_nm, 9.705676 - qp, 1e-4);  // (5) Qe = Q - Qp
   // q' = 0: zero power counts as motor driving, C = 1/eta: Qm = Qe / (0.89 * 20) (16)
@@ -100,7 +102,8 @@ TEST_F(HybridControllerTest, ParameterChangeBlendsWithoutATorqueStep) {
   JointControllerOutputs out;
   for (int i = 0; i < 1000; ++i) {
     c.update(s, cmd, out);
-    worst_step = std::max(worst_step, std::abs((out.qe_nm + out.qp_nm) - (prev.qe_nm + prev.qp_nm)));
+    worst_step =
+        std::max(worst_step, std::abs((out.qe_nm + out.qp_nm) - (prev.qe_nm + prev.qp_nm)));
     prev = out;
   }
   EXPECT_LT(worst_step, 180.0 * degToRad(10.0) / 500.0 * 1.05);
@@ -135,8 +138,9 @@ TEST_F(HybridControllerTest, LowFrequencyPneumaticsTakeTheSteadyTorque) {
   JointCommand cmd;
   run(c, s, 20000, &cmd);  // 20 s: long after the 0.5 Hz low-pass and the 300 kPa/s slew
   // The pressure loop asks for bundle b's pressure that balances Qg; a stays vented.
-  const auto expected = balanceGravity(j2_.params.pneumatics, 0.0315, {degToRad(180.0), degToRad(290.0)},
-                                       j2_.loads.exoskeleton_with_arm, 9.81, degToRad(235.0), 0.0);
+  const auto expected =
+      balanceGravity(j2_.params.pneumatics, 0.0315, {degToRad(180.0), degToRad(290.0)},
+                     j2_.loads.exoskeleton_with_arm, 9.81, degToRad(235.0), 0.0);
   EXPECT_NEAR(cmd.bundle_b.pressure_setpoint_kpa, expected.pb_kpa, 0.5);
   EXPECT_NEAR(cmd.bundle_a.pressure_setpoint_kpa, 0.0, 0.5);
   EXPECT_GT(cmd.bundle_b.inlet_opening, 0.0);  // measured 0 kPa: filling
@@ -166,7 +170,8 @@ TEST_F(HybridControllerTest, ResistiveLoadOpposesThePatientsMotion) {
     resisting.update(s, cmd, a);
     free_moving.update(s, cmd, b);
   }
-  EXPECT_NEAR((a.qe_nm + a.qp_nm) - (b.qe_nm + b.qp_nm), -(2.0 * 0.5 + 1.5 * std::tanh(10.0)), 0.02);
+  EXPECT_NEAR((a.qe_nm + a.qp_nm) - (b.qe_nm + b.qp_nm), -(2.0 * 0.5 + 1.5 * std::tanh(10.0)),
+              0.02);
 }
 
 TEST_F(HybridControllerTest, InvalidConfigurationIsRefusedWithTheReason) {

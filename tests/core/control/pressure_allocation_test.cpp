@@ -13,7 +13,9 @@ class Allocation : public ::testing::Test {
   JointProfile j2_ = defaultProfile().joints.front();
   const PneumaticDriveParams& drive() const { return j2_.params.pneumatics; }
   double r() const { return j2_.params.geometry.pulley_radius_m; }
-  BundleMounting mount() const { return {j2_.params.geometry.bundle_q_min_rad, j2_.params.geometry.bundle_q_max_rad}; }
+  BundleMounting mount() const {
+    return {j2_.params.geometry.bundle_q_min_rad, j2_.params.geometry.bundle_q_max_rad};
+  }
 };
 
 TEST_F(Allocation, SensitivityReproducesEquation3) {
@@ -33,7 +35,8 @@ TEST_F(Allocation, InvertsEquation3WithTheCocontractionOnTheLessLoadedBundle) {
       const double wanted = lo + share * (hi - lo);
       const auto p = allocatePressures(drive(), r(), mount(), q, wanted, 30.0);
       ASSERT_FALSE(p.saturated);
-      EXPECT_NEAR(pneumaticTorque(drive(), r(), mount(), p.pa_kpa, p.pb_kpa, q).torque_nm, wanted, 1e-9);
+      EXPECT_NEAR(pneumaticTorque(drive(), r(), mount(), p.pa_kpa, p.pb_kpa, q).torque_nm, wanted,
+                  1e-9);
       EXPECT_NEAR(std::min(p.pa_kpa, p.pb_kpa), 30.0, 1e-9) << deg << " " << wanted;
       EXPECT_GE(std::max(p.pa_kpa, p.pb_kpa), 30.0);
     }
@@ -50,7 +53,8 @@ TEST_F(Allocation, SaturatesAtTheMaximumPressure) {
 TEST_F(Allocation, GravityBalanceForTheArmAt235Degrees) {
   // Qg(235 deg) = 9.705676 N m (tests/core/model/load_test.cpp): bundle b must carry it,
   // pressurising a would pull the wrong way (docs/model.md, the paper's 4.2 configuration).
-  const auto p = balanceGravity(drive(), r(), mount(), j2_.loads.exoskeleton_with_arm, 9.81, degToRad(235.0), 0.0);
+  const auto p = balanceGravity(drive(), r(), mount(), j2_.loads.exoskeleton_with_arm, 9.81,
+                                degToRad(235.0), 0.0);
   EXPECT_NEAR(p.qp_nm, 9.705676, 1e-5);
   EXPECT_DOUBLE_EQ(p.pa_kpa, 0.0);
   EXPECT_GT(p.pb_kpa, 0.0);

@@ -107,8 +107,8 @@ TEST(Trajectory, AFadedOutSweepEndsAtTheCentreAtRestWithoutSteps) {
 TEST(Trajectory, AFadedOutHarmonicEndsAtTheCentreAtRest) {
   // Ten whole periods end at q0 at full speed qm w: the fade-out brings that to rest.
   const double w = 2.0 * std::numbers::pi * 0.25;
-  TrajectorySpec s{TrajectoryKind::kHarmonic, 4.1, 0.5, w, w, 10.0 * 2.0 * std::numbers::pi / w,
-                   0.0, 0.0, 4.0, 4.0};
+  TrajectorySpec s{TrajectoryKind::kHarmonic,         4.1, 0.5, w,   w,
+                   10.0 * 2.0 * std::numbers::pi / w, 0.0, 0.0, 4.0, 4.0};
   const double end = s.duration_s;
   EXPECT_NEAR(evaluateTrajectory(s, end - 1e-9).qd_rad_s, 0.5 * w, 1e-6);
   EXPECT_NEAR(evaluateTrajectory(s, end).qd_rad_s, 0.5 * w, 1e-6);

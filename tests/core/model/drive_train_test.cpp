@@ -9,7 +9,9 @@ namespace {
 
 DriveTrainParams paperDriveTrain() { return defaultProfile().joints.front().params.drive_train; }
 
-TEST(DriveTrain, GearRatioIsGearheadTimesBelt) { EXPECT_DOUBLE_EQ(paperDriveTrain().gearRatio(), 20.0); }
+TEST(DriveTrain, GearRatioIsGearheadTimesBelt) {
+  EXPECT_DOUBLE_EQ(paperDriveTrain().gearRatio(), 20.0);
+}
 
 TEST(DriveTrain, GearheadLimitedMotorTorque) {
   // 7 / (10 * 0.89) = 0.786517 N m

@@ -35,7 +35,8 @@ TEST(Gravity, VanishesWhereTheCentreOfMassIsBelowTheAxis) {
 TEST(Gravity, PeakIsMgTimesTheLeverArm) {
   const auto load = defaultProfile().joints.front().loads.exoskeleton;
   double peak = 0.0;
-  for (int i = 0; i < 3600; ++i) peak = std::max(peak, std::abs(gravityTorque(load, 9.81, degToRad(i / 10.0))));
+  for (int i = 0; i < 3600; ++i)
+    peak = std::max(peak, std::abs(gravityTorque(load, 9.81, degToRad(i / 10.0))));
   EXPECT_NEAR(peak, load.mass_kg * 9.81 * load.com_m.norm(), 1e-4);
 }
 

@@ -75,7 +75,8 @@ TEST(PneumaticTorque, IsARestoringSpring) {
   const BundleMounting m{degToRad(180.0), degToRad(290.0)};
   double previous = pneumaticTorque(paperDrive(), 0.0315, m, 200.0, 200.0, m.q_min_rad).torque_nm;
   for (double deg = 181.0; deg <= 290.0; deg += 1.0) {
-    const double qp = pneumaticTorque(paperDrive(), 0.0315, m, 200.0, 200.0, degToRad(deg)).torque_nm;
+    const double qp =
+        pneumaticTorque(paperDrive(), 0.0315, m, 200.0, 200.0, degToRad(deg)).torque_nm;
     EXPECT_LT(qp, previous) << deg;
     previous = qp;
   }

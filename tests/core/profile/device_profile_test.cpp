@@ -62,7 +62,8 @@ TEST(DeviceProfile, DefaultHoldsThePapersValues) {
 }
 
 TEST(DeviceProfile, ShippedFileEqualsTheBuiltInDefault) {
-  const auto file = loadProfileFile(std::filesystem::path(HYBRIDARM_SOURCE_DIR) / "resources/profiles/paper-j2.json");
+  const auto file = loadProfileFile(std::filesystem::path(HYBRIDARM_SOURCE_DIR) /
+                                    "resources/profiles/paper-j2.json");
   EXPECT_EQ(file.name, defaultProfile().name);
   EXPECT_DOUBLE_EQ(file.joints.front().loads.exoskeleton.mass_kg, 0.882);
 }
@@ -242,8 +243,10 @@ TEST(CanProfile, ABitRateThatIsNotACia301RateIsRefused) {
   j["can"]["bitrate_bit_s"] = 300000;
   const auto e = errorOf(j);
   EXPECT_EQ(e.field(), "can.bitrate_bit_s");
-  EXPECT_STREQ(e.what(), "test.json: can.bitrate_bit_s value 300000 is not a CiA 301 bit rate (10k, 20k, 50k, 125k, "
-                         "250k, 500k, 800k, 1M)");
+  EXPECT_STREQ(
+      e.what(),
+      "test.json: can.bitrate_bit_s value 300000 is not a CiA 301 bit rate (10k, 20k, 50k, 125k, "
+      "250k, 500k, 800k, 1M)");
 }
 
 TEST(CanProfile, NodeIdsMustDifferAndFitSevenBits) {
@@ -254,7 +257,8 @@ TEST(CanProfile, NodeIdsMustDifferAndFitSevenBits) {
   j["can"]["drive"]["node_id"] = 128;
   const auto e = errorOf(j);
   EXPECT_EQ(e.field(), "can.drive.node_id");
-  EXPECT_STREQ(e.what(), "test.json: can.drive.node_id value 128 is out of range, allowed [1, 127]");
+  EXPECT_STREQ(e.what(),
+               "test.json: can.drive.node_id value 128 is out of range, allowed [1, 127]");
 }
 
 TEST(CanProfile, ACobIdUsedTwiceIsRefusedNamingBoth) {
@@ -262,8 +266,9 @@ TEST(CanProfile, ACobIdUsedTwiceIsRefusedNamingBoth) {
   j["can"]["pneumatic_node"]["tpdos"][0]["cob_id"] = 0x181;  // the drive's TPDO1
   const auto e = errorOf(j);
   EXPECT_EQ(e.field(), "can.pneumatic_node.tpdos[0].cob_id");
-  EXPECT_STREQ(e.what(), "test.json: can.pneumatic_node.tpdos[0].cob_id COB-ID 0x181 is used twice "
-                         "(can.drive.tpdos[0].cob_id and can.pneumatic_node.tpdos[0].cob_id)");
+  EXPECT_STREQ(e.what(),
+               "test.json: can.pneumatic_node.tpdos[0].cob_id COB-ID 0x181 is used twice "
+               "(can.drive.tpdos[0].cob_id and can.pneumatic_node.tpdos[0].cob_id)");
   j = defaultJson();
   j["can"]["drive"]["rpdos"][0]["cob_id"] = 0x582;  // the pneumatic node's SDO response
   EXPECT_EQ(errorOf(j).field(), "can.drive.rpdos[0].cob_id");
@@ -274,22 +279,29 @@ TEST(CanProfile, MappedObjectsAreParsedAndCheckedForForm) {
   j["can"]["drive"]["rpdos"][0]["objects"][1] = "6071:00:24";
   auto e = errorOf(j);
   EXPECT_EQ(e.field(), "can.drive.rpdos[0].objects[1]");
-  EXPECT_STREQ(e.what(), "test.json: can.drive.rpdos[0].objects[1] value \"6071:00:24\" has 24 bits, allowed 8, 16 or 32");
+  EXPECT_STREQ(e.what(),
+               "test.json: can.drive.rpdos[0].objects[1] value \"6071:00:24\" has 24 bits, allowed "
+               "8, 16 or 32");
   j["can"]["drive"]["rpdos"][0]["objects"][1] = "target torque";
   EXPECT_EQ(errorOf(j).field(), "can.drive.rpdos[0].objects[1]");
   j = defaultJson();
   j["can"]["drive"]["tpdos"][0]["objects"].push_back("6064:00:32");  // 16 + 16 + 32 + 32 bits
   e = errorOf(j);
   EXPECT_EQ(e.field(), "can.drive.tpdos[0].objects");
-  EXPECT_STREQ(e.what(), "test.json: can.drive.tpdos[0].objects maps 96 bits, more than the 64 of a CAN frame");
+  EXPECT_STREQ(
+      e.what(),
+      "test.json: can.drive.tpdos[0].objects maps 96 bits, more than the 64 of a CAN frame");
 }
 
 TEST(CanProfile, TimeoutsAreChecked) {
   json j = defaultJson();
-  j["can"]["drive"]["heartbeat_timeout_ms"] = 10;  // equal to the period: every jitter would trip it
+  j["can"]["drive"]["heartbeat_timeout_ms"] =
+      10;  // equal to the period: every jitter would trip it
   const auto e = errorOf(j);
   EXPECT_EQ(e.field(), "can.drive.heartbeat_timeout_ms");
-  EXPECT_STREQ(e.what(), "test.json: can.drive.heartbeat_timeout_ms value 10 ms must exceed heartbeat_period_ms (10 ms)");
+  EXPECT_STREQ(e.what(),
+               "test.json: can.drive.heartbeat_timeout_ms value 10 ms must exceed "
+               "heartbeat_period_ms (10 ms)");
   j = defaultJson();
   j["can"]["drive"].erase("sdo_timeout_ms");
   EXPECT_EQ(errorOf(j).field(), "can.drive.sdo_timeout_ms");

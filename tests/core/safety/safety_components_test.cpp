@@ -278,7 +278,9 @@ TEST(ExchangeWatchdog, TheWindowSlidesAndForgetsOldOverruns) {
 // The interaction monitor (#16): 6 N m yield, 12 N m stop, 0.5 s persistence, 40 Hz filter.
 InteractionLimits interactionLimits() { return {6.0, 12.0, 0.5, 40.0}; }
 
-InteractionSample tracked(double qh_nm, double push_nm = 0.0) { return {qh_nm, push_nm, true, true, false}; }
+InteractionSample tracked(double qh_nm, double push_nm = 0.0) {
+  return {qh_nm, push_nm, true, true, false};
+}
 
 // Cycles until the first yield, or -1.
 int cyclesToYield(InteractionMonitor& m, const InteractionSample& s, int max_cycles) {
@@ -343,7 +345,7 @@ TEST(InteractionMonitor, HoldsAfterAnInvalidSampleAndForgetsWhenNotRunning) {
     EXPECT_EQ(a.filtered_nm, 0.0);
   }
   EXPECT_TRUE(m.assess(tracked(80.0, 80.0), true).yield_now);  // then judged again
-  (void)m.assess(tracked(0.0), false);  // the supervisor left Running
+  (void)m.assess(tracked(0.0), false);                         // the supervisor left Running
   EXPECT_FALSE(m.yielding());
   m.release();
   EXPECT_FALSE(m.yielding());

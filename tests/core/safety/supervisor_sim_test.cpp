@@ -202,11 +202,12 @@ TEST(SimSupervisor, AFrozenAngleAloneFaultsOnTheMotorPositionBeforeTheHardLimit)
   EXPECT_EQ(rig.rows()[fault].fault, FaultCode::kPositionDisagreement);
   const double frozen_q = rig.rows()[199].q_rad;
   const double moved_deg = (rig.rows()[fault].q_rad - frozen_q) / kDeg;
-  std::printf("[figures] frozen angle: fault %zu cycles after the freeze, the arm %.2f deg on, %.1f deg "
-              "before the hard limit\n",
-              fault - 199, moved_deg, (rig.limits().range.hard_max_rad - rig.rows()[fault].q_rad) / kDeg);
-  EXPECT_GT(moved_deg, 2.0);   // the 2 deg limit
-  EXPECT_LT(moved_deg, 3.5);   // plus at most 5 frames of motion (2.91 measured)
+  std::printf(
+      "[figures] frozen angle: fault %zu cycles after the freeze, the arm %.2f deg on, %.1f deg "
+      "before the hard limit\n",
+      fault - 199, moved_deg, (rig.limits().range.hard_max_rad - rig.rows()[fault].q_rad) / kDeg);
+  EXPECT_GT(moved_deg, 2.0);  // the 2 deg limit
+  EXPECT_LT(moved_deg, 3.5);  // plus at most 5 frames of motion (2.91 measured)
   EXPECT_LT(rig.rows()[fault].q_rad, rig.limits().range.hard_max_rad);
   // Nothing moves the arm after the stop beyond the hard limit either.
   EXPECT_LT(maxOf(rig, fault, rig.rows().size(), [](const CycleRow& r) { return r.q_rad; }),
@@ -438,9 +439,9 @@ TEST(SimSupervisor, TheSoftOnsetWallStopsWhatTheLinearWallStoppedAtMostADegreeDe
     for (const double tau : {0.3, -0.3, 0.6, -0.6}) {
       const WallStop a = stopInTheWall(soft, arm, tau);
       const WallStop b = stopInTheWall(linear, arm, tau);
-      SCOPED_TRACE(::testing::Message() << "arm " << arm << ", motor torque " << tau
-                                        << " N m: soft onset " << a.depth_rad / kDeg
-                                        << " deg, linear " << b.depth_rad / kDeg << " deg");
+      SCOPED_TRACE(::testing::Message()
+                   << "arm " << arm << ", motor torque " << tau << " N m: soft onset "
+                   << a.depth_rad / kDeg << " deg, linear " << b.depth_rad / kDeg << " deg");
       EXPECT_EQ(a.faulted, b.faulted);
       EXPECT_LT(a.depth_rad, b.depth_rad + 1.0 * kDeg);
       if (!a.faulted) {

@@ -120,8 +120,8 @@ std::vector<Event> readEvents(hid_t file) {
     std::vector<EventRead> rows(n);
     if (n > 0 && H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data()) >= 0) {
       for (const EventRead& r : rows) {
-        events.push_back({r.t_ns, copied(r.kind), r.code, r.has_code, copied(r.text),
-                          copied(r.actor_name)});
+        events.push_back(
+            {r.t_ns, copied(r.kind), r.code, r.has_code, copied(r.text), copied(r.actor_name)});
       }
       H5Dvlen_reclaim(type, space, H5P_DEFAULT, rows.data());
     }

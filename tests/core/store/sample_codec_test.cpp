@@ -241,8 +241,8 @@ TEST(SampleCodec, DamagedBlobsAreRefused) {
   };
   expect_corrupt({}, 300);
   expect_corrupt(std::vector<std::uint8_t>(
-                    blob.begin(), blob.begin() + static_cast<std::ptrdiff_t>(blob.size() / 2)),
-                300);
+                     blob.begin(), blob.begin() + static_cast<std::ptrdiff_t>(blob.size() / 2)),
+                 300);
   expect_corrupt(blob, 299);
   auto wrong_format = blob;
   wrong_format[0] = 9;

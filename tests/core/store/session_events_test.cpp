@@ -22,8 +22,7 @@ TEST(SessionEvents, AFaultIsOneEventWithItsCodeAndTheClinicianSentence) {
 TEST(SessionEvents, EachEngagedLimitIsItsOwnEvent) {
   SupervisorEvent ev;
   ev.kind = SupervisorEventKind::kLimitEngaged;
-  ev.limits =
-      limitBit(SafetyLimit::kVelocity) | limitBit(SafetyLimit::kMotorPeak);
+  ev.limits = limitBit(SafetyLimit::kVelocity) | limitBit(SafetyLimit::kMotorPeak);
   const auto out = sessionEventsFor(ev, 0);
   ASSERT_EQ(out.size(), 2U);
   EXPECT_EQ(out[0].kind, EventKind::kLimitHit);

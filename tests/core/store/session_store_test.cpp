@@ -104,7 +104,8 @@ TEST_F(SessionStoreTest, BeginSessionRefusesWhatItCannotStore) {
   info = test::sessionInfoFor(patient);
   info.safety_limits_json = "{limits";
   EXPECT_EQ(kindOf([&] { store_->beginSession(info); }), StoreErrorKind::kInvalidArgument);
-  for (const std::string& bad : {std::string(63, 'a'), std::string(64, 'A'), std::string(64, 'g')}) {
+  for (const std::string& bad :
+       {std::string(63, 'a'), std::string(64, 'A'), std::string(64, 'g')}) {
     info = test::sessionInfoFor(patient);
     info.profile_sha256 = bad;
     EXPECT_EQ(kindOf([&] { store_->beginSession(info); }), StoreErrorKind::kInvalidArgument) << bad;

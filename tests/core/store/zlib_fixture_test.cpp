@@ -125,7 +125,8 @@ void expectFixtureSession(SessionReview& review) {
   const auto samples = review.loadSamples(1);
   ASSERT_EQ(samples.size(), kFixtureSamples);
   for (std::size_t i = 0; i < samples.size(); ++i)
-    ASSERT_EQ(test::sampleDifference(samples[i], asInTheFixture(synth.sample(i))), "") << "sample " << i;
+    ASSERT_EQ(test::sampleDifference(samples[i], asInTheFixture(synth.sample(i))), "")
+        << "sample " << i;
   const auto boxes = review.blackBoxes(1);
   ASSERT_EQ(boxes.size(), 1U);
   ASSERT_EQ(boxes[0].samples.size(), kFixtureSamples - kFixtureBlackBoxFirst);

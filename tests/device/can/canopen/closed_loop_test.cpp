@@ -37,8 +37,8 @@ struct Result {
 // so that the CAN master's counters can be read.
 Result run(const RunRequest& request, bool over_can) {
   const core::DeviceProfile profile = core::defaultProfile();
-  const core::SessionRequest sr = app::sessionRequestFor(
-      request, profile, std::string(core::defaultProfileText()), "built-in");
+  const core::SessionRequest sr =
+      app::sessionRequestFor(request, profile, std::string(core::defaultProfileText()), "built-in");
   std::unique_ptr<core::Plant> plant;
   device::can::EmulatedCanPlant* can_plant = nullptr;
   if (over_can) {

@@ -101,7 +101,8 @@ namespace hybridarm::device::can {
 namespace {
 
 TEST(Dbc, ARecordedEmulatedSessionDecodesWithTheProjectsDbc) {
-  const std::filesystem::path log = std::filesystem::path(HYBRIDARM_BINARY_DIR) / "can_session_test.log";
+  const std::filesystem::path log =
+      std::filesystem::path(HYBRIDARM_BINARY_DIR) / "can_session_test.log";
   const core::DeviceProfile profile = core::defaultProfile();
   std::uint64_t frames = 0;
   {
@@ -143,7 +144,7 @@ TEST(Dbc, ARecordedEmulatedSessionDecodesWithTheProjectsDbc) {
       if (s.name == "Valve_InletB" && std::abs(s.physical - 0.25) < 1e-9) ++inlet_quarter;
     }
   }
-  EXPECT_EQ(unknown, 0u);         // every frame on the bus is in the DBC
+  EXPECT_EQ(unknown, 0u);          // every frame on the bus is in the DBC
   EXPECT_EQ(inlet_quarter, 100u);  // and the valve command reads back as sent
 }
 

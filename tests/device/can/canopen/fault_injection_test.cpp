@@ -10,10 +10,10 @@
 
 #include "app/session/device_plant_factory.h"
 #include "app/session/run_request.h"
-#include "core/session/device_safety_rules.h"
-#include "core/session/therapy_session.h"
 #include "core/rt/control_loop.h"
 #include "core/safety/fault_code.h"
+#include "core/session/device_safety_rules.h"
+#include "core/session/therapy_session.h"
 #include "device/can/emulation/emulated_can_plant.h"
 
 namespace hybridarm {
@@ -37,8 +37,8 @@ struct Outcome {
   Cia402State final_drive = Cia402State::kSwitchOnDisabled;
   bool drive_power_off_at_end = false;
   device::can::CanPlantCounters counters;
-  std::string fault_text;     ///< CanPlant::faultText() at the end
-  std::string text_at_latch;  ///< and in the cycle of the latch
+  std::string fault_text;            ///< CanPlant::faultText() at the end
+  std::string text_at_latch;         ///< and in the cycle of the latch
   double q_true_at_latch_rad = 0.0;  ///< the simulation's joint angle when the fault latched
 };
 
@@ -54,8 +54,8 @@ class CanFaultRig {
     r.velocity_limit_rad_s = 6.5;
     if (still) r.qm_rad = 0.0;
     // A session's own pieces, wired by hand so that faults can be injected into the nodes.
-    const core::SessionRequest sr = app::sessionRequestFor(
-        r, profile_, std::string(core::defaultProfileText()), "built-in");
+    const core::SessionRequest sr =
+        app::sessionRequestFor(r, profile_, std::string(core::defaultProfileText()), "built-in");
     plant_ = device::can::makeEmulatedCanPlant(profile_, app::makeSimulation(sr));
     limits_ = core::sessionSafetyLimits(profile_, core::DeviceKind::kEmulatedCan, sr.safety);
     if (adjust) adjust(limits_);

@@ -21,13 +21,13 @@
 
 #include "app/session/device_plant_factory.h"
 #include "app/session/run_request.h"
-#include "core/session/device_safety_rules.h"
-#include "core/session/event_pump.h"
-#include "core/session/therapy_session.h"
 #include "core/control/control_figures.h"
 #include "core/model/units.h"
 #include "core/rt/headless_run.h"
 #include "core/safety/safety_limits.h"
+#include "core/session/device_safety_rules.h"
+#include "core/session/event_pump.h"
+#include "core/session/therapy_session.h"
 #include "device/can/canopen/can_plant.h"
 #include "device/can/emulation/emulated_exoskeleton.h"
 #include "device/can/transport/socketcan_channel.h"
@@ -162,8 +162,8 @@ int main(int argc, char** argv) {
   request.realtime = true;
   // A session's own pieces (simulation, limits, handler, event pump), wired by hand onto vcan0.
   request.plant = app::PlantKind::kCan;
-  const core::SessionRequest sr = app::sessionRequestFor(
-      request, profile, std::string(core::defaultProfileText()), "built-in");
+  const core::SessionRequest sr =
+      app::sessionRequestFor(request, profile, std::string(core::defaultProfileText()), "built-in");
   const auto sim = app::makeSimulation(sr);
   device::can::SteadyBusClock clock;
   const auto config = device::can::makeCanBusConfig(profile, sim->periodSeconds());
@@ -241,8 +241,7 @@ int main(int argc, char** argv) {
         "first fault: %s\n",
         core::radToDeg(f.rms_tracking_error_rad), core::radToDeg(f.peak_tracking_error_rad),
         static_cast<unsigned long long>(f.following_samples), f.peak_motor_torque_nm,
-        final_state.c_str(),
-        events.first_fault.empty() ? "none" : events.first_fault.c_str());
+        final_state.c_str(), events.first_fault.empty() ? "none" : events.first_fault.c_str());
     check(summary.loop.cycles >= 1900, "about 2000 cycles ran");
     check(c.malformed_frames == 0 && c.unexpected_frames == 0,
           "no malformed or unexpected frames on the bus");
@@ -260,7 +259,8 @@ int main(int argc, char** argv) {
           static_cast<unsigned long long>(summary.loop.cycles));
     }
     if (slow_machine) {
-      check(c.reads_ok >= 200, "at least 200 complete exchanges (" + std::to_string(c.reads_ok) + ")");
+      check(c.reads_ok >= 200,
+            "at least 200 complete exchanges (" + std::to_string(c.reads_ok) + ")");
     } else {
       check(c.reads_ok * 10 >= summary.loop.cycles * 9,
             "at least 90 % of the exchanges complete and in time");
