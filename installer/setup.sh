@@ -20,6 +20,8 @@ packages=(
   qemu-system-x86 busybox-static cpio kmod can-utils
   # libFuzzer targets (scripts/fuzz.sh): clang and its runtime libraries (libFuzzer, sanitizers).
   clang libclang-rt-14-dev
+  # The house style, checked by the test command (scripts/check-style.sh).
+  clang-format clang-tidy
 )
 
 # device_can_vcan_test downloads the kernel package linux-image-amd64 depends on: the package

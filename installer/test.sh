@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Sets everything up on a fresh Debian 12 machine, builds, and runs every test: the whole suite on
 # the dev preset (the real CAN stack under qemu included: label vcan), then the Debian package built
-# from the dev tree and checked from a scratch root, then the core and device tests again under
-# AddressSanitizer + UBSan, then each libFuzzer target for a short while.
+# from the dev tree and checked from a scratch root, the house style (clang-format, clang-tidy),
+# then the core, device and CLI tests again under AddressSanitizer + UBSan, the threaded tests
+# under ThreadSanitizer, then each libFuzzer target for a short while.
 # Ends with one line per stage and its time, also when a stage fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,6 +33,9 @@ stage "set-up (Debian packages)" installer/setup.sh
 stage "dev build" installer/build.sh dev
 stage "dev suite" ctest --preset dev -j "$jobs"
 stage "package: cpack on dev, installed and checked" installer/check-package.sh build/dev
+stage "style: clang-format, clang-tidy as errors" scripts/check-style.sh build/dev
 stage "asan build (ASan + UBSan)" installer/build.sh asan
-stage "asan suite: core and device" ctest --preset asan -j "$jobs" -L 'core|device'
+stage "asan suite: core, device and the CLI" ctest --preset asan -j "$jobs" -L 'core|device|app'
+stage "tsan build (threaded tests)" installer/build.sh tsan
+stage "tsan suite: label threads" ctest --preset tsan -j "$jobs"
 stage "libFuzzer targets, 10 s each" scripts/fuzz.sh 10

@@ -269,7 +269,13 @@ void Recorder::Worker::commit() {
   }
   f.out = true;
   writer.post([this] {
-    r.store_.withDatabase([this](sqlite::Database& db) { write(db); });
+    try {
+      r.store_.withDatabase([this](sqlite::Database& db) { write(db); });
+    } catch (...) {
+      // Counted at once, handled at the next collect(): a test or a status line sees it now.
+      r.commits_failed_.fetch_add(1);
+      throw;
+    }
     // Told at once, not at the next collect(): the UI shows what a crash would keep.
     r.written_.store(flight.written);
     r.commits_.fetch_add(1);
@@ -488,6 +494,7 @@ RecorderStatus Recorder::status() const {
   s.samples_dropped = dropped_.load();
   s.samples_lost = lost_.load();
   s.commits = commits_.load();
+  s.commits_failed = commits_failed_.load();
   s.incomplete = incomplete_.load();
   s.cpu_time_ns = cpu_time_ns_.load();
   std::lock_guard lock(text_mutex_);

@@ -67,6 +67,7 @@ struct RecorderStatus {
   std::uint64_t samples_dropped = 0;   ///< refused by the full ring since start()
   std::uint64_t samples_lost = 0;      ///< popped but not written (write failure)
   std::uint64_t commits = 0;
+  std::uint64_t commits_failed = 0;  ///< commits the writer thread could not write
   bool incomplete = false;
   std::string incomplete_reason;
   std::string last_error;  ///< the last failure: what failed, the StoreError text, a diagnosis
@@ -122,6 +123,7 @@ class Recorder {
   std::atomic<std::uint64_t> dropped_{0};
   std::atomic<std::uint64_t> lost_{0};
   std::atomic<std::uint64_t> commits_{0};
+  std::atomic<std::uint64_t> commits_failed_{0};
   std::atomic<bool> incomplete_{false};
   std::atomic<std::int64_t> cpu_time_ns_{0};
   mutable std::mutex text_mutex_;  // guards the two strings; status readers and the recorder

@@ -127,11 +127,11 @@ void ColumnEncoder::encodeWords(std::span<const std::uint64_t> words,
   if (planes * m > 0) compressPlanes(out, planes, m);
 }
 
-std::pair<unsigned, std::size_t> ColumnEncoder::codeResiduals(std::size_t k) {
-  const std::size_t n = residuals_.size();
+namespace {
+
+/// The trailing zero bits all residuals r[k..n) share often enough to shift them out.
+unsigned residualShift(const std::uint64_t* r, std::size_t k, std::size_t n) {
   const std::size_t m = n - k;
-  const std::uint64_t* r = residuals_.data();
-  std::uint64_t* z = coded_.data();
   std::uint64_t all = 0;
   std::size_t odd = 0;
   for (std::size_t i = k; i < n; ++i) {
@@ -141,14 +141,22 @@ std::pair<unsigned, std::size_t> ColumnEncoder::codeResiduals(std::size_t k) {
   // Most columns share no trailing zeros (many odd residuals), and all-zero residuals need no
   // shift: then the trailing-zero histogram has nothing to choose.
   const bool no_gain = all == 0 || ((all & 1U) != 0 && odd * 100 > m);
-  unsigned shift = 0;
-  if (!no_gain) {
-    std::array<std::size_t, 65> trailing{};  // nonzero residuals by trailing zero bits
-    for (std::size_t i = k; i < n; ++i) {
-      if (r[i] != 0) ++trailing[static_cast<std::size_t>(std::countr_zero(r[i]))];
-    }
-    shift = chooseShift(trailing, m);
+  if (no_gain) return 0;
+  std::array<std::size_t, 65> trailing{};  // nonzero residuals by trailing zero bits
+  for (std::size_t i = k; i < n; ++i) {
+    if (r[i] != 0) ++trailing[static_cast<std::size_t>(std::countr_zero(r[i]))];
   }
+  return chooseShift(trailing, m);
+}
+
+}  // namespace
+
+std::pair<unsigned, std::size_t> ColumnEncoder::codeResiduals(std::size_t k) {
+  const std::size_t n = residuals_.size();
+  const std::size_t m = n - k;
+  const std::uint64_t* r = residuals_.data();
+  std::uint64_t* z = coded_.data();
+  const unsigned shift = residualShift(r, k, n);
   // The histogram of byte widths 0..8, counted in nine 7-bit fields of one register (a
   // histogram in memory waits on its own increments when widths repeat) and emptied every 127
   // values, before a field can overflow.

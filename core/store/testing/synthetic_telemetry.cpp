@@ -58,67 +58,116 @@ TelemetrySample SyntheticTelemetry::sample(std::uint64_t cycle) const noexcept {
   s.command.sequence = cycle;
   s.command.joint_count = joints;
   s.outputs.supervisor_state = SupervisorState::kRunning;
-  for (std::size_t j = 0; j < joints; ++j) {
-    const double phase = 0.7 * static_cast<double>(j);
-    const double w = kTwoPi * 0.25;
-    const double q = 0.6 * std::sin(w * t + phase) + 0.3 + 0.05 * std::sin(kTwoPi * 1.1 * t);
-    const double qd =
-        0.6 * w * std::cos(w * t + phase) + 0.05 * kTwoPi * 1.1 * std::cos(kTwoPi * 1.1 * t);
-    const double qdd = -0.6 * w * w * std::sin(w * t + phase);
-    const double pa = 250.0 + 80.0 * std::sin(w * t + phase + 0.5);
-    const double pb = 250.0 - 80.0 * std::sin(w * t + phase + 0.5);
-    const double pa_read =
-        quantise(pa + kPressureNoiseKpa * noise(cycle, 2 + 3 * j), kPressureLsbKpa);
-    const double pb_read =
-        quantise(pb + kPressureNoiseKpa * noise(cycle, 3 + 3 * j), kPressureLsbKpa);
-    const double qr = 1.9 * std::sin(q - 0.2) + 0.05 * qdd + 0.3 * qd;
-    const double qp = (pb_read - pa_read) * kLeverM;
-    const double qe = qr - qp;
-    const double qm = qe / (kGearRatio * 0.9);
-    const double motor_torque = qm * (1.0 - std::exp(-1.0 - t));
-
-    JointSensors& js = s.sensors.joints[j];
-    js.q_rad = quantise(q, kEncoderLsbRad);
-    js.pa_kpa = pa_read;
-    js.pb_kpa = pb_read;
-    js.motor_torque_actual_nm = quantise(motor_torque, kDriveTorqueLsbNm);
-    js.motor_velocity_rad_s = quantise(qd * kGearRatio, kDriveVelocityLsb);
-    js.motor_position_rad = quantise(q * kGearRatio, kMotorEncoderLsbRad);
-    js.motor_position_valid = true;
-    js.drive_state = DriveState::kEnabled;
-    if (options_.truth) {
-      JointTruth& jt = s.sensors.truth[j];
-      jt.q_rad = q;
-      jt.qd_rad_s = qd;
-      jt.qdd_rad_s2 = qdd;
-      jt.pa_kpa = pa;
-      jt.pb_kpa = pb;
-      jt.motor_torque_nm = motor_torque;
-      jt.interaction_torque_nm = 0.4 * std::sin(w * t + 0.9) + 0.02 * std::sin(kTwoPi * 3.0 * t);
-      jt.pneumatic_torque_nm = (pb - pa) * kLeverM;
-    }
-    JointCommand& jc = s.command.joints[j];
-    jc.enable = true;
-    jc.motor_torque_nm = qm;
-    const double valve = 0.004 * (250.0 + 80.0 * std::sin(w * t + phase + 0.52) - pa_read);
-    jc.bundle_a.inlet_opening = std::clamp(valve, 0.0, 1.0);
-    jc.bundle_a.exhaust_opening = std::clamp(-valve, 0.0, 1.0);
-    jc.bundle_b.inlet_opening = std::clamp(-valve, 0.0, 1.0);
-    jc.bundle_b.exhaust_opening = std::clamp(valve, 0.0, 1.0);
-    JointControllerOutputs& jo = s.outputs.joints[j];
-    jo.target_q_rad = 0.6 * std::sin(w * t + phase) + 0.3;
-    jo.qr_nm = qr;
-    jo.qp_nm = qp;
-    jo.qe_nm = qe;
-    jo.qm_nm = qm;
-    jo.qh_estimate_nm = qe - 0.1 * qd;
-    jo.phase = qd >= 0.0 ? 1 : 2;
-  }
+  for (std::size_t j = 0; j < joints; ++j) fillJoint(s, j, cycle, t);
   return s;
 }
 
-TelemetrySample randomSample(std::mt19937_64& rng, std::size_t joints) noexcept {
+void SyntheticTelemetry::fillJoint(TelemetrySample& s, std::size_t j, std::uint64_t cycle,
+                                   double t) const noexcept {
+  const double phase = 0.7 * static_cast<double>(j);
+  const double w = kTwoPi * 0.25;
+  const double q = 0.6 * std::sin(w * t + phase) + 0.3 + 0.05 * std::sin(kTwoPi * 1.1 * t);
+  const double qd =
+      0.6 * w * std::cos(w * t + phase) + 0.05 * kTwoPi * 1.1 * std::cos(kTwoPi * 1.1 * t);
+  const double qdd = -0.6 * w * w * std::sin(w * t + phase);
+  const double pa = 250.0 + 80.0 * std::sin(w * t + phase + 0.5);
+  const double pb = 250.0 - 80.0 * std::sin(w * t + phase + 0.5);
+  const double pa_read =
+      quantise(pa + kPressureNoiseKpa * noise(cycle, 2 + 3 * j), kPressureLsbKpa);
+  const double pb_read =
+      quantise(pb + kPressureNoiseKpa * noise(cycle, 3 + 3 * j), kPressureLsbKpa);
+  const double qr = 1.9 * std::sin(q - 0.2) + 0.05 * qdd + 0.3 * qd;
+  const double qp = (pb_read - pa_read) * kLeverM;
+  const double qe = qr - qp;
+  const double qm = qe / (kGearRatio * 0.9);
+  const double motor_torque = qm * (1.0 - std::exp(-1.0 - t));
+
+  JointSensors& js = s.sensors.joints[j];
+  js.q_rad = quantise(q, kEncoderLsbRad);
+  js.pa_kpa = pa_read;
+  js.pb_kpa = pb_read;
+  js.motor_torque_actual_nm = quantise(motor_torque, kDriveTorqueLsbNm);
+  js.motor_velocity_rad_s = quantise(qd * kGearRatio, kDriveVelocityLsb);
+  js.motor_position_rad = quantise(q * kGearRatio, kMotorEncoderLsbRad);
+  js.motor_position_valid = true;
+  js.drive_state = DriveState::kEnabled;
+  if (options_.truth) {
+    JointTruth& jt = s.sensors.truth[j];
+    jt.q_rad = q;
+    jt.qd_rad_s = qd;
+    jt.qdd_rad_s2 = qdd;
+    jt.pa_kpa = pa;
+    jt.pb_kpa = pb;
+    jt.motor_torque_nm = motor_torque;
+    jt.interaction_torque_nm = 0.4 * std::sin(w * t + 0.9) + 0.02 * std::sin(kTwoPi * 3.0 * t);
+    jt.pneumatic_torque_nm = (pb - pa) * kLeverM;
+  }
+  JointCommand& jc = s.command.joints[j];
+  jc.enable = true;
+  jc.motor_torque_nm = qm;
+  const double valve = 0.004 * (250.0 + 80.0 * std::sin(w * t + phase + 0.52) - pa_read);
+  jc.bundle_a.inlet_opening = std::clamp(valve, 0.0, 1.0);
+  jc.bundle_a.exhaust_opening = std::clamp(-valve, 0.0, 1.0);
+  jc.bundle_b.inlet_opening = std::clamp(-valve, 0.0, 1.0);
+  jc.bundle_b.exhaust_opening = std::clamp(valve, 0.0, 1.0);
+  JointControllerOutputs& jo = s.outputs.joints[j];
+  jo.target_q_rad = 0.6 * std::sin(w * t + phase) + 0.3;
+  jo.qr_nm = qr;
+  jo.qp_nm = qp;
+  jo.qe_nm = qe;
+  jo.qm_nm = qm;
+  jo.qh_estimate_nm = qe - 0.1 * qd;
+  jo.phase = qd >= 0.0 ? 1 : 2;
+}
+
+namespace {
+
+/// Joint j of randomSample(): every field random.
+void randomJoint(std::mt19937_64& rng, TelemetrySample& s, std::size_t j) noexcept {
   auto bits = [&] { return std::bit_cast<double>(rng()); };
+  auto flag = [&] { return (rng() & 1U) != 0; };
+  auto pick = [&](unsigned n) { return static_cast<std::uint8_t>(rng() % n); };
+  JointSensors& js = s.sensors.joints[j];
+  js.q_rad = bits();
+  js.pa_kpa = bits();
+  js.pb_kpa = bits();
+  js.motor_torque_actual_nm = bits();
+  js.motor_velocity_rad_s = bits();
+  js.drive_state = static_cast<DriveState>(pick(4));
+  js.drive_error_code = static_cast<std::uint32_t>(rng());
+  js.motor_position_rad = bits();
+  js.motor_position_valid = flag();
+  JointTruth& jt = s.sensors.truth[j];
+  jt.q_rad = bits();
+  jt.qd_rad_s = bits();
+  jt.qdd_rad_s2 = bits();
+  jt.pa_kpa = bits();
+  jt.pb_kpa = bits();
+  jt.motor_torque_nm = bits();
+  jt.interaction_torque_nm = bits();
+  jt.pneumatic_torque_nm = bits();
+  JointCommand& jc = s.command.joints[j];
+  jc.enable = flag();
+  jc.motor_torque_nm = bits();
+  for (BundleCommand* b : {&jc.bundle_a, &jc.bundle_b}) {
+    b->mode = static_cast<BundleCommandMode>(pick(2));
+    b->inlet_opening = bits();
+    b->exhaust_opening = bits();
+    b->pressure_setpoint_kpa = bits();
+  }
+  JointControllerOutputs& jo = s.outputs.joints[j];
+  jo.target_q_rad = bits();
+  jo.qr_nm = bits();
+  jo.qp_nm = bits();
+  jo.qe_nm = bits();
+  jo.qm_nm = bits();
+  jo.qh_estimate_nm = bits();
+  jo.phase = static_cast<std::uint32_t>(rng());
+}
+
+}  // namespace
+
+TelemetrySample randomSample(std::mt19937_64& rng, std::size_t joints) noexcept {
   auto flag = [&] { return (rng() & 1U) != 0; };
   auto pick = [&](unsigned n) { return static_cast<std::uint8_t>(rng() % n); };
   TelemetrySample s{};
@@ -143,44 +192,7 @@ TelemetrySample randomSample(std::mt19937_64& rng, std::size_t joints) noexcept 
   s.outputs.supervisor_state = static_cast<SupervisorState>(rng() & 0xFFU);
   s.outputs.fault = static_cast<FaultCode>(rng() & 0xFFU);
   s.outputs.active_limits = static_cast<std::uint32_t>(rng());
-  for (std::size_t j = 0; j < std::min(joints, kMaxJoints); ++j) {
-    JointSensors& js = s.sensors.joints[j];
-    js.q_rad = bits();
-    js.pa_kpa = bits();
-    js.pb_kpa = bits();
-    js.motor_torque_actual_nm = bits();
-    js.motor_velocity_rad_s = bits();
-    js.drive_state = static_cast<DriveState>(pick(4));
-    js.drive_error_code = static_cast<std::uint32_t>(rng());
-    js.motor_position_rad = bits();
-    js.motor_position_valid = flag();
-    JointTruth& jt = s.sensors.truth[j];
-    jt.q_rad = bits();
-    jt.qd_rad_s = bits();
-    jt.qdd_rad_s2 = bits();
-    jt.pa_kpa = bits();
-    jt.pb_kpa = bits();
-    jt.motor_torque_nm = bits();
-    jt.interaction_torque_nm = bits();
-    jt.pneumatic_torque_nm = bits();
-    JointCommand& jc = s.command.joints[j];
-    jc.enable = flag();
-    jc.motor_torque_nm = bits();
-    for (BundleCommand* b : {&jc.bundle_a, &jc.bundle_b}) {
-      b->mode = static_cast<BundleCommandMode>(pick(2));
-      b->inlet_opening = bits();
-      b->exhaust_opening = bits();
-      b->pressure_setpoint_kpa = bits();
-    }
-    JointControllerOutputs& jo = s.outputs.joints[j];
-    jo.target_q_rad = bits();
-    jo.qr_nm = bits();
-    jo.qp_nm = bits();
-    jo.qe_nm = bits();
-    jo.qm_nm = bits();
-    jo.qh_estimate_nm = bits();
-    jo.phase = static_cast<std::uint32_t>(rng());
-  }
+  for (std::size_t j = 0; j < std::min(joints, kMaxJoints); ++j) randomJoint(rng, s, j);
   return s;
 }
 

@@ -32,6 +32,8 @@ class SyntheticTelemetry {
 
  private:
   [[nodiscard]] double noise(std::uint64_t cycle, std::uint64_t stream) const noexcept;
+  /// Joint j of sample(cycle), at the wandering time t [s].
+  void fillJoint(TelemetrySample& s, std::size_t j, std::uint64_t cycle, double t) const noexcept;
   SyntheticOptions options_;
 };
 

@@ -64,6 +64,33 @@ void setDriveLimits(const core::DriveTrainParams& d, CanBusConfig& c) {
   c.drive_max_current_per_mille = c.drive_max_torque_per_mille;
 }
 
+/// The bus's frames (SYNC, every PDO once per period, the two heartbeats at their rate) and
+/// their load at `bitrate_bit_s` (bus_load.h); a load above kMaxBusLoad is refused by name.
+void setBusLoad(int bitrate_bit_s, CanBusConfig& c) {
+  const double rate = 1.0 / c.period_s;
+  c.bus_frames.push_back({"SYNC", 0, false, false, rate});
+  for (const auto* n : {&c.drive, &c.pneumatic}) {
+    for (std::size_t i = 0; i < n->rpdos.size(); ++i) {
+      c.bus_frames.push_back(
+          {n->name + " RPDO" + std::to_string(i + 1), n->rpdos[i].dlc, false, false, rate});
+    }
+    for (std::size_t i = 0; i < n->tpdos.size(); ++i) {
+      c.bus_frames.push_back(
+          {n->name + " TPDO" + std::to_string(i + 1), n->tpdos[i].dlc, false, false, rate});
+    }
+    c.bus_frames.push_back(
+        {n->name + " heartbeat", 1, false, false, 1000.0 / n->heartbeat_period_ms});
+  }
+  c.bus_load = busLoad(c.bus_frames, bitrate_bit_s);
+  if (c.bus_load > kMaxBusLoad) {
+    throw core::ProfileError("can.bitrate_bit_s",
+                             "can.bitrate_bit_s: value " + std::to_string(bitrate_bit_s) +
+                                 " bit/s is too slow for the PDOs at " +
+                                 std::to_string(static_cast<int>(rate)) +
+                                 " Hz: " + describeBusLoad(c.bus_frames, bitrate_bit_s));
+  }
+}
+
 }  // namespace
 
 CanBusConfig makeCanBusConfig(const core::DeviceProfile& profile, double period_s) {
@@ -104,29 +131,7 @@ CanBusConfig makeCanBusConfig(const core::DeviceProfile& profile, double period_
                                  std::to_string(p.drive_rpdo_timeout_ms) +
                                  " ms is shorter than two control periods");
   }
-  // Bus load: SYNC, every PDO once per period, the two heartbeats at their rate (bus_load.h).
-  const double rate = 1.0 / period_s;
-  c.bus_frames.push_back({"SYNC", 0, false, false, rate});
-  for (const auto* n : {&c.drive, &c.pneumatic}) {
-    for (std::size_t i = 0; i < n->rpdos.size(); ++i) {
-      c.bus_frames.push_back(
-          {n->name + " RPDO" + std::to_string(i + 1), n->rpdos[i].dlc, false, false, rate});
-    }
-    for (std::size_t i = 0; i < n->tpdos.size(); ++i) {
-      c.bus_frames.push_back(
-          {n->name + " TPDO" + std::to_string(i + 1), n->tpdos[i].dlc, false, false, rate});
-    }
-    c.bus_frames.push_back(
-        {n->name + " heartbeat", 1, false, false, 1000.0 / n->heartbeat_period_ms});
-  }
-  c.bus_load = busLoad(c.bus_frames, p.bitrate_bit_s);
-  if (c.bus_load > kMaxBusLoad) {
-    throw core::ProfileError("can.bitrate_bit_s",
-                             "can.bitrate_bit_s: value " + std::to_string(p.bitrate_bit_s) +
-                                 " bit/s is too slow for the PDOs at " +
-                                 std::to_string(static_cast<int>(rate)) +
-                                 " Hz: " + describeBusLoad(c.bus_frames, p.bitrate_bit_s));
-  }
+  setBusLoad(p.bitrate_bit_s, c);
   return c;
 }
 

@@ -251,7 +251,7 @@ TEST_F(RecorderTest, ACommitThatFailsOnTheWriterThreadLosesOnlyWhatItAndLaterSam
   other.exec("BEGIN IMMEDIATE");
   // The third chunk fills and a fourth begins; the commit that holds them fails on the writer.
   pushNext(ring, 100);
-  std::this_thread::sleep_for(options.commit_interval + std::chrono::milliseconds(60));
+  ASSERT_TRUE(waitFor([&] { return recorder.status().commits_failed == 1; }));  // #15: no sleep
   pushNext(ring, 100);  // the fourth fills before that failure is collected
   ASSERT_TRUE(waitFor([&] { return recorder.status().state == RecorderState::kFailed; }));
   ASSERT_TRUE(waitFor([&] { return recorder.status().samples_received == 450; }));
