@@ -63,6 +63,37 @@ void addOption(QCommandLineParser& p, const char* name, const char* help,
   p.addOption(o);
 }
 
+/// The simulated plant's own arm and friction (#20), where they differ from the profile's.
+void addPlantTruthOptions(QCommandLineParser& p) {
+  addOption(p, "arm-mass-kg",
+            "Simulation: the patient's arm weighs this [kg] (default: the profile's arm, its "
+            "exoskeleton_with_arm load less the exoskeleton). The controller keeps the profile's.",
+            "KG");
+  addOption(p, "arm-com-m", "Simulation: the arm's centre of mass this far from the axis [m].",
+            "M");
+  addOption(p, "arm-inertia",
+            "Simulation: the arm's inertia about the axis [kg m^2] (default: "
+            "the profile's arm's, scaled as m l^2).",
+            "KGM2");
+  addOption(p, "friction-scale",
+            "Simulation: the joint's Coulomb and viscous friction (11) times this.", "F");
+  addOption(p, "coulomb-friction", "Simulation: the joint's Coulomb friction Tc [N m].", "NM");
+  addOption(p, "viscous-friction", "Simulation: the joint's viscous friction N [N m s/rad].",
+            "NMS");
+}
+
+void readPlantTruth(const QCommandLineParser& p, core::PlantTruth& t) {
+  const auto number = [&](const char* name, std::optional<double>& into) {
+    if (p.isSet(QLatin1String(name))) into = numberValue(p, QLatin1String(name));
+  };
+  number("arm-mass-kg", t.arm_mass_kg);
+  number("arm-com-m", t.arm_com_m);
+  number("arm-inertia", t.arm_inertia_kgm2);
+  number("friction-scale", t.friction_scale);
+  number("coulomb-friction", t.coulomb_friction_nm);
+  number("viscous-friction", t.viscous_friction_nms);
+}
+
 void addRunOptions(QCommandLineParser& p) {
   addOption(
       p, "plant",
@@ -87,6 +118,7 @@ void addRunOptions(QCommandLineParser& p) {
   addOption(p, "spasm-torque", "The spasm's torque [N m], its sign the direction (spasm: -15).",
             "NM");
   addOption(p, "spasm-duration", "The spasm's duration [s] (spasm: 1).", "S");
+  addPlantTruthOptions(p);
   addOption(p, "kd", "Stiffness Kd [N m/rad].", "V");
   addOption(p, "bd", "Damping Bd [N m s/rad].", "V");
   addOption(p, "q0", "Centre of the sweep [deg] (235).", "DEG");
@@ -174,6 +206,13 @@ RunRequest requestFrom(const QCommandLineParser& p) {
                                           "lowfreq, balance, fixed, off");
   }
   readNumbers(p, r);
+  readPlantTruth(p, r.plant_truth);
+  if (r.plant_truth.any() && r.plant == PlantKind::kCan) {
+    throw UsageError(
+        "--arm-mass-kg, --arm-com-m, --arm-inertia and the friction options set the "
+        "simulated plant's truth: the real exoskeleton (--plant can) has the "
+        "patient's own");
+  }
   return r;
 }
 

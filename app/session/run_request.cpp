@@ -137,6 +137,7 @@ core::SessionRequest sessionRequestFor(const RunRequest& r, const core::DevicePr
     s.patient.motion = sweep;
     s.patient.motion_start_s = r.sweep_start_s;
   }
+  s.plant_truth = r.plant_truth;
   s.patient.lag_s = r.patient_lag_s.value_or(s.patient.lag_s);
   s.patient.weakness = r.patient_weakness.value_or(s.patient.weakness);
   if (r.spasm_start_s || r.spasm_torque_nm || r.spasm_duration_s) {

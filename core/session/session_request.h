@@ -98,6 +98,28 @@ struct SafetyOverrides {
   std::optional<double> interaction_yield_nm;
 };
 
+/// The simulated plant's own truth where it differs from the profile (#20): the patient's arm
+/// and the joint's friction. Unset fields take the profile's values. The controller, the
+/// supervisor and the start's gravity balance never see these: they work from the profile, as
+/// on the real device, whose patient is whoever sits in it. Simulated devices only.
+/// The arm is the part of the profile's exoskeleton_with_arm load (4.2) that is not the
+/// exoskeleton (4.1): M_arm = M_with_arm - M_exo, its centre of mass and inertia likewise
+/// (app/session/plant_truth.h; docs/simulation.md "The plant's truth").
+struct PlantTruth {
+  std::optional<double> arm_mass_kg;       ///< M of the arm alone
+  std::optional<double> arm_com_m;         ///< distance of the arm's centre of mass from the axis
+  std::optional<double> arm_inertia_kgm2;  ///< the arm's about the axis; unset: scaled, m l^2
+  /// Times the profile's Coulomb Tc and viscous N friction (11); the explicit values win.
+  std::optional<double> friction_scale;
+  std::optional<double> coulomb_friction_nm;   ///< Tc at the joint
+  std::optional<double> viscous_friction_nms;  ///< N at the joint [N m s/rad]
+
+  [[nodiscard]] bool any() const noexcept {
+    return arm_mass_kg || arm_com_m || arm_inertia_kgm2 || friction_scale || coulomb_friction_nm ||
+           viscous_friction_nms;
+  }
+};
+
 /// For whom the session is recorded; no store: not recorded.
 struct SessionRecordRequest {
   SessionStore* store = nullptr;  ///< not owned; outlives the session
@@ -114,6 +136,7 @@ struct SessionRequest {
   std::optional<ControllerConfig> controller;
   SimulatedPatient patient;  ///< simulated devices only
   SimulationStart start;     ///< simulated devices only
+  PlantTruth plant_truth;    ///< simulated devices only
   std::uint64_t sensor_seed = 1;
   SafetyOverrides safety;
   ClockMode clock = ClockMode::kRealtime;

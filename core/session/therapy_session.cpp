@@ -84,6 +84,11 @@ std::unique_ptr<TherapySession> TherapySession::open(SessionRequest request,
     throw std::invalid_argument(
         "the real exoskeleton runs on the wall clock only (hybridarm-cli: add --realtime)");
   }
+  if (request.device == DeviceKind::kCan && request.plant_truth.any()) {
+    throw std::invalid_argument(
+        "the real exoskeleton's arm and friction are the patient's and the joint's own: the "
+        "simulated plant's truth (--arm-mass-kg, --friction-scale, ...) is for simulated devices");
+  }
   std::unique_ptr<TherapySession> s(new TherapySession());
   s->request_ = std::move(request);
   const SessionRequest& r = s->request_;

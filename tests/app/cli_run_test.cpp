@@ -181,6 +181,25 @@ TEST(RunCommand, BadArgumentsAreUsageErrors) {
   EXPECT_NE(kd.err.find("stiffness Kd = 50"), std::string::npos) << kd.err;
 }
 
+// #20: the simulated arm and friction are the plant's own, refused by name when out of range and
+// refused for the real exoskeleton, whose patient is whoever sits in it.
+TEST(RunCommand, ThePlantsTruthIsCheckedAndIsForTheSimulationOnly) {
+  const auto mass = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--qm", "10", "--duration",
+                                "1", "--arm-mass-kg", "-1"});
+  EXPECT_EQ(mass.exit_code, 2);
+  EXPECT_NE(mass.err.find("arm_mass_kg = -1 must lie in (0, 50]"), std::string::npos) << mass.err;
+  const auto can = runProcess({HYBRIDARM_CLI, "run", "--plant", "can", "--realtime", "--mode",
+                               "robot", "--duration", "1", "--friction-scale", "1.5"});
+  EXPECT_EQ(can.exit_code, 2);
+  EXPECT_NE(can.err.find("the real exoskeleton (--plant can) has the patient's own"),
+            std::string::npos)
+      << can.err;
+  const auto word = runProcess(
+      {HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "1", "--arm-com-m", "far"});
+  EXPECT_EQ(word.exit_code, 2);
+  EXPECT_NE(word.err.find("--arm-com-m: 'far' is not a number"), std::string::npos) << word.err;
+}
+
 }  // namespace
 // Ctrl-C ends a run as Stop does (#16): the stop ramp, the safe frame, a record closed as stopped.
 // `timeout` sends SIGINT after 2 s of a 60 s real-time run and passes the exit status on.

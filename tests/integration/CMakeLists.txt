@@ -14,3 +14,7 @@ hybridarm_add_test(NAME session_service_test LABELS "integration;core;threads"
 hybridarm_add_test(NAME interaction_reflex_test LABELS "integration;device"
   SOURCES interaction_reflex_test.cpp
   LIBS hybridarm_app_session)
+# The simulated plant's own arm and friction (#20): the truth the controller does not know.
+hybridarm_add_test(NAME plant_truth_test LABELS "integration;device"
+  SOURCES plant_truth_test.cpp
+  LIBS hybridarm_app_session nlohmann_json::nlohmann_json)
