@@ -64,8 +64,8 @@ SafetySupervisor::SafetySupervisor(const JointProfile& joint, const SafetyLimits
                                    double period_s, std::size_t joint_index)
     : limits_(checkedLimits(limits, joint)),
       joint_(checkedJoint(joint_index)),
-      sensors_(limits.plausibility, joint.params.geometry, limits.velocity.filter_cutoff_hz,
-               checkedPeriod(period_s), joint_index),
+      sensors_(limits.plausibility, limits.pressure, joint.params.geometry,
+               limits.velocity.filter_cutoff_hz, checkedPeriod(period_s), joint_index),
       exchange_(limits.watchdog, period_s),
       drive_(limits.torque.motor_peak_nm, limits.torque.drive_follow_margin_nm,
              limits.torque.drive_follow_cycles),
@@ -113,7 +113,7 @@ std::uint32_t SafetySupervisor::evaluate(const CycleInput& in, const CommandFram
   c |= exchange_.assess(in, status_.counters);
   const bool commanded =
       sent_enable_ && std::abs(sent_torque_nm_) >= limits_.plausibility.frozen_torque_nm;
-  const SensorAssessment& a = sensors_.assess(in, commanded);
+  const SensorAssessment& a = sensors_.assess(in, commanded, sent_);
   c |= a.conditions;
   status_.counters.stale_frames = sensors_.staleFrames();
   const bool new_data =

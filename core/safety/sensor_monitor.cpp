@@ -16,9 +16,25 @@ bool validDriveState(DriveState s) {
 
 }  // namespace
 
-SensorMonitor::SensorMonitor(const PlausibilityLimits& limits, const JointGeometry& geometry,
-                             double velocity_cutoff_hz, double period_s, std::size_t joint_index)
+bool demandsPressureChange(const BundleCommand& b, double p_kpa, double max_kpa) noexcept {
+  switch (b.mode) {
+    case BundleCommandMode::kValves: {
+      const double net = b.inlet_opening - b.exhaust_opening;
+      return (net >= kFrozenValveOpening && p_kpa < max_kpa - kFrozenPressureDemandKpa) ||
+             (-net >= kFrozenValveOpening && p_kpa > kFrozenPressureDemandKpa);
+    }
+    case BundleCommandMode::kPressureSetpoint:
+      return std::abs(b.pressure_setpoint_kpa - p_kpa) >= kFrozenPressureDemandKpa;
+  }
+  return false;
+}
+
+SensorMonitor::SensorMonitor(const PlausibilityLimits& limits, const PressureLimits& pressure,
+                             const JointGeometry& geometry, double velocity_cutoff_hz,
+                             double period_s, std::size_t joint_index)
     : limits_(limits),
+      max_a_kpa_(pressure.max_a_kpa),
+      max_b_kpa_(pressure.max_b_kpa),
       q_min_rad_(geometry.range_min_rad - limits.angle_margin_rad),
       q_max_rad_(geometry.range_max_rad + limits.angle_margin_rad),
       period_s_(period_s),
@@ -32,13 +48,14 @@ void SensorMonitor::flag(FaultCode code, SensorChannel channel) noexcept {
   a_.conditions |= bit;
 }
 
-const SensorAssessment& SensorMonitor::assess(const CycleInput& in, bool motor_commanded) noexcept {
+const SensorAssessment& SensorMonitor::assess(const CycleInput& in, bool motor_commanded,
+                                              const JointCommand& sent) noexcept {
   a_.conditions = 0;
   a_.channel = SensorChannel::kNone;
   a_.fresh = false;
   if (in.read_status == ExchangeStatus::kMissed || in.read_status == ExchangeStatus::kFault) {
     // No new frame: the watchdog counts the exchange; a frozen verdict stands until data changes.
-    if (frozen_) flag(FaultCode::kSensorFrozen, SensorChannel::kAngle);
+    flagStickyFrozen();
     return a_;
   }
   const SensorFrame* f = in.sensors;
@@ -53,7 +70,7 @@ const SensorAssessment& SensorMonitor::assess(const CycleInput& in, bool motor_c
     ++stale_total_;
     if (++stale_run_ >= limits_.stale_cycles)
       flag(FaultCode::kSensorStale, SensorChannel::kSequence);
-    if (frozen_) flag(FaultCode::kSensorFrozen, SensorChannel::kAngle);
+    flagStickyFrozen();
     if (a_.conditions != 0) {
       a_.plausible = false;
       plausible_frames_ = 0;
@@ -68,6 +85,7 @@ const SensorAssessment& SensorMonitor::assess(const CycleInput& in, bool motor_c
     checkRange(s);
     if (has_previous_) checkJumps(s, periods);
     checkFrozen(s, motor_commanded);
+    checkPressuresFrozen(s, sent);
     if ((a_.conditions &
          (faultBit(FaultCode::kSensorOutOfRange) | faultBit(FaultCode::kSensorJump))) == 0) {
       velocity_.update(s.q_rad, has_previous_ ? periods : 0);
@@ -136,6 +154,32 @@ void SensorMonitor::checkFrozen(const JointSensors& s, bool motor_commanded) noe
     frozen_run_ = 0;
   }
   if (frozen_) flag(FaultCode::kSensorFrozen, SensorChannel::kAngle);
+}
+
+void SensorMonitor::checkPressuresFrozen(const JointSensors& s, const JointCommand& sent) noexcept {
+  // Per channel (#16): the frame rule above needs all three readings stuck, so a pressure sensor
+  // whose link or ADC froze alone went unseen while the angle moved.
+  watchPressure(s.pa_kpa, previous_pa_kpa_, sent.bundle_a, max_a_kpa_, freeze_a_);
+  watchPressure(s.pb_kpa, previous_pb_kpa_, sent.bundle_b, max_b_kpa_, freeze_b_);
+  if (freeze_a_.frozen) flag(FaultCode::kSensorFrozen, SensorChannel::kPressureA);
+  if (freeze_b_.frozen) flag(FaultCode::kSensorFrozen, SensorChannel::kPressureB);
+}
+
+void SensorMonitor::watchPressure(double p_kpa, double previous_kpa, const BundleCommand& b,
+                                  double max_kpa, PressureFreeze& f) noexcept {
+  if (!has_previous_ || p_kpa != previous_kpa) {
+    f = {};
+    return;
+  }
+  // Frames without a demand neither count nor end the run: a pressure loop pulses its valves.
+  if (demandsPressureChange(b, p_kpa, max_kpa) && ++f.demanded >= limits_.frozen_cycles)
+    f.frozen = true;
+}
+
+void SensorMonitor::flagStickyFrozen() noexcept {
+  if (frozen_) flag(FaultCode::kSensorFrozen, SensorChannel::kAngle);
+  if (freeze_a_.frozen) flag(FaultCode::kSensorFrozen, SensorChannel::kPressureA);
+  if (freeze_b_.frozen) flag(FaultCode::kSensorFrozen, SensorChannel::kPressureB);
 }
 
 }  // namespace hybridarm::core

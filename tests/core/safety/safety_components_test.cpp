@@ -10,6 +10,7 @@
 #include "core/safety/joint_velocity_estimator.h"
 #include "core/safety/motor_thermal_budget.h"
 #include "core/safety/safe_state_sequencer.h"
+#include "core/safety/sensor_monitor.h"
 
 namespace hybridarm::core {
 namespace {
@@ -288,6 +289,26 @@ int cyclesToYield(InteractionMonitor& m, const InteractionSample& s, int max_cyc
     if (m.assess(s, true).yield_now) return i;
   }
   return -1;
+}
+
+// #16, rule 20: what counts as a demand for a change of a bundle's pressure (600 kPa rated).
+TEST(SensorMonitor, APressureChangeIsDemandedByOpenValvesOrAFarSetPoint) {
+  const auto valves = [](double inlet, double exhaust) {
+    return BundleCommand{BundleCommandMode::kValves, inlet, exhaust, 0.0};
+  };
+  const auto setpoint = [](double kpa) {
+    return BundleCommand{BundleCommandMode::kPressureSetpoint, 0.0, 0.0, kpa};
+  };
+  EXPECT_FALSE(demandsPressureChange(valves(0.0, 0.0), 200.0, 600.0));  // held: closed valves
+  EXPECT_TRUE(demandsPressureChange(valves(0.2, 0.0), 200.0, 600.0));
+  EXPECT_FALSE(demandsPressureChange(valves(0.19, 0.0), 200.0, 600.0));
+  EXPECT_FALSE(demandsPressureChange(valves(0.5, 0.4), 200.0, 600.0));  // net 0.1
+  EXPECT_FALSE(demandsPressureChange(valves(1.0, 0.0), 575.0, 600.0));  // full: at the supply
+  EXPECT_TRUE(demandsPressureChange(valves(0.0, 0.3), 200.0, 600.0));
+  EXPECT_FALSE(demandsPressureChange(valves(0.0, 1.0), 25.0, 600.0));  // vented: empty
+  EXPECT_TRUE(demandsPressureChange(setpoint(230.0), 200.0, 600.0));
+  EXPECT_TRUE(demandsPressureChange(setpoint(170.0), 200.0, 600.0));
+  EXPECT_FALSE(demandsPressureChange(setpoint(229.0), 200.0, 600.0));
 }
 
 TEST(InteractionMonitor, YieldsOnTheFilteredEstimateOrOnThePush) {

@@ -40,6 +40,9 @@ class FaultyPlant final : public Plant {
     if (angle_freeze_from >= 0 && i >= angle_freeze_from) {
       out.joints[0].q_rad = last_.joints[0].q_rad;  // the joint encoder alone stops
     }
+    if (pb_freeze_from >= 0 && i >= pb_freeze_from) {
+      out.joints[0].pb_kpa = last_.joints[0].pb_kpa;  // bundle b's pressure sensor alone stops
+    }
     out.emergency_stop_contact = contact_from >= 0 && i >= contact_from;
     if (nan_from >= 0 && i >= nan_from)
       out.joints[0].q_rad = std::numeric_limits<double>::quiet_NaN();
@@ -51,6 +54,7 @@ class FaultyPlant final : public Plant {
   std::int64_t nan_from = -1;
   std::int64_t freeze_from = -1;
   std::int64_t angle_freeze_from = -1;
+  std::int64_t pb_freeze_from = -1;
   std::int64_t contact_from = -1;  ///< the device's e-stop contact pressed from this read on
   std::int64_t missed_from = -1;
 

@@ -214,6 +214,39 @@ TEST(SimSupervisor, AFrozenAngleAloneFaultsOnTheMotorPositionBeforeTheHardLimit)
             rig.limits().range.hard_max_rad);
 }
 
+// Frozen per channel (#16): only bundle b's pressure sensor stops mid-session while both bundles'
+// set-points keep moving (150 +/- 80 kPa at 0.5 Hz, alike, so that their torques nearly cancel)
+// and the motor holds the arm in the free range: bundle a and the angle still change, so the
+// whole-frame rule cannot see it. The fault comes once 100 frames of the frozen run demanded a
+// change (|set-point - reading| >= 30 kPa): at most 100 frames plus the time the sine stays within
+// 30 kPa of the frozen value, a third of its period near a peak (667 ms), so under 800 cycles.
+TEST(SimSupervisor, AFrozenPressureBAloneFaultsWhileItsSetPointMoves) {
+  SimRig rig;
+  rig.handler.law = [](const SensorFrame& f, JointCommand& c) {
+    const double t_s = static_cast<double>(f.sequence) * 1e-3;
+    const JointSensors& s = f.joints[0];
+    const double p_kpa = 150.0 + 80.0 * std::sin(2.0 * 3.14159265358979323846 * 0.5 * t_s);
+    c.enable = true;
+    c.motor_torque_nm = -1.0 * (s.q_rad - 235.0 * kDeg) - 0.002 * s.motor_velocity_rad_s;
+    c.bundle_a = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0, p_kpa};
+    c.bundle_b = {BundleCommandMode::kPressureSetpoint, 0.0, 0.0, p_kpa};
+  };
+  rig.armAndStart();
+  rig.run(1500);
+  ASSERT_EQ(rig.find(faulted), rig.rows().size()) << "a fault before the freeze";
+  const std::size_t freeze = rig.rows().size();
+  rig.faulty.pb_freeze_from = static_cast<std::int64_t>(freeze);
+  rig.run(2000);
+  const std::size_t fault = rig.find(faulted);
+  ASSERT_LT(fault, rig.rows().size());
+  EXPECT_EQ(rig.rows()[fault].fault, FaultCode::kSensorFrozen);
+  EXPECT_EQ(rig.status().fault_detail, static_cast<std::uint32_t>(SensorChannel::kPressureB));
+  EXPECT_GE(fault - freeze, 100U);  // N frames of demand at least
+  EXPECT_LT(fault - freeze, 800U);
+  std::printf("[figures] frozen pressure b: fault %zu cycles after the freeze\n", fault - freeze);
+  RecordProperty("frozen_pb_fault_cycles", std::to_string(fault - freeze));
+}
+
 // The hardware contact (#16): reported in the frame, it faults in the same cycle as the flag does,
 // and a reset waits until it is released.
 TEST(SimSupervisor, TheDevicesEmergencyStopContactFaultsInItsCycle) {
