@@ -33,7 +33,7 @@ endif()
 
 # The GUI's composition (the objects main() wires) is a library so that the UI tests and
 # benchmarks build exactly what the application runs.
-add_library(hybridarm_gui STATIC gui/gui_app.cpp)
+add_library(hybridarm_gui STATIC gui/gui_app.cpp gui/stop_signals.cpp)
 target_include_directories(hybridarm_gui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hybridarm_gui PUBLIC hybridarm_ui hybridarm_app_session PRIVATE hybridarm_warnings)
 

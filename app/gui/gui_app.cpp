@@ -44,4 +44,18 @@ std::optional<QString> GuiApp::startDemoSession(const QString& code, const QStri
   return std::nullopt;
 }
 
+void GuiApp::stopAndQuit() {
+  if (!controller_.sessionOpen()) {
+    QCoreApplication::exit(0);
+    return;
+  }
+  if (quitting_) return;  // a second signal while the motor ramps down changes nothing
+  quitting_ = true;
+  // Queued: the exit comes after the controller has finished the session and told the views.
+  QObject::connect(
+      &controller_, &ui::SessionController::sessionEnded, qApp, [] { QCoreApplication::exit(0); },
+      Qt::QueuedConnection);
+  controller_.stop();
+}
+
 }  // namespace hybridarm::app

@@ -37,6 +37,10 @@ class GuiApp {
   /// Creates (or reuses) the patient `code` and starts a session with the panels' settings.
   /// The reason when it cannot.
   std::optional<QString> startDemoSession(const QString& code, const QString& therapist);
+  /// SIGINT, SIGTERM (#16): a running session ends as Stop does (the supervisor's stop ramp, the
+  /// safe frame, the record closed as stopped), then the event loops exit with 0; at once when
+  /// no session is open. Asks nothing: nobody may be there to answer.
+  void stopAndQuit();
 
  private:
   DevicePlantFactory plants_;
@@ -45,6 +49,7 @@ class GuiApp {
   ui::SessionController controller_;
   ui::EmergencyStopFilter emergency_keys_;
   std::unique_ptr<ui::MainWindow> window_;
+  bool quitting_ = false;
 };
 
 }  // namespace hybridarm::app

@@ -8,12 +8,14 @@
 #include <QTimer>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <optional>
 
 #include "app/common/profile_option.h"
 #include "app/gui/gui_app.h"
+#include "app/gui/stop_signals.h"
 #include "core/version.h"
 #include "ui/plot_style.h"
 #include "ui/session_bar.h"
@@ -227,6 +229,23 @@ void scheduleSmokeTestHooks(const GuiOptions& o, hybridarm::app::GuiApp& gui,
   }
 }
 
+/// The main window with what the last run left (geometry, tab, choices), shown.
+void showWindow(QApplication& app, hybridarm::app::GuiApp& gui, const GuiOptions& o) {
+  hybridarm::ui::MainWindow& window = gui.window();
+  window.sessionBar()->setDevice(o.device);
+  window.resize(1440, 900);
+  window.restoreSettings();
+  window.show();
+  QObject::connect(&app, &QApplication::aboutToQuit, &window, [&window] { window.saveSettings(); });
+}
+
+/// Ctrl-C and SIGTERM (a shutdown) end a running session as Stop does, then the program (#16).
+void onStopSignal(hybridarm::app::GuiApp& gui, int signal_number) {
+  std::fprintf(stderr, "hybridarm: %s: stopping the session, then quitting\n",
+               signal_number == SIGTERM ? "SIGTERM" : "SIGINT");
+  gui.stopAndQuit();
+}
+
 int runGui(QApplication& app, const GuiOptions& o, const QElapsedTimer& since_main) {
   QApplication::setApplicationDisplayName(QStringLiteral("HybridArm"));
   QApplication::setWindowIcon(QIcon(QStringLiteral(":/icons/hybridarm.png")));
@@ -240,13 +259,8 @@ int runGui(QApplication& app, const GuiOptions& o, const QElapsedTimer& since_ma
   hybridarm::app::GuiApp gui(std::move(*profile), o.db.isEmpty()
                                                       ? hybridarm::app::defaultDatabasePath()
                                                       : std::filesystem::path(o.db.toStdString()));
-  hybridarm::ui::MainWindow& window = gui.window();
-  window.sessionBar()->setDevice(o.device);
-  window.resize(1440, 900);
-  window.restoreSettings();
-  window.show();
-  QObject::connect(&app, &QApplication::aboutToQuit, &window, [&window] { window.saveSettings(); });
-
+  const hybridarm::app::StopSignals stop_signals([&gui](int n) { onStopSignal(gui, n); });
+  showWindow(app, gui, o);
   const double cpu_at_start = threadCpuSeconds();
   QElapsedTimer wall;
   wall.start();

@@ -11,7 +11,7 @@ add_dependencies(app_cli_test hybridarm-cli)
 if(HYBRIDARM_BUILD_UI)
   hybridarm_add_test(NAME app_gui_test LABELS "integration;app;ui"
     SOURCES gui_executables_test.cpp
-    LIBS hybridarm_core hybridarm_test_support)
+    LIBS hybridarm_core hybridarm_store hybridarm_test_support)
   target_compile_definitions(app_gui_test PRIVATE
     HYBRIDARM_CLI="$<TARGET_FILE:hybridarm-cli>" HYBRIDARM_GUI="$<TARGET_FILE:hybridarm>")
   add_dependencies(app_gui_test hybridarm-cli hybridarm)
