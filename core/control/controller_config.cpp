@@ -1,5 +1,6 @@
 #include "core/control/controller_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -96,6 +97,28 @@ std::optional<std::string> checkControllerConfig(const ControllerConfig& c,
   if (c.mode != ControlMode::kPatientInCharge || c.stiffness_nm_per_rad > 0.0)
     return checkTrajectory(c.trajectory, joint);
   return std::nullopt;
+}
+
+double peakTrajectoryVelocity(const TrajectorySpec& t) noexcept {
+  switch (t.kind) {
+    case TrajectoryKind::kHarmonic:
+      return std::abs(t.qm_rad) * std::abs(t.omega_start_rad_s);
+    case TrajectoryKind::kSweep:
+      return std::abs(t.qm_rad) *
+             std::max(std::abs(t.omega_start_rad_s), std::abs(t.omega_end_rad_s));
+    default:
+      return 0.0;
+  }
+}
+
+std::optional<std::string> checkMotionAgainstVelocityLimit(const ControllerConfig& c,
+                                                           double limit_rad_s) {
+  if (c.mode == ControlMode::kPatientInCharge) return std::nullopt;
+  const double peak = peakTrajectoryVelocity(c.trajectory);
+  if (peak <= limit_rad_s) return std::nullopt;
+  return "the motion's peak velocity qm * omega_max = " + std::to_string(peak) +
+         " rad/s exceeds the supervisor's joint-velocity limit " + std::to_string(limit_rad_s) +
+         " rad/s; lower the amplitude or the frequency, or raise the velocity limit";
 }
 
 }  // namespace hybridarm::core

@@ -75,4 +75,13 @@ inline constexpr double kMaxDamping = 50.0;                  ///< N m s/rad
 std::optional<std::string> checkControllerConfig(const ControllerConfig& config,
                                                  const JointProfile& joint);
 
+/// The fastest the reference of a harmonic or a sweep moves [rad/s]: qm w at its highest
+/// frequency (a fade only lowers it); 0 for the other kinds.
+[[nodiscard]] double peakTrajectoryVelocity(const TrajectorySpec& t) noexcept;
+
+/// A motion the robot drives must stay below the supervisor's joint-velocity limit `limit_rad_s`:
+/// the sentence why not, or nullopt (the patient in charge moves at their own pace: never refused).
+std::optional<std::string> checkMotionAgainstVelocityLimit(const ControllerConfig& config,
+                                                           double limit_rad_s);
+
 }  // namespace hybridarm::core

@@ -30,7 +30,10 @@ TherapyHandler::TherapyHandler(const DeviceProfile& profile, const ControllerCon
 }
 
 std::optional<std::string> TherapyHandler::checkConfig(const ControllerConfig& config) const {
-  return checkControllerConfig(config, joint_);
+  if (auto why = checkControllerConfig(config, joint_)) return why;
+  // During a session too (#16), not only when it opens: a faster motion applied mid-session is
+  // refused here with its reason instead of being stopped by the supervisor's overspeed fault.
+  return checkMotionAgainstVelocityLimit(config, supervisor_.limits().velocity.limit_rad_s);
 }
 
 std::optional<std::string> TherapyHandler::submitConfig(const ControllerConfig& config) {

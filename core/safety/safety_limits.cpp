@@ -292,8 +292,9 @@ SafetyLimits defaultSafetyLimits(const JointProfile& joint, const ProfileSafety&
   SafetyLimits l;
   l.torque = defaultTorqueLimits(joint.params.drive_train);
   l.range = defaultRangeLimits(joint, l.torque.joint_torque_nm);
-  l.velocity.limit_rad_s = kVelocityLimitRadS;
-  l.velocity.fault_rad_s = kVelocityFaultFactor * kVelocityLimitRadS;
+  // The profile's rating bounds the default too (#16), not only what a session may set.
+  l.velocity.limit_rad_s = std::min(kVelocityLimitRadS, safety.velocity_limit_max_rad_s);
+  l.velocity.fault_rad_s = kVelocityFaultFactor * l.velocity.limit_rad_s;
   // The brake reaches the joint torque limit at the fault threshold.
   l.velocity.brake_damping_nms_per_rad =
       l.torque.joint_torque_nm / (l.velocity.fault_rad_s - l.velocity.limit_rad_s);

@@ -154,7 +154,8 @@ struct SafetyLimits {
 };
 
 /// The defaults for `joint`, each derived as docs/safety.md documents, the profile's safety
-/// section's thresholds (`safety`) taken as they are. No throw for a profile that parseProfile()
+/// section's thresholds (`safety`) taken as they are; the velocity limit at most the section's
+/// velocity_limit_max (#16). No throw for a profile that parseProfile()
 /// accepted.
 [[nodiscard]] SafetyLimits defaultSafetyLimits(const JointProfile& joint,
                                                const ProfileSafety& safety = {});

@@ -15,32 +15,11 @@
 namespace hybridarm::core {
 namespace {
 
-/// The fastest the controller's reference moves in a harmonic or a sweep [rad/s]: qm w at its
-/// highest frequency (a fade only lowers it).
-double peakTrajectoryVelocity(const TrajectorySpec& t) {
-  switch (t.kind) {
-    case TrajectoryKind::kHarmonic:
-      return std::abs(t.qm_rad) * std::abs(t.omega_start_rad_s);
-    case TrajectoryKind::kSweep:
-      return std::abs(t.qm_rad) *
-             std::max(std::abs(t.omega_start_rad_s), std::abs(t.omega_end_rad_s));
-    default:
-      return 0.0;
-  }
-}
-
 /// A motion the robot drives must stay below the supervisor's velocity limit: refused, not
-/// silently limited (the patient in charge moves at their own pace).
+/// silently limited.
 void checkTrajectoryAgainstLimits(const ControllerConfig& c, const SafetyLimits& limits) {
-  if (c.mode == ControlMode::kPatientInCharge) return;
-  const double peak = peakTrajectoryVelocity(c.trajectory);
-  if (peak > limits.velocity.limit_rad_s) {
-    throw std::invalid_argument(
-        "the motion's peak velocity qm * omega_max = " + std::to_string(peak) +
-        " rad/s exceeds the supervisor's joint-velocity limit " +
-        std::to_string(limits.velocity.limit_rad_s) +
-        " rad/s; lower the amplitude or the frequency, or raise the velocity limit");
-  }
+  if (auto why = checkMotionAgainstVelocityLimit(c, limits.velocity.limit_rad_s))
+    throw std::invalid_argument(*why);
 }
 
 std::string formatMs(double seconds) {

@@ -107,6 +107,24 @@ TEST_F(ControlFacadeTest, RefusesAnInvalidConfigurationWithTheReason) {
   EXPECT_NE(facade_->lastAppliedConfig().stiffness_nm_per_rad, 900.0);
 }
 
+// #16: a motion faster than the session's velocity limit is refused when it is applied during the
+// session too, with the reason, not only when the session opens: 40 deg at 10 rad/s peaks at
+// 0.698 * 10 = 6.98 rad/s against the limit of 6.5; at 9 rad/s (6.28 rad/s) it is taken.
+TEST_F(ControlFacadeTest, RefusesAMotionFasterThanTheVelocityLimitDuringTheSession) {
+  core::ControllerConfig c = facade_->lastAppliedConfig();
+  ASSERT_EQ(c.mode, core::ControlMode::kRobotInCharge);
+  c.trajectory.kind = core::TrajectoryKind::kHarmonic;
+  c.trajectory.qm_rad = core::degToRad(40.0);
+  c.trajectory.omega_start_rad_s = 10.0;
+  const auto why = facade_->applyConfig(c);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("exceeds the supervisor's joint-velocity limit 6.5"), std::string::npos)
+      << *why;
+  c.trajectory.omega_start_rad_s = 9.0;
+  const auto taken = facade_->applyConfig(c);
+  EXPECT_FALSE(taken.has_value()) << taken.value_or("");
+}
+
 TEST_F(ControlFacadeTest, ParameterChangeWhileRunningIsTaken) {
   facade_->startLoop();
   ASSERT_TRUE(facade_->startTherapy());

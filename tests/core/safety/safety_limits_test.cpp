@@ -57,6 +57,23 @@ TEST(SafetyLimits, DefaultsFollowTheProfile) {
   EXPECT_NO_THROW(validateForJoint(l, j2()));
 }
 
+// #16: the profile's rating bounds the default velocity limit too: a profile rated for 60 deg/s
+// gets a 60 deg/s limit (fault at 1.5 x 60 = 90 deg/s), not the 180 deg/s default; a rating above
+// the default leaves the default.
+TEST(SafetyLimits, TheProfilesVelocityRatingBoundsTheDefaultLimit) {
+  ProfileSafety slow;
+  slow.velocity_limit_max_rad_s = degToRad(60.0);
+  const SafetyLimits l = defaultSafetyLimits(j2(), slow);
+  EXPECT_NEAR(radToDeg(l.velocity.limit_rad_s), 60.0, 1e-9);
+  EXPECT_NEAR(radToDeg(l.velocity.fault_rad_s), 90.0, 1e-9);
+  // The brake still reaches the joint torque limit at the fault threshold: 14 / (pi / 6).
+  EXPECT_NEAR(l.velocity.brake_damping_nms_per_rad, 14.0 / degToRad(30.0), 1e-9);
+  EXPECT_NO_THROW(validateForJoint(l, j2()));
+  ProfileSafety fast;
+  fast.velocity_limit_max_rad_s = degToRad(400.0);
+  EXPECT_NEAR(defaultSafetyLimits(j2(), fast).velocity.limit_rad_s, std::numbers::pi, 1e-12);
+}
+
 // The wall's spring (docs/safety.md, "Limits"): it starts with neither force nor stiffness, its
 // force and stiffness are continuous where the onset ends, and up to the hard limit, capped at the
 // joint torque limit, it stores what the linear spring reaching that limit at the hard limit does.
