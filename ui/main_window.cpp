@@ -8,6 +8,7 @@
 #include <QFileDialog>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QSettings>
 #include <QStringList>
 #include <QTabWidget>
@@ -51,7 +52,8 @@ MainWindow::MainWindow(SessionController& controller, FacadeAdapter& adapter,
   setCentralWidget(central);
   status_ = new SessionStatusBar(this);
   setStatusBar(status_);
-  session_bar_->setProfile(QString::fromStdString(profile.name), controller_.profile().source);
+  session_bar_->setProfile(QString::fromStdString(profile.name), controller_.profile().source,
+                           profileHash(controller_.profile()));
   buildMenus();
   connectPanels();
   status_->showStatus(controller_.status());
@@ -103,7 +105,8 @@ void MainWindow::connectPanels() {
             const auto& p = controller_.profile();
             params->setJoint(j, p.profile.gravity_m_s2);
             live->setLimits(livePlotLimits(j));
-            session_bar_->setProfile(QString::fromStdString(p.profile.name), p.source);
+            session_bar_->setProfile(QString::fromStdString(p.profile.name), p.source,
+                                     profileHash(p));
           });
   connect(&controller_, &SessionController::phaseChanged, this, [this](SessionPhase phase) {
     controls_->setPhase(phase);
@@ -197,20 +200,45 @@ std::optional<QString> MainWindow::startFromPanels() {
 void MainWindow::chooseProfile() {
   const QString path = QFileDialog::getOpenFileName(this, tr("Device profile"), QString(),
                                                     tr("Device profiles (*.json)"));
-  if (path.isEmpty()) return;
+  if (!path.isEmpty()) offerProfile(path);
+}
+
+ProfileOffer MainWindow::offerProfile(const QString& path) {
   ProfileChoice choice;
   try {
     choice.profile = core::loadProfileFile(path.toStdString());
   } catch (const std::exception& e) {
     controls_->showNotice(
         tr("The profile cannot be used: %1").arg(QString::fromStdString(e.what())), true);
-    return;
+    return ProfileOffer::kRefused;
   }
   QFile file(path);
   if (file.open(QIODevice::ReadOnly)) choice.json = file.readAll().toStdString();
   choice.source = path;
-  if (!controller_.setProfile(std::move(choice)))
-    QSettings().setValue(QStringLiteral("device/profile"), path);
+  const QString name = QString::fromStdString(choice.profile.name);
+  // #16: every limit of the sessions that follow comes from the profile, so the therapist sees
+  // which one (name and hash, as the record will keep them) before it is used or kept.
+  QMessageBox box(QMessageBox::Question, tr("Device profile"),
+                  tr("Use the device profile \"%1\"?").arg(name), QMessageBox::NoButton, this);
+  box.setObjectName(QStringLiteral("profileConfirmation"));
+  box.setInformativeText(tr("SHA-256 %1\nfrom %2\n\nIts ratings bound every setting and limit "
+                            "of the sessions that follow. As the default, it is also used at "
+                            "every start of HybridArm.")
+                             .arg(profileHash(choice), path));
+  QPushButton* as_default = box.addButton(tr("Use and make &default"), QMessageBox::AcceptRole);
+  as_default->setObjectName(QStringLiteral("makeDefault"));
+  QPushButton* once = box.addButton(tr("Use &until HybridArm closes"), QMessageBox::ApplyRole);
+  once->setObjectName(QStringLiteral("useOnce"));
+  box.addButton(QMessageBox::Cancel);
+  box.setDefaultButton(once);
+  box.exec();
+  if (box.clickedButton() != as_default && box.clickedButton() != once)
+    return ProfileOffer::kCancelled;
+  if (controller_.setProfile(std::move(choice))) return ProfileOffer::kRefused;
+  if (box.clickedButton() != as_default) return ProfileOffer::kInForce;
+  QSettings().setValue(QStringLiteral("device/profile"), path);
+  controls_->showNotice(tr("\"%1\" is the default device profile from now on.").arg(name), false);
+  return ProfileOffer::kDefault;
 }
 
 void MainWindow::restoreSettings() {
@@ -243,17 +271,25 @@ void MainWindow::saveSettings() const {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (controller_.sessionOpen() && close_after_stop_) {
+    event->ignore();  // already ramping down to close: asked once is enough
+    return;
+  }
   if (controller_.sessionOpen()) {
     const auto answer = QMessageBox::question(
         this, tr("Session running"),
         tr("A session is running. Stop it (the motor ramps down and the recording "
            "is saved) and quit?"));
-    event->ignore();
     if (answer == QMessageBox::Yes) {
       close_after_stop_ = true;
       controller_.stop();
     }
-    return;
+    // Not driving (paused, a fault): the session ended at once, inside this event, where a
+    // close() from phaseChanged would be ignored.
+    if (answer != QMessageBox::Yes || controller_.sessionOpen()) {
+      event->ignore();
+      return;
+    }
   }
   saveSettings();
   event->accept();

@@ -7,6 +7,7 @@
 
 #include <QMainWindow>
 
+#include <cstdint>
 #include <optional>
 
 #include "ui/plot_style.h"
@@ -24,6 +25,14 @@ class SessionDatabase;
 class SessionStatusBar;
 class TherapyControls;
 class TherapyPage;
+
+/// What became of a profile file the therapist chose (MainWindow::offerProfile()).
+enum class ProfileOffer : std::uint8_t {
+  kRefused,    ///< not a valid profile, or a session runs (the notice says why)
+  kCancelled,  ///< the therapist declined: nothing changed
+  kInForce,    ///< used until the application closes; the default is unchanged
+  kDefault,    ///< used, and remembered as the default for every start
+};
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -45,6 +54,10 @@ class MainWindow : public QMainWindow {
   std::optional<QString> startFromPanels();
   void restoreSettings();
   void saveSettings() const;
+  /// Loads the profile file at `path` and asks (modal, object name "profileConfirmation", buttons
+  /// "makeDefault" and "useOnce") whether to use it and whether it becomes the default
+  /// (QSettings "device/profile") (#16). The Session bar's Choose… opens a file dialog for it.
+  ProfileOffer offerProfile(const QString& path);
 
  protected:
   void closeEvent(QCloseEvent* event) override;

@@ -64,6 +64,7 @@ class ParametersPanel : public QWidget {
   [[nodiscard]] FieldRow* centreField() const noexcept { return q0_; }
   [[nodiscard]] FieldRow* amplitudeField() const noexcept { return amplitude_; }
   [[nodiscard]] FieldRow* paField() const noexcept { return pa_; }
+  [[nodiscard]] FieldRow* pbField() const noexcept { return pb_; }
   [[nodiscard]] QComboBox* pneumaticBox() const noexcept { return pneumatic_box_; }
   [[nodiscard]] QLabel* balanceLabel() const noexcept { return balance_label_; }
   [[nodiscard]] QPushButton* applyButton() const noexcept { return apply_; }

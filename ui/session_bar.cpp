@@ -164,9 +164,11 @@ void SessionBar::suggestSimulatedPatient(core::SimulatedPatientKind patient) {
   if (i >= 0) simulated_->setCurrentIndex(i);
 }
 
-void SessionBar::setProfile(const QString& name, const QString& source) {
-  profile_->setText(name);
-  profile_->setToolTip(source);
+void SessionBar::setProfile(const QString& name, const QString& source, const QString& sha256) {
+  // Twelve hex digits tell two profiles apart at a glance; the tooltip has all 64 to compare
+  // with a session's record.
+  profile_->setText(tr("%1 · %2").arg(name, sha256.left(12)));
+  profile_->setToolTip(tr("%1\nSHA-256 %2").arg(source, sha256));
 }
 
 void SessionBar::setLocked(bool locked) {

@@ -42,7 +42,9 @@ class SessionBar : public QWidget {
   /// the therapist chose one.
   void suggestSimulatedPatient(core::SimulatedPatientKind patient);
   void setDevice(core::DeviceKind kind);
-  void setProfile(const QString& name, const QString& source);
+  /// The profile in force: its name and the start of its SHA-256 (the hash the session record
+  /// keeps, core::profileSha256()), the whole hash and the source in the tooltip.
+  void setProfile(const QString& name, const QString& source, const QString& sha256);
   /// Locks the choices during a session.
   void setLocked(bool locked);
   /// Opens the new-patient dialog; returns whether one was created.
@@ -51,6 +53,7 @@ class SessionBar : public QWidget {
   [[nodiscard]] QComboBox* patientBox() const noexcept { return patient_; }
   [[nodiscard]] QLineEdit* therapistEdit() const noexcept { return therapist_; }
   [[nodiscard]] QComboBox* deviceBox() const noexcept { return device_; }
+  [[nodiscard]] QLabel* profileLabel() const noexcept { return profile_; }
 
  signals:
   void simulatedPatientChanged(hybridarm::core::SimulatedPatientKind patient);

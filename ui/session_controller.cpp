@@ -5,6 +5,8 @@
 #include "core/control/controller_config_json.h"
 #include "core/safety/fault_code.h"
 #include "core/safety/supervisor_status.h"
+#include "core/session/device_safety_rules.h"
+#include "core/session/session_record.h"
 #include "core/store/session_recording.h"
 #include "core/store/store_error.h"
 #include "ui/facade_adapter.h"
@@ -34,7 +36,17 @@ QString rejectionText(const core::SupervisorEvent& e) {
 
 std::string text(std::string_view v) { return std::string(v); }
 
+/// The device's rule changes only the timing watchdogs, so the velocity limit is the profile's on
+/// every device.
+double sessionVelocityLimit(const core::DeviceProfile& profile) {
+  return core::sessionSafetyLimits(profile, core::DeviceKind::kSimulated, {}).velocity.limit_rad_s;
+}
+
 }  // namespace
+
+QString profileHash(const ProfileChoice& profile) {
+  return QString::fromStdString(core::profileSha256(profile.json));
+}
 
 core::SessionRequest sessionRequestFor(const SessionSetup& setup,
                                        const core::ControllerConfig& config,
@@ -59,7 +71,8 @@ SessionController::SessionController(core::PlantFactory& plants, SessionDatabase
       database_(database),
       adapter_(adapter),
       profile_(std::move(profile)),
-      joint_(profile_.profile.drivenJoint()) {
+      joint_(profile_.profile.drivenJoint()),
+      velocity_limit_rad_s_(sessionVelocityLimit(profile_.profile)) {
   stop_timeout_.setSingleShot(true);
   stop_timeout_.setInterval(3000);
   connect(&stop_timeout_, &QTimer::timeout, this, &SessionController::finishStop);
@@ -86,8 +99,10 @@ std::optional<QString> SessionController::refuse(const QString& why) {
 }
 
 std::optional<QString> SessionController::check(const core::ControllerConfig& config) const {
-  const auto why = session_ ? session_->facade().checkConfig(config)
-                            : core::checkControllerConfig(config, joint_);
+  // Idle, the same rules the session's handler applies (TherapyHandler::checkConfig).
+  auto why = session_ ? session_->facade().checkConfig(config)
+                      : core::checkControllerConfig(config, joint_);
+  if (!why && !session_) why = core::checkMotionAgainstVelocityLimit(config, velocity_limit_rad_s_);
   if (why) return QString::fromStdString(*why);
   return std::nullopt;
 }
@@ -95,8 +110,16 @@ std::optional<QString> SessionController::check(const core::ControllerConfig& co
 std::optional<QString> SessionController::setProfile(ProfileChoice profile) {
   if (session_) return refuse(tr("The device profile cannot change during a session."));
   if (profile.profile.joints.empty()) return refuse(tr("The device profile has no joints."));
+  double velocity_limit_rad_s = 0.0;
+  try {
+    velocity_limit_rad_s = sessionVelocityLimit(profile.profile);
+  } catch (const std::exception& e) {
+    return refuse(tr("The device profile's safety limits are not valid: %1")
+                      .arg(QString::fromStdString(e.what())));
+  }
   profile_ = std::move(profile);
   joint_ = profile_.profile.drivenJoint();
+  velocity_limit_rad_s_ = velocity_limit_rad_s;
   Q_EMIT profileChanged(joint_);
   return std::nullopt;
 }

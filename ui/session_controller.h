@@ -48,6 +48,10 @@ struct ProfileChoice {
   std::string json = "{}";  ///< the profile's text, kept with each session
 };
 
+/// The SHA-256 of the profile's text, in hex: the hash each session's record keeps
+/// (core::profileSha256()), so that what the window shows can be compared with a record.
+[[nodiscard]] QString profileHash(const ProfileChoice& profile);
+
 /// Who and what a session is for.
 struct SessionSetup {
   std::int64_t patient_id = 0;
@@ -109,6 +113,8 @@ class SessionController : public QObject {
   [[nodiscard]] std::int64_t sessionId() const noexcept;
   [[nodiscard]] const core::ControllerConfig& appliedConfig() const noexcept { return applied_; }
   [[nodiscard]] const ProfileChoice& profile() const noexcept { return profile_; }
+  /// The joint-velocity limit the supervisor of a session on this profile enforces [rad/s].
+  [[nodiscard]] double velocityLimitRadS() const noexcept { return velocity_limit_rad_s_; }
   [[nodiscard]] const core::JointProfile& joint() const noexcept { return joint_; }
   [[nodiscard]] core::FaultCode fault() const noexcept { return fault_; }
   [[nodiscard]] SessionStatus status() const;
@@ -145,6 +151,7 @@ class SessionController : public QObject {
   FacadeAdapter& adapter_;
   ProfileChoice profile_;
   core::JointProfile joint_;
+  double velocity_limit_rad_s_ = 0.0;
   core::ControllerConfig applied_;
   std::unique_ptr<core::TherapySession> session_;
   SessionSetup setup_;

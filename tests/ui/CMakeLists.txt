@@ -26,6 +26,10 @@ hybridarm_add_qt_test(NAME ui_parameters_panel_test SOURCES parameters_panel_tes
 hybridarm_add_qt_test(NAME ui_therapist_session_test
   SOURCES therapist_session_test.cpp session_driver.cpp stored_session.cpp LIBS hybridarm_gui)
 
+# #16: the profile in force and its confirmation, the settings' ranges, closing during a session.
+hybridarm_add_qt_test(NAME ui_main_window_test SOURCES main_window_test.cpp session_driver.cpp
+  LIBS hybridarm_gui hybridarm_store nlohmann_json::nlohmann_json)
+
 hybridarm_add_qt_test(NAME ui_quick_start_test SOURCES quick_start_test.cpp session_driver.cpp
   LIBS hybridarm_gui)
 

@@ -1,0 +1,270 @@
+// The main window's part in the safety of a session (#16), on the real application wiring
+// (app/gui GuiApp), offscreen: the profile in force shown with its hash, a newly chosen profile
+// made the default only when the therapist confirms it, the settings' ranges from the profile's
+// ratings (and the core's refusal beyond them), and closing the window: nothing asked when no
+// session runs; during a session, the stop ramp, the safe frame and the record closed as stopped.
+#include <QApplication>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QLabel>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTimer>
+#include <QtTest>
+
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+#include "app/gui/gui_app.h"
+#include "core/session/session_record.h"
+#include "core/store/session_review.h"
+#include "tests/ui/session_driver.h"
+#include "ui/field_row.h"
+#include "ui/parameters_panel.h"
+#include "ui/session_bar.h"
+#include "ui/therapy_page.h"
+
+namespace hybridarm::ui {
+
+namespace {
+
+/// Clicks the button called `button` of the first modal dialog that opens, from inside its loop;
+/// counts the dialogs it saw.
+class ModalAnswerer {
+ public:
+  explicit ModalAnswerer(QString button) : button_(std::move(button)) {
+    timer_.setInterval(10);
+    QObject::connect(&timer_, &QTimer::timeout, [this] {
+      QWidget* modal = QApplication::activeModalWidget();
+      if (modal == nullptr) return;
+      ++seen_;
+      if (auto* b = modal->findChild<QPushButton*>(button_)) {
+        b->click();
+      } else if (auto* box = qobject_cast<QMessageBox*>(modal)) {
+        box->button(button_ == QLatin1String("yes") ? QMessageBox::Yes : QMessageBox::Cancel)
+            ->click();
+      }
+      timer_.stop();
+    });
+    timer_.start();
+  }
+  [[nodiscard]] int seen() const noexcept { return seen_; }
+
+ private:
+  QString button_;
+  QTimer timer_;
+  int seen_ = 0;
+};
+
+/// The application quits when its last window closes: none is left visible.
+bool applicationWouldQuit() {
+  if (!QGuiApplication::quitOnLastWindowClosed()) return false;
+  const QWidgetList windows = QApplication::topLevelWidgets();
+  return std::none_of(windows.begin(), windows.end(), [](QWidget* w) { return w->isVisible(); });
+}
+
+}  // namespace
+
+class MainWindowTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase();
+  void theProfileInForceIsShownWithItsHash();
+  void aChosenProfileBecomesTheDefaultOnlyWhenConfirmed();
+  void theSettingsRangesComeFromTheProfile();
+  void closingTheWindowWithNothingRunningAsksNothing();
+  void closingTheWindowDuringASessionStopsItAndClosesTheRecord();
+  void cleanupTestCase();
+
+ private:
+  QString writeNarrowProfile();
+
+  QTemporaryDir dir_;
+  QString db_;
+  std::unique_ptr<app::GuiApp> gui_;
+  std::unique_ptr<testing::SessionDriver> driver_;
+};
+
+void MainWindowTest::initTestCase() {
+  QStandardPaths::setTestModeEnabled(true);  // QSettings away from the user's own
+  QCoreApplication::setOrganizationName(QStringLiteral("HybridArmTest"));
+  QCoreApplication::setApplicationName(QStringLiteral("hybridarm-main-window-test"));
+  QSettings().remove(QStringLiteral("device/profile"));
+  QVERIFY(dir_.isValid());
+  ProfileChoice profile{core::defaultProfile(), QStringLiteral("built-in paper-j2"),
+                        std::string(core::defaultProfileText())};
+  db_ = dir_.filePath(QStringLiteral("sessions.sqlite"));
+  gui_ = std::make_unique<app::GuiApp>(std::move(profile), db_.toStdString());
+  QVERIFY2(gui_->database().available(), qPrintable(gui_->database().error()));
+  driver_ = std::make_unique<testing::SessionDriver>(*gui_);
+  gui_->window().resize(1440, 900);
+  gui_->window().show();
+  QVERIFY(QTest::qWaitForWindowExposed(&gui_->window()));
+}
+
+void MainWindowTest::cleanupTestCase() {
+  driver_.reset();
+  gui_.reset();
+}
+
+/// paper-j2 with another name, bundles rated 500 and 400 kPa, a 200..270 deg range and a
+/// velocity rating of 60 deg/s.
+QString MainWindowTest::writeNarrowProfile() {
+  auto j = nlohmann::json::parse(core::defaultProfileText());
+  j["name"] = "narrow-test";
+  j["safety"]["velocity_limit_max_deg_s"] = 60.0;
+  auto& joint = j["joints"][0];
+  joint["bundle_a"]["max_pressure_kpa"] = 500.0;
+  joint["bundle_b"]["max_pressure_kpa"] = 400.0;
+  joint["geometry"]["range_min_deg"] = 200.0;
+  joint["geometry"]["range_max_deg"] = 270.0;
+  const QString path = dir_.filePath(QStringLiteral("narrow.json"));
+  QFile f(path);
+  if (!f.open(QIODevice::WriteOnly)) return {};
+  f.write(QByteArray::fromStdString(j.dump(2)));
+  return path;
+}
+
+void MainWindowTest::theProfileInForceIsShownWithItsHash() {
+  const QLabel* label = gui_->window().sessionBar()->profileLabel();
+  // The hash the session record keeps (core::profileSha256 of the profile's text).
+  const QString sha =
+      QString::fromStdString(core::profileSha256(std::string(core::defaultProfileText())));
+  QCOMPARE(sha.size(), 64);
+  QVERIFY2(label->text().contains(QStringLiteral("paper-j2")), qPrintable(label->text()));
+  QVERIFY2(label->text().contains(sha.left(12)), qPrintable(label->text()));
+  QVERIFY2(label->toolTip().contains(sha), qPrintable(label->toolTip()));
+}
+
+void MainWindowTest::aChosenProfileBecomesTheDefaultOnlyWhenConfirmed() {
+  MainWindow& w = gui_->window();
+  const QString path = writeNarrowProfile();
+  QVERIFY(!path.isEmpty());
+  QFile f(path);
+  QVERIFY(f.open(QIODevice::ReadOnly));
+  const QString sha = QString::fromStdString(core::profileSha256(f.readAll().toStdString()));
+  {
+    ModalAnswerer cancel(QStringLiteral("cancel"));
+    QVERIFY(w.offerProfile(path) == ProfileOffer::kCancelled);
+    QCOMPARE(cancel.seen(), 1);
+  }
+  QCOMPARE(gui_->controller().profile().profile.name, std::string("paper-j2"));
+  {
+    ModalAnswerer once(QStringLiteral("useOnce"));
+    QVERIFY(w.offerProfile(path) == ProfileOffer::kInForce);
+    QCOMPARE(once.seen(), 1);
+  }
+  QCOMPARE(gui_->controller().profile().profile.name, std::string("narrow-test"));
+  QVERIFY(!QSettings().contains(QStringLiteral("device/profile")));  // in force, not the default
+  const QLabel* label = w.sessionBar()->profileLabel();
+  QVERIFY2(label->text().contains(QStringLiteral("narrow-test")), qPrintable(label->text()));
+  QVERIFY2(label->text().contains(sha.left(12)), qPrintable(label->text()));
+  {
+    ModalAnswerer as_default(QStringLiteral("makeDefault"));
+    QVERIFY(w.offerProfile(path) == ProfileOffer::kDefault);
+    QCOMPARE(as_default.seen(), 1);
+  }
+  QCOMPARE(QSettings().value(QStringLiteral("device/profile")).toString(), path);
+}
+
+void MainWindowTest::theSettingsRangesComeFromTheProfile() {
+  // The narrow profile is in force (the test before).
+  QCOMPARE(gui_->controller().profile().profile.name, std::string("narrow-test"));
+  ParametersPanel* params = gui_->window().therapyPage()->parametersPanel();
+  QCOMPARE(params->paField()->spin()->maximum(), 500.0);
+  QCOMPARE(params->pbField()->spin()->maximum(), 400.0);
+  QCOMPARE(params->centreField()->spin()->minimum(), 200.0);
+  QCOMPARE(params->centreField()->spin()->maximum(), 270.0);
+  QCOMPARE(params->amplitudeField()->spin()->maximum(), 35.0);  // half the 70 deg range
+  // The core refuses what the widgets cannot show: a motion faster than the profile's 60 deg/s.
+  QCOMPARE(gui_->controller().velocityLimitRadS(), 60.0 * 3.14159265358979323846 / 180.0);
+  core::ControllerConfig fast = params->config();
+  fast.mode = core::ControlMode::kRobotInCharge;
+  fast.stiffness_nm_per_rad = 50.0;
+  fast.trajectory.kind = core::TrajectoryKind::kHarmonic;
+  fast.trajectory.q0_rad = 235.0 * 3.14159265358979323846 / 180.0;
+  fast.trajectory.qm_rad = 20.0 * 3.14159265358979323846 / 180.0;
+  fast.trajectory.omega_start_rad_s = 2.0 * 3.14159265358979323846 * 1.0;  // 2.19 rad/s peak
+  const auto why = gui_->controller().check(fast);
+  QVERIFY(why.has_value());
+  QVERIFY2(why->contains(QStringLiteral("exceeds the supervisor's joint-velocity limit")),
+           qPrintable(*why));
+  fast.trajectory.omega_start_rad_s = 2.0 * 3.14159265358979323846 * 0.25;  // 0.55 rad/s peak
+  const auto ok = gui_->controller().check(fast);
+  QVERIFY2(!ok.has_value(), qPrintable(ok.value_or(QString())));
+  // Back to the built-in profile for the sessions below.
+  ProfileChoice builtin{core::defaultProfile(), QStringLiteral("built-in paper-j2"),
+                        std::string(core::defaultProfileText())};
+  QVERIFY(!gui_->controller().setProfile(std::move(builtin)).has_value());
+  QCOMPARE(params->paField()->spin()->maximum(), 600.0);
+}
+
+void MainWindowTest::closingTheWindowWithNothingRunningAsksNothing() {
+  MainWindow& w = gui_->window();
+  QVERIFY(!gui_->controller().sessionOpen());
+  ModalAnswerer watch(QStringLiteral("cancel"));  // would answer a question, and count it
+  QVERIFY(w.close());
+  QCOMPARE(watch.seen(), 0);
+  QVERIFY(applicationWouldQuit());
+  w.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&w));
+}
+
+void MainWindowTest::closingTheWindowDuringASessionStopsItAndClosesTheRecord() {
+  MainWindow& w = gui_->window();
+  SessionController& c = gui_->controller();
+  const auto why = gui_->startDemoSession(QStringLiteral("P-CLOSE"), QStringLiteral("Therapist"));
+  QVERIFY2(!why.has_value(), qPrintable(why.value_or(QString())));
+  QVERIFY(driver_->driveToRunning());
+  QVERIFY(driver_->runFor(1.0));
+  // Mid-session, the session's handler refuses a motion beyond the velocity limit (#16).
+  core::ControllerConfig fast = c.appliedConfig();
+  fast.mode = core::ControlMode::kRobotInCharge;
+  fast.trajectory.kind = core::TrajectoryKind::kHarmonic;
+  fast.trajectory.q0_rad = 235.0 * 3.14159265358979323846 / 180.0;
+  fast.trajectory.qm_rad = 30.0 * 3.14159265358979323846 / 180.0;
+  fast.trajectory.omega_start_rad_s = 11.0;  // 5.8 rad/s peak, against pi
+  const auto refused = c.apply(fast);
+  QVERIFY(refused.has_value());
+  QVERIFY2(refused->contains(QStringLiteral("joint-velocity limit")), qPrintable(*refused));
+  const std::int64_t id = c.sessionId();
+
+  bool ramped = false;
+  const auto watch = connect(&c, &SessionController::phaseChanged, this,
+                             [&ramped](SessionPhase p) { ramped |= p == SessionPhase::kStopping; });
+  {
+    ModalAnswerer yes(QStringLiteral("yes"));
+    QVERIFY(!w.close());  // not yet: the motor ramps down first
+    QCOMPARE(yes.seen(), 1);
+  }
+  QTRY_VERIFY_WITH_TIMEOUT(!w.isVisible(), 10000);
+  QVERIFY(!c.sessionOpen());
+  QVERIFY(applicationWouldQuit());
+  disconnect(watch);
+  QVERIFY2(ramped, "the session ended without the stop ramp");
+
+  auto review = core::SessionReview::open(db_.toStdString());
+  const core::SessionDetails d = review->session(id);
+  QVERIFY(d.summary.end_reason.has_value());
+  QVERIFY(*d.summary.end_reason == core::EndReason::kStopped);
+  QVERIFY(d.summary.samples_written > 1000);
+  // The window showed the hash this record keeps.
+  QVERIFY(!d.profile_sha256.empty());
+  QVERIFY(
+      w.sessionBar()->profileLabel()->toolTip().contains(QString::fromStdString(d.profile_sha256)));
+  const std::vector<std::string> channels{"J2.cmd.enable"};
+  const core::RawSeries raw = review->loadRaw(id, channels);
+  QVERIFY(!raw.t_ns.empty());
+  QCOMPARE(raw.channels.front().words.back(), std::uint64_t{0});  // the safe frame, last
+}
+
+}  // namespace hybridarm::ui
+
+QTEST_MAIN(hybridarm::ui::MainWindowTest)
+#include "main_window_test.moc"
