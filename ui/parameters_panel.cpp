@@ -352,6 +352,10 @@ FieldRow* ParametersPanel::fieldFor(const QString& sentence) const {
       field.startsWith(QLatin1String("highest angle"))) {
     return amplitude_;
   }
+  if (field.startsWith(QLatin1String("the motion's peak velocity"))) {  // qm w_max, #16
+    const auto kind = static_cast<core::TrajectoryKind>(motion_box_->currentData().toInt());
+    return kind == core::TrajectoryKind::kSweep ? final_frequency_ : frequency_;
+  }
   if (field == QLatin1String("frequency")) return frequency_;
   if (field == QLatin1String("final frequency")) return final_frequency_;
   if (field == QLatin1String("duration") && !reps) return duration_;

@@ -63,6 +63,7 @@ class ParametersPanel : public QWidget {
   [[nodiscard]] FieldRow* dampingField() const noexcept { return bd_; }
   [[nodiscard]] FieldRow* centreField() const noexcept { return q0_; }
   [[nodiscard]] FieldRow* amplitudeField() const noexcept { return amplitude_; }
+  [[nodiscard]] FieldRow* frequencyField() const noexcept { return frequency_; }
   [[nodiscard]] FieldRow* paField() const noexcept { return pa_; }
   [[nodiscard]] FieldRow* pbField() const noexcept { return pb_; }
   [[nodiscard]] QComboBox* pneumaticBox() const noexcept { return pneumatic_box_; }

@@ -198,6 +198,16 @@ void MainWindowTest::theSettingsRangesComeFromTheProfile() {
   fast.trajectory.omega_start_rad_s = 2.0 * 3.14159265358979323846 * 0.25;  // 0.55 rad/s peak
   const auto ok = gui_->controller().check(fast);
   QVERIFY2(!ok.has_value(), qPrintable(ok.value_or(QString())));
+  // ... and the panel shows that refusal at the frequency, with Apply disabled.
+  params->setMode(core::ControlMode::kRobotInCharge);
+  params->centreField()->spin()->setValue(235.0);
+  params->amplitudeField()->spin()->setValue(20.0);
+  params->frequencyField()->spin()->setValue(1.0);
+  QVERIFY2(params->frequencyField()->error().contains(QStringLiteral("joint-velocity limit")),
+           qPrintable(params->refusal()));
+  QVERIFY(!params->applyButton()->isEnabled());
+  params->frequencyField()->spin()->setValue(0.25);
+  QVERIFY2(!params->frequencyField()->hasError(), qPrintable(params->refusal()));
   // Back to the built-in profile for the sessions below.
   ProfileChoice builtin{core::defaultProfile(), QStringLiteral("built-in paper-j2"),
                         std::string(core::defaultProfileText())};
