@@ -15,6 +15,7 @@ add_library(hybridarm_core STATIC
   model/joint_model.cpp
   profile/device_profile.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_profile.cpp
+  analysis/arm_identification.cpp
   analysis/imposed_motion.cpp
   analysis/reproduction.cpp
   analysis/sweep.cpp

@@ -11,5 +11,7 @@ int runSweepCommand(const QStringList& args);
 int runBalanceCommand(const QStringList& args);
 int runRunCommand(const QStringList& args);
 int runCanCommand(const QStringList& args);
+/// `identify --session ID [--db FILE] [--json]`: the load of a recorded session (#20).
+int runIdentifyCommand(const QStringList& args);
 
 }  // namespace hybridarm::app

@@ -37,6 +37,7 @@ constexpr const char* kUsage =
     "                                    bundle pressures that balance gravity at q0\n"
     "  sessions list|show|export ...     the recorded sessions: list, one in detail, CSV export\n"
     "  can load|decode ...               the CAN bus: its load for the profile, a capture decoded\n"
+    "  identify --session ID [--db FILE] the arm's weight, inertia and friction from a session\n"
     "\n"
     "Every command takes --help and --profile FILE (default: the built-in paper-j2 profile).\n"
     "Options:\n"
@@ -88,6 +89,7 @@ int dispatch(QStringList args) {
     if (command == QLatin1String("run")) return hybridarm::app::runRunCommand(args);
     if (command == QLatin1String("sessions")) return hybridarm::app::runSessionsCommand(args);
     if (command == QLatin1String("can")) return hybridarm::app::runCanCommand(args);
+    if (command == QLatin1String("identify")) return hybridarm::app::runIdentifyCommand(args);
     std::fprintf(stderr, "hybridarm-cli: unknown command '%s'\n\n%s", qPrintable(command), kUsage);
     return hybridarm::app::kExitUsage;
   } catch (const hybridarm::app::UsageError& e) {

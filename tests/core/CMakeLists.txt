@@ -8,7 +8,8 @@ hybridarm_add_test(NAME core_profile_test LABELS "unit;core"
   LIBS hybridarm_core nlohmann_json::nlohmann_json)
 
 hybridarm_add_test(NAME core_analysis_test LABELS "unit;core"
-  SOURCES analysis/imposed_motion_test.cpp analysis/reproduction_test.cpp analysis/sweep_test.cpp
+  SOURCES analysis/arm_identification_test.cpp analysis/imposed_motion_test.cpp
+          analysis/reproduction_test.cpp analysis/sweep_test.cpp
   LIBS hybridarm_core)
 
 foreach(part rt control safety store)
