@@ -51,6 +51,20 @@ ReviewPanel::ReviewPanel(SessionDatabase& database, QWidget* parent)
       message_(new QLabel(this)),
       plot_(new ReviewPlot(this)) {
   workers_.setMaxThreadCount(1);
+  setUpTableAndFilters();
+  pseudonymize_->setChecked(true);
+  pseudonymize_->setToolTip(tr("Leave out names and free text: the patient's code stays"));
+  title_->setTextFormat(Qt::RichText);
+  title_->setWordWrap(true);
+  message_->setWordWrap(true);
+  layOut();
+  connectControls();
+  reloadFilters();
+  refresh();
+  showSummary({});
+}
+
+void ReviewPanel::setUpTableAndFilters() {
   table_->setModel(model_);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
@@ -77,21 +91,9 @@ ReviewPanel::ReviewPanel(SessionDatabase& database, QWidget* parent)
     d->setMinimumDate(QDate(2000, 1, 1));
     d->setDate(d->minimumDate());
   }
-  pseudonymize_->setChecked(true);
-  pseudonymize_->setToolTip(tr("Leave out names and free text: the patient's code stays"));
-  title_->setTextFormat(Qt::RichText);
-  title_->setWordWrap(true);
-  message_->setWordWrap(true);
+}
 
-  auto* filters = new QFormLayout;
-  filters->addRow(tr("Patient"), patient_filter_);
-  filters->addRow(tr("Mode"), mode_filter_);
-  filters->addRow(tr("Ended"), end_filter_);
-  auto* dates = new QHBoxLayout;
-  dates->addWidget(from_);
-  dates->addWidget(new QLabel(tr("to"), this));
-  dates->addWidget(to_);
-  filters->addRow(tr("From"), dates);
+QGroupBox* ReviewPanel::makeSummaryBox() {
   auto* summary_box = new QGroupBox(tr("Summary"), this);
   auto* summary_form = new QFormLayout(summary_box);
   summary_form->addRow(title_);
@@ -110,6 +112,19 @@ ReviewPanel::ReviewPanel(SessionDatabase& database, QWidget* parent)
     figures_[i]->setFont(f);
     summary_form->addRow(names[i], figures_[i]);
   }
+  return summary_box;
+}
+
+QWidget* ReviewPanel::makeListSide() {
+  auto* filters = new QFormLayout;
+  filters->addRow(tr("Patient"), patient_filter_);
+  filters->addRow(tr("Mode"), mode_filter_);
+  filters->addRow(tr("Ended"), end_filter_);
+  auto* dates = new QHBoxLayout;
+  dates->addWidget(from_);
+  dates->addWidget(new QLabel(tr("to"), this));
+  dates->addWidget(to_);
+  filters->addRow(tr("From"), dates);
   auto* left = new QWidget(this);
   auto* left_layout = new QVBoxLayout(left);
   left_layout->setContentsMargins(0, 0, 0, 0);
@@ -117,8 +132,12 @@ ReviewPanel::ReviewPanel(SessionDatabase& database, QWidget* parent)
   filter_box->setLayout(filters);
   left_layout->addWidget(filter_box);
   left_layout->addWidget(table_, 1);
-  left_layout->addWidget(summary_box);
+  left_layout->addWidget(makeSummaryBox());
+  left->setMinimumWidth(420);
+  return left;
+}
 
+void ReviewPanel::layOut() {
   auto* actions = new QHBoxLayout;
   actions->addWidget(pseudonymize_);
   actions->addWidget(export_csv_);
@@ -131,15 +150,16 @@ ReviewPanel::ReviewPanel(SessionDatabase& database, QWidget* parent)
   right_layout->addWidget(plot_, 1);
 
   auto* split = new QSplitter(this);
-  split->addWidget(left);
+  split->addWidget(makeListSide());
   split->addWidget(right);
   split->setStretchFactor(0, 0);
   split->setStretchFactor(1, 1);
   split->setChildrenCollapsible(false);
-  left->setMinimumWidth(420);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(split);
+}
 
+void ReviewPanel::connectControls() {
   for (QComboBox* box : {patient_filter_, mode_filter_, end_filter_}) {
     connect(box, &QComboBox::currentIndexChanged, this, &ReviewPanel::refresh);
   }
@@ -157,9 +177,6 @@ ReviewPanel::ReviewPanel(SessionDatabase& database, QWidget* parent)
     message_->setText(text);
     message_->setStyleSheet(ok ? QString() : QStringLiteral("color: #d1453b;"));
   });
-  reloadFilters();
-  refresh();
-  showSummary({});
 }
 
 ReviewPanel::~ReviewPanel() { workers_.waitForDone(); }

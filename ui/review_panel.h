@@ -18,6 +18,7 @@
 class QCheckBox;
 class QComboBox;
 class QDateEdit;
+class QGroupBox;
 class QLabel;
 class QPushButton;
 class QTableView;
@@ -55,6 +56,11 @@ class ReviewPanel : public QWidget {
   void exportFinished(bool ok, const QString& message);
 
  private:
+  void setUpTableAndFilters();
+  QGroupBox* makeSummaryBox();
+  QWidget* makeListSide();
+  void layOut();
+  void connectControls();
   void reloadFilters();
   void onSelection();
   void showSummary(const ReviewSummary& s);

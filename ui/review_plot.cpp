@@ -8,7 +8,7 @@
 #include <QVBoxLayout>
 
 #include <algorithm>
-#include <map>
+#include <cmath>
 
 #include "core/model/units.h"
 #include "core/safety/fault_code.h"
@@ -78,6 +78,8 @@ ReviewPlot::ReviewPlot(QWidget* parent)
   reload_timer_.setSingleShot(true);
   reload_timer_.setInterval(60);
   connect(&reload_timer_, &QTimer::timeout, this, &ReviewPlot::reload);
+  // A resize moves the pixel columns: QCustomPlot lays itself out again on its replot.
+  connect(plot_, &QCustomPlot::afterLayout, this, &ReviewPlot::reloadIfColumnsMoved);
   connect(channel_filter_, &QLineEdit::textChanged, this, [this](const QString& text) {
     for (int i = 0; i < channel_list_->count(); ++i) {
       QListWidgetItem* item = channel_list_->item(i);
@@ -161,17 +163,10 @@ void ReviewPlot::rebuild() {
   plot_->clearPlottables();
   plot_->plotLayout()->clear();
   markers_ = 0;
-  std::map<QString, std::vector<const core::SessionChannel*>> by_unit;
-  std::vector<QString> order;
-  for (const QString& name : selected_) {
-    const auto it = std::find_if(channels_.begin(), channels_.end(),
-                                 [&](const auto& c) { return c.name == name.toStdString(); });
-    if (it == channels_.end()) continue;
-    const QString unit = displayUnit(it->unit).unit;
-    if (by_unit.find(unit) == by_unit.end()) order.push_back(unit);
-    by_unit[unit].push_back(&*it);
-  }
-  if (order.empty()) {
+  labelled_markers_ = 0;
+  loaded_grid_.count = 0;
+  const std::vector<UnitGroup> groups = selectedByUnit();
+  if (groups.empty()) {
     auto* rect = new QCPAxisRect(plot_);
     plot_->plotLayout()->addElement(0, 0, rect);
     rect->axis(QCPAxis::atBottom)->setLabel(tr("Time [s]"));
@@ -183,39 +178,66 @@ void ReviewPlot::rebuild() {
   std::vector<QCPAxisRect*> rects;
   plot_->plotLayout()->setColumnSpacing(0);
   int colour = 0;
-  for (std::size_t r = 0; r < order.size(); ++r) {
-    auto* rect = new QCPAxisRect(plot_);
-    plot_->plotLayout()->addElement(static_cast<int>(r), 0, rect);
-    rect->setMarginGroup(QCP::msLeft | QCP::msRight, margins);
-    rect->setRangeDrag(Qt::Horizontal);
-    rect->setRangeZoom(Qt::Horizontal);
-    rect->axis(QCPAxis::atLeft)->setLabel(axisLabel(order[r]));
-    const bool last = r + 1 == order.size();
-    rect->axis(QCPAxis::atBottom)->setTickLabels(last);
-    if (last) rect->axis(QCPAxis::atBottom)->setLabel(tr("Session time [s]"));
-    // The legend beside its plot, not over it: the markers' labels run along the plot's top.
-    auto* side = new QCPLayoutGrid;
-    plot_->plotLayout()->addElement(static_cast<int>(r), 1, side);
-    auto* legend = new QCPLegend;
-    side->addElement(0, 0, legend);
-    side->addElement(1, 0, new QCPLayoutElement(plot_));  // takes the rest of the height
-    side->setRowStretchFactor(0, 0.001);
-    side->setMargins(QMargins(8, 12, 0, 0));
-    legend->setLayer(QStringLiteral("legend"));
-    legend->setFont(QFont(font().family(), 9));
-    for (const core::SessionChannel* c : by_unit[order[r]]) {
-      QCPGraph* g = plot_->addGraph(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
-      g->setName(QString::fromStdString(c->name));
-      g->setProperty("channel", QString::fromStdString(c->name));
-      g->setProperty("factor", displayUnit(c->unit).factor);
-      g->setPen(QPen(traceColour(colour++, palette()), 1.2));
-      g->setAdaptiveSampling(false);
-      g->removeFromLegend();
-      g->addToLegend(legend);
-    }
-    rects.push_back(rect);
+  for (std::size_t r = 0; r < groups.size(); ++r) {
+    rects.push_back(
+        addUnitPlot(static_cast<int>(r), groups[r], r + 1 == groups.size(), margins, colour));
   }
   plot_->plotLayout()->setColumnStretchFactor(1, 0.01);
+  linkTimeAxes(rects);
+  addMarkers();
+  stylePlot(*plot_, palette());
+  reload();
+}
+
+std::vector<ReviewPlot::UnitGroup> ReviewPlot::selectedByUnit() const {
+  std::vector<UnitGroup> groups;
+  for (const QString& name : selected_) {
+    const auto it = std::find_if(channels_.begin(), channels_.end(),
+                                 [&](const auto& c) { return c.name == name.toStdString(); });
+    if (it == channels_.end()) continue;
+    const QString unit = displayUnit(it->unit).unit;
+    auto group = std::find_if(groups.begin(), groups.end(),
+                              [&](const UnitGroup& g) { return g.unit == unit; });
+    if (group == groups.end()) group = groups.insert(groups.end(), UnitGroup{unit, {}});
+    group->channels.push_back(&*it);
+  }
+  return groups;
+}
+
+QCPAxisRect* ReviewPlot::addUnitPlot(int row, const UnitGroup& group, bool last,
+                                     QCPMarginGroup* margins, int& colour) {
+  auto* rect = new QCPAxisRect(plot_);
+  plot_->plotLayout()->addElement(row, 0, rect);
+  rect->setMarginGroup(QCP::msLeft | QCP::msRight, margins);
+  rect->setRangeDrag(Qt::Horizontal);
+  rect->setRangeZoom(Qt::Horizontal);
+  rect->axis(QCPAxis::atLeft)->setLabel(axisLabel(group.unit));
+  rect->axis(QCPAxis::atBottom)->setTickLabels(last);
+  if (last) rect->axis(QCPAxis::atBottom)->setLabel(tr("Session time [s]"));
+  // The legend beside its plot, not over it: the markers' labels run along the plot's top.
+  auto* side = new QCPLayoutGrid;
+  plot_->plotLayout()->addElement(row, 1, side);
+  auto* legend = new QCPLegend;
+  side->addElement(0, 0, legend);
+  side->addElement(1, 0, new QCPLayoutElement(plot_));  // takes the rest of the height
+  side->setRowStretchFactor(0, 0.001);
+  side->setMargins(QMargins(8, 12, 0, 0));
+  legend->setLayer(QStringLiteral("legend"));
+  legend->setFont(QFont(font().family(), 9));
+  for (const core::SessionChannel* c : group.channels) {
+    QCPGraph* g = plot_->addGraph(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+    g->setName(QString::fromStdString(c->name));
+    g->setProperty("channel", QString::fromStdString(c->name));
+    g->setProperty("factor", displayUnit(c->unit).factor);
+    g->setPen(QPen(traceColour(colour++, palette()), 1.2));
+    g->setAdaptiveSampling(false);  // the data already is one min and one max per pixel column
+    g->removeFromLegend();
+    g->addToLegend(legend);
+  }
+  return rect;
+}
+
+void ReviewPlot::linkTimeAxes(const std::vector<QCPAxisRect*>& rects) {
   for (QCPAxisRect* from : rects) {
     from->axis(QCPAxis::atBottom)->setRange(span_from_s_, span_to_s_);
     for (QCPAxisRect* to : rects) {
@@ -227,71 +249,78 @@ void ReviewPlot::rebuild() {
   }
   connect(rects.back()->axis(QCPAxis::atBottom), qOverload<const QCPRange&>(&QCPAxis::rangeChanged),
           this, [this] { reload_timer_.start(); });
-  addMarkers();
-  stylePlot(*plot_, palette());
-  reload();
+}
+
+double ReviewPlot::sessionTime(std::int64_t t_ns) const noexcept {
+  return static_cast<double>(t_ns - origin_ns_) * 1e-9;
 }
 
 void ReviewPlot::addMarkers() {
-  const QPalette& pal = palette();
-  int labelled = 0;
-  const auto line_at = [&](double t_s, const QColor& colour, Qt::PenStyle style,
+  addEventMarkers();
+  addChangeMarkers();
+}
+
+void ReviewPlot::addMarker(double t_s, const QColor& colour, Qt::PenStyle style,
                            const QString& label) {
-    if (markers_ >= kMaxMarkers) return;
-    ++markers_;
-    for (QCPAxisRect* rect : plot_->axisRects()) {
-      auto* line = new QCPItemStraightLine(plot_);
-      line->setClipAxisRect(rect);
-      for (QCPItemPosition* p : {line->point1, line->point2})
-        p->setAxes(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
-      line->point1->setCoords(t_s, 0.0);
-      line->point2->setCoords(t_s, 1.0);
-      line->setPen(QPen(colour, 1.0, style));
-    }
-    if (label.isEmpty()) return;
-    QCPAxisRect* top = plot_->axisRect(0);
-    auto* text = new QCPItemText(plot_);
-    text->setClipAxisRect(top);
-    text->position->setAxes(top->axis(QCPAxis::atBottom), top->axis(QCPAxis::atLeft));
-    text->position->setTypeY(QCPItemPosition::ptAxisRectRatio);
-    text->position->setAxisRect(top);
-    // Three staggered rows keep labels of nearby markers apart.
-    text->position->setCoords(t_s, 0.02 + 0.075 * static_cast<double>(labelled++ % 3));
-    // Labels of the last fifth of the session hang to the left of their line, inside the plot.
-    const bool late = t_s > span_from_s_ + 0.8 * (span_to_s_ - span_from_s_);
-    text->setPositionAlignment((late ? Qt::AlignRight : Qt::AlignLeft) | Qt::AlignTop);
-    text->setText(label);
-    text->setColor(colour);
-    text->setFont(QFont(font().family(), 8));
-    text->setPadding(QMargins(3, 0, 3, 0));
-  };
-  const auto t_of = [this](std::int64_t t_ns) {
-    return static_cast<double>(t_ns - origin_ns_) * 1e-9;
-  };
+  if (markers_ >= kMaxMarkers) return;
+  ++markers_;
+  for (QCPAxisRect* rect : plot_->axisRects()) {
+    auto* line = new QCPItemStraightLine(plot_);
+    line->setClipAxisRect(rect);
+    for (QCPItemPosition* p : {line->point1, line->point2})
+      p->setAxes(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
+    line->point1->setCoords(t_s, 0.0);
+    line->point2->setCoords(t_s, 1.0);
+    line->setPen(QPen(colour, 1.0, style));
+  }
+  if (label.isEmpty()) return;
+  QCPAxisRect* top = plot_->axisRect(0);
+  auto* text = new QCPItemText(plot_);
+  text->setClipAxisRect(top);
+  text->position->setAxes(top->axis(QCPAxis::atBottom), top->axis(QCPAxis::atLeft));
+  text->position->setTypeY(QCPItemPosition::ptAxisRectRatio);
+  text->position->setAxisRect(top);
+  // Three staggered rows keep labels of nearby markers apart.
+  text->position->setCoords(t_s, 0.02 + 0.075 * static_cast<double>(labelled_markers_++ % 3));
+  // Labels of the last fifth of the session hang to the left of their line, inside the plot.
+  const bool late = t_s > span_from_s_ + 0.8 * (span_to_s_ - span_from_s_);
+  text->setPositionAlignment((late ? Qt::AlignRight : Qt::AlignLeft) | Qt::AlignTop);
+  text->setText(label);
+  text->setColor(colour);
+  text->setFont(QFont(font().family(), 8));
+  text->setPadding(QMargins(3, 0, 3, 0));
+}
+
+void ReviewPlot::addEventMarkers() {
+  const QPalette& pal = palette();
   const QColor fault = limitColour(pal, true);
   for (const core::SessionEvent& e : events_) {
+    const double t_s = sessionTime(e.t_ns);
     switch (e.kind) {
       case core::EventKind::kFault:
-        line_at(t_of(e.t_ns), fault, Qt::SolidLine,
-                e.code == static_cast<std::int64_t>(core::FaultCode::kEmergencyStop)
-                    ? tr("emergency stop")
-                    : QString::fromStdString(e.text)
-                          .section(QLatin1Char(':'), 0, 0)
-                          .replace(QLatin1Char('_'), QLatin1Char(' ')));
+        addMarker(t_s, fault, Qt::SolidLine,
+                  e.code == static_cast<std::int64_t>(core::FaultCode::kEmergencyStop)
+                      ? tr("emergency stop")
+                      : QString::fromStdString(e.text)
+                            .section(QLatin1Char(':'), 0, 0)
+                            .replace(QLatin1Char('_'), QLatin1Char(' ')));
         break;
       case core::EventKind::kEmergencyStop:
-        line_at(t_of(e.t_ns), fault, Qt::DashLine, {});
+        addMarker(t_s, fault, Qt::DashLine, {});
         break;  // the fault is labelled
       case core::EventKind::kModeSwitch:
-        line_at(t_of(e.t_ns), traceColour(0, pal), Qt::SolidLine, modeText(e.text));
+        addMarker(t_s, traceColour(0, pal), Qt::SolidLine, modeText(e.text));
         break;
       case core::EventKind::kLimitHit:
-        line_at(t_of(e.t_ns), limitColour(pal, false), Qt::DotLine, {});
+        addMarker(t_s, limitColour(pal, false), Qt::DotLine, {});
         break;
       case core::EventKind::kNote:
         break;
     }
   }
+}
+
+void ReviewPlot::addChangeMarkers() {
   for (std::size_t i = 0; i < changes_.size();) {
     std::size_t j = i;
     QStringList names;
@@ -299,10 +328,24 @@ void ReviewPlot::addMarkers() {
       names << shortSetting(changes_[j++].name);
     if (names.size() > 3)
       names = QStringList{names.mid(0, 3).join(QStringLiteral(", ")) + QStringLiteral("…")};
-    line_at(t_of(changes_[i].t_ns), traceColour(3, pal), Qt::DashDotLine,
-            tr("set %1").arg(names.join(QStringLiteral(", "))));
+    addMarker(sessionTime(changes_[i].t_ns), traceColour(3, palette()), Qt::DashDotLine,
+              tr("set %1").arg(names.join(QStringLiteral(", "))));
     i = j;
   }
+}
+
+// One bucket per pixel column of the visible time range, as the axis rect is laid out now.
+core::BucketGrid ReviewPlot::visibleGrid() const {
+  const QCPAxisRect* rect = plot_->axisRect(0);
+  const QCPRange x = rect->axis(QCPAxis::atBottom)->range();
+  const int columns = std::max(1, rect->width());
+  return {origin_ns_ + std::llround(x.lower * 1e9), x.size() * 1e9 / columns,
+          static_cast<std::size_t>(columns)};
+}
+
+void ReviewPlot::reloadIfColumnsMoved() {
+  if (review_ == nullptr || plot_->graphCount() == 0 || reload_timer_.isActive()) return;
+  if (visibleGrid() != loaded_grid_) reload_timer_.start();
 }
 
 void ReviewPlot::reload() {
@@ -310,36 +353,51 @@ void ReviewPlot::reload() {
     plot_->replot();
     return;
   }
-  const QCPRange x = plot_->axisRect(0)->axis(QCPAxis::atBottom)->range();
-  core::TimeRange range;
-  range.from_ns = origin_ns_ + static_cast<std::int64_t>(std::max(0.0, x.lower) * 1e9);
-  range.to_ns = origin_ns_ + static_cast<std::int64_t>(std::max(0.0, x.upper) * 1e9);
   std::vector<std::string> names;
   for (int i = 0; i < plot_->graphCount(); ++i)
     names.push_back(plot_->graph(i)->property("channel").toString().toStdString());
-  const auto buckets = static_cast<std::size_t>(std::max(16, plot_->axisRect(0)->width()));
+  // A rect just built by rebuild() has no width until QCustomPlot lays it out: a load at that
+  // moment drew the whole session in the 16 buckets of a floor, and nothing loaded again (#17).
+  for (const auto phase :
+       {QCPLayoutElement::upPreparation, QCPLayoutElement::upMargins, QCPLayoutElement::upLayout})
+    plot_->plotLayout()->update(phase);
+  const core::BucketGrid grid = visibleGrid();
   try {
-    const auto series = review_->loadDecimated(session_id_, names, range, buckets);
+    drawColumns(review_->loadDecimated(session_id_, names, grid));
+    loaded_grid_ = grid;
     ++loads_;
-    for (std::size_t k = 0; k < series.size() && static_cast<int>(k) < plot_->graphCount(); ++k) {
-      const core::DecimatedSeries& s = series[k];
-      QCPGraph* g = plot_->graph(static_cast<int>(k));
-      const double f = g->property("factor").toDouble();
-      QVector<QCPGraphData> points;
-      points.reserve(static_cast<qsizetype>(2 * s.count.size()));
-      for (std::size_t b = 0; b < s.count.size(); ++b) {
-        if (s.count[b] == 0) continue;
-        const double t = (static_cast<double>(s.from_ns - origin_ns_) +
-                          (static_cast<double>(b) + 0.5) * s.bucket_ns) *
-                         1e-9;
-        points.push_back({t, s.min[b] * f});
-        if (s.max[b] != s.min[b]) points.push_back({t, s.max[b] * f});
-      }
-      g->data()->set(points, true);
-    }
   } catch (const std::exception& e) {
     error_ = QString::fromStdString(e.what());
   }
+  fitValueAxes();
+  plot_->replot();
+}
+
+// Each pixel column as its min and max at the column's centre, so that the column is drawn
+// min..max and nothing beyond it. Of the two, the one nearer the previous column's last point
+// comes first: a smooth trace then joins column to column instead of zigzagging.
+void ReviewPlot::drawColumns(const std::vector<core::DecimatedSeries>& series) {
+  for (std::size_t k = 0; k < series.size() && static_cast<int>(k) < plot_->graphCount(); ++k) {
+    const core::DecimatedSeries& s = series[k];
+    QCPGraph* g = plot_->graph(static_cast<int>(k));
+    const double f = g->property("factor").toDouble();
+    QVector<QCPGraphData> points;
+    points.reserve(2 * static_cast<qsizetype>(s.count.size()));
+    for (std::size_t b = 0; b < s.count.size(); ++b) {
+      if (s.count[b] == 0 || std::isnan(s.min[b])) continue;
+      const double t = sessionTime(s.from_ns) + (static_cast<double>(b) + 0.5) * s.bucket_ns * 1e-9;
+      const double lo = s.min[b] * f;
+      const double hi = s.max[b] * f;
+      const bool low_first = points.isEmpty() || std::abs(points.back().value - lo) <=
+                                                     std::abs(points.back().value - hi);
+      points.push_back({t, low_first ? lo : hi});
+      if (hi != lo) points.push_back({t, low_first ? hi : lo});
+    }
+    g->data()->set(points, true);
+  }
+}
+
+void ReviewPlot::fitValueAxes() {
   for (QCPAxisRect* rect : plot_->axisRects()) {
     QCPRange y;
     bool found = false;
@@ -353,7 +411,6 @@ void ReviewPlot::reload() {
     const double pad = std::max(1e-6, 0.08 * y.size());
     rect->axis(QCPAxis::atLeft)->setRange(y.lower - pad, y.upper + pad);
   }
-  plot_->replot();
 }
 
 void ReviewPlot::setTimeRange(double from_s, double to_s) {

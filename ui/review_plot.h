@@ -1,9 +1,11 @@
 #pragma once
 /// A stored session as plots: any of its channels over the whole session, one stacked plot per
 /// unit on a shared time axis, with zoom and pan (wheel and drag along time). Every view loads
-/// min/max per pixel column from the store for the visible range only (decimated loading), so an
-/// hour-long session draws as fast as a minute. Events (faults, e-stops, mode switches, limit hits)
-/// and parameter changes are drawn as marked vertical lines. Angles are shown in degrees.
+/// min/max per pixel column from the store for the visible range only (SessionReview's decimated
+/// load on a BucketGrid of one bucket per pixel column), so an hour-long session draws as fast as
+/// a minute; each column is drawn as its min and its max, nothing else. A resize, a zoom or a pan
+/// loads the columns again (coalesced). Events (faults, e-stops, mode switches, limit hits) and
+/// parameter changes are drawn as marked vertical lines. Angles are shown in degrees.
 /// GUI thread only; the SessionReview must outlive setSession()'s use of it.
 
 #include <QStringList>
@@ -16,13 +18,16 @@
 #include "core/store/channels.h"
 #include "core/store/store_types.h"
 
+namespace hybridarm::core {
+class SessionReview;
+struct DecimatedSeries;
+}  // namespace hybridarm::core
+
+class QCPAxisRect;
+class QCPMarginGroup;
 class QCustomPlot;
 class QLineEdit;
 class QListWidget;
-
-namespace hybridarm::core {
-class SessionReview;
-}  // namespace hybridarm::core
 
 namespace hybridarm::ui {
 
@@ -46,15 +51,36 @@ class ReviewPlot : public QWidget {
   /// Decimated loads done (each zoom or pan that needs new data is one).
   [[nodiscard]] int loads() const noexcept { return loads_; }
   [[nodiscard]] int markerCount() const noexcept { return markers_; }
+  /// The pixel columns of the last load, on the loop clock (count 0 before the first).
+  [[nodiscard]] const core::BucketGrid& loadedGrid() const noexcept { return loaded_grid_; }
+  /// The session's time 0 on the loop clock: its first sample.
+  [[nodiscard]] std::int64_t originNs() const noexcept { return origin_ns_; }
   [[nodiscard]] const QString& lastError() const noexcept { return error_; }
 
  protected:
   void changeEvent(QEvent* event) override;
 
  private:
+  struct UnitGroup {
+    QString unit;
+    std::vector<const core::SessionChannel*> channels;
+  };
+
   void rebuild();
+  [[nodiscard]] std::vector<UnitGroup> selectedByUnit() const;
+  QCPAxisRect* addUnitPlot(int row, const UnitGroup& group, bool last, QCPMarginGroup* margins,
+                           int& colour);
+  void linkTimeAxes(const std::vector<QCPAxisRect*>& rects);
   void reload();
+  [[nodiscard]] core::BucketGrid visibleGrid() const;
+  void reloadIfColumnsMoved();
+  void drawColumns(const std::vector<core::DecimatedSeries>& series);
+  void fitValueAxes();
   void addMarkers();
+  void addEventMarkers();
+  void addChangeMarkers();
+  void addMarker(double t_s, const QColor& colour, Qt::PenStyle style, const QString& label);
+  [[nodiscard]] double sessionTime(std::int64_t t_ns) const noexcept;
   void fillChannelList();
 
   core::SessionReview* review_ = nullptr;
@@ -72,6 +98,8 @@ class ReviewPlot : public QWidget {
   QStringList selected_;
   int loads_ = 0;
   int markers_ = 0;
+  int labelled_markers_ = 0;
+  core::BucketGrid loaded_grid_{0, 1.0, 0};
   QString error_;
 };
 

@@ -140,13 +140,11 @@ class ChunkCursor {
   ChunkHeader header_info_;
 };
 
-// Equal time buckets over [from, to]: bucket b covers [from + b * width, from + (b + 1) * width).
+// A BucketGrid with the sample-to-bucket assignment of a decoded chunk: bucket b covers
+// [from + b * width, from + (b + 1) * width), and [from, to] all of them.
 struct Buckets {
-  Buckets(std::int64_t first, std::int64_t last, std::size_t n)
-      : from(first),
-        to(last),
-        count(n),
-        width((static_cast<double>(last - first) + 1.0) / static_cast<double>(n)) {}
+  explicit Buckets(const BucketGrid& grid)
+      : from(grid.from_ns), to(grid.lastNs()), count(grid.count), width(grid.bucket_ns) {}
 
   [[nodiscard]] std::size_t index(std::int64_t t) const noexcept {
     return std::min(count - 1, static_cast<std::size_t>(static_cast<double>(t - from) / width));
@@ -227,6 +225,21 @@ void accumulate(DecimatedSeries& d, const std::vector<std::size_t>& bucket_of,
             any ? static_cast<double>(hi) : kNaN);
     }
     i = j;
+  }
+}
+
+void accumulateColumn(DecimatedSeries& d, const std::vector<std::size_t>& bucket_of,
+                      const std::vector<std::uint64_t>& words, std::size_t outside) {
+  switch (d.channel.type) {
+    case ChannelType::kF64:
+      accumulate<double>(d, bucket_of, words, outside);
+      break;
+    case ChannelType::kI64:
+      accumulate<std::int64_t>(d, bucket_of, words, outside);
+      break;
+    case ChannelType::kU64:
+      accumulate<std::uint64_t>(d, bucket_of, words, outside);
+      break;
   }
 }
 
@@ -321,34 +334,45 @@ std::vector<DecimatedSeries> SessionReview::loadDecimated(std::int64_t session_i
   if (buckets == 0)
     throw StoreError(StoreErrorKind::kInvalidArgument,
                      "a decimated load needs at least one bucket");
+  const auto span = sampleSpan(session_id);
+  const std::int64_t from = span ? std::max(range.from_ns, span->from_ns) : 0;
+  const std::int64_t to = span ? std::min(range.to_ns, span->to_ns) : -1;
+  if (from > to) {
+    std::vector<DecimatedSeries> out;
+    for (const SessionChannel& c : select(session_id, names))
+      out.push_back({c, 0, 0.0, {}, {}, {}});
+    return out;
+  }
+  return loadDecimated(session_id, names, BucketGrid::spanning(from, to, buckets));
+}
+
+std::vector<DecimatedSeries> SessionReview::loadDecimated(std::int64_t session_id,
+                                                          std::span<const std::string> names,
+                                                          const BucketGrid& buckets) {
+  if (buckets.count == 0 || !(buckets.bucket_ns > 0.0))
+    throw StoreError(StoreErrorKind::kInvalidArgument,
+                     "a decimated load needs at least one bucket of positive width");
   const std::vector<SessionChannel> all = readSessionChannels(db_, session_id);
   const std::vector<SessionChannel> wanted = select(session_id, names);
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::vector<DecimatedSeries> out;
   out.reserve(wanted.size());
-  for (const SessionChannel& c : wanted) out.push_back({c, 0, 0.0, {}, {}, {}});
-  const auto span = sampleSpan(session_id);
-  if (!span) return out;
-  const Buckets grid(std::max(range.from_ns, span->from_ns), std::min(range.to_ns, span->to_ns),
-                     buckets);
-  if (grid.from > grid.to) return out;
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  for (DecimatedSeries& d : out) {
-    d.from_ns = grid.from;
-    d.bucket_ns = grid.width;
-    d.min.assign(buckets, kNaN);
-    d.max.assign(buckets, kNaN);
-    d.count.assign(buckets, 0);
+  for (const SessionChannel& c : wanted) {
+    out.push_back({c, buckets.from_ns, buckets.bucket_ns, std::vector<double>(buckets.count, kNaN),
+                   std::vector<double>(buckets.count, kNaN),
+                   std::vector<std::uint64_t>(buckets.count, 0)});
   }
+  const Buckets grid(buckets);
   std::vector<SessionChannel> cols{findAxis(all, kTimeChannel, ChannelType::kI64)};
   cols.insert(cols.end(), wanted.begin(), wanted.end());
   // Few buckets: most chunks fall inside one and only their min/max is read, so blobs are fetched
   // one by one when needed. Many buckets: nearly every chunk is decoded, read in one scan.
   const auto chunks = chunkCount(session_id, {grid.from, grid.to});
-  ChunkCursor cursor(db_, session_id, cols, {grid.from, grid.to}, buckets * 2 > chunks);
+  ChunkCursor cursor(db_, session_id, cols, {grid.from, grid.to}, grid.count * 2 > chunks);
   ColumnDecoder decoder;
   std::vector<std::uint64_t> t_words;
   std::vector<std::uint64_t> v_words;
-  std::vector<std::size_t> bucket_of;  // per sample; `buckets` for a sample outside the range
+  std::vector<std::size_t> bucket_of;  // per sample; `count` for a sample outside the grid
   while (cursor.next()) {
     const ChunkHeader& h = cursor.header();
     if (h.t_first_ns >= grid.from && h.t_last_ns <= grid.to &&
@@ -364,17 +388,7 @@ std::vector<DecimatedSeries> SessionReview::loadDecimated(std::int64_t session_i
     grid.assign(t_words, bucket_of);
     for (std::size_t k = 0; k < wanted.size(); ++k) {
       cursor.decode(k + 1, decoder, v_words);
-      switch (out[k].channel.type) {
-        case ChannelType::kF64:
-          accumulate<double>(out[k], bucket_of, v_words, buckets);
-          break;
-        case ChannelType::kI64:
-          accumulate<std::int64_t>(out[k], bucket_of, v_words, buckets);
-          break;
-        case ChannelType::kU64:
-          accumulate<std::uint64_t>(out[k], bucket_of, v_words, buckets);
-          break;
-      }
+      accumulateColumn(out[k], bucket_of, v_words, grid.count);
     }
   }
   return out;

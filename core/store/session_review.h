@@ -43,7 +43,8 @@ struct RawSeries {
 };
 
 /// min/max of one channel per time bucket: bucket b covers
-/// [from_ns + b * bucket_ns, from_ns + (b + 1) * bucket_ns). NaN min/max where count is 0.
+/// [from_ns + b * bucket_ns, from_ns + (b + 1) * bucket_ns). NaN min/max where count is 0 or where
+/// every sample is NaN.
 struct DecimatedSeries {
   SessionChannel channel;
   std::int64_t from_ns = 0;
@@ -85,10 +86,16 @@ class SessionReview {
   void forEachChunk(std::int64_t session_id, std::span<const std::string> names, TimeRange range,
                     const std::function<void(const RawSeries&)>& consume);
   /// min/max per bucket of each named channel over `range` (clipped to the samples' span),
-  /// `buckets` >= 1. Chunks that fall inside one bucket are answered from their stored min/max.
+  /// `buckets` >= 1: loadDecimated(id, names, BucketGrid::spanning(clipped range, buckets)).
   [[nodiscard]] std::vector<DecimatedSeries> loadDecimated(std::int64_t session_id,
                                                            std::span<const std::string> names,
                                                            TimeRange range, std::size_t buckets);
+  /// min/max and count per bucket of `grid`, as given (not clipped: buckets without samples have
+  /// count 0). Chunks that fall inside one bucket are answered from their stored min/max.
+  /// Throws kInvalidArgument for a grid without buckets or with bucket_ns <= 0.
+  [[nodiscard]] std::vector<DecimatedSeries> loadDecimated(std::int64_t session_id,
+                                                           std::span<const std::string> names,
+                                                           const BucketGrid& grid);
   /// Whole TelemetrySamples (every channel this build knows) in `range`; for ranges, not hours.
   [[nodiscard]] std::vector<TelemetrySample> loadSamples(std::int64_t session_id,
                                                          TimeRange range = {});

@@ -1,6 +1,8 @@
 #include "core/store/store_types.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <utility>
 
 namespace hybridarm::core {
@@ -69,5 +71,21 @@ std::optional<EventKind> parseEventKind(std::string_view text) noexcept {
   return parseName(kEventKinds, text);
 }
 std::optional<Actor> parseActor(std::string_view text) noexcept { return parseName(kActors, text); }
+
+BucketGrid BucketGrid::spanning(std::int64_t first_ns, std::int64_t last_ns,
+                                std::size_t buckets) noexcept {
+  return {first_ns, (static_cast<double>(last_ns - first_ns) + 1.0) / static_cast<double>(buckets),
+          buckets};
+}
+
+std::int64_t BucketGrid::lastNs() const noexcept {
+  return from_ns + static_cast<std::int64_t>(std::ceil(static_cast<double>(count) * bucket_ns)) - 1;
+}
+
+std::size_t BucketGrid::indexOf(std::int64_t t_ns) const noexcept {
+  if (t_ns < from_ns || t_ns > lastNs()) return count;
+  return std::min(count - 1,
+                  static_cast<std::size_t>(static_cast<double>(t_ns - from_ns) / bucket_ns));
+}
 
 }  // namespace hybridarm::core

@@ -6,6 +6,7 @@
 /// samples. Text names (toString/parse*) are the values stored in the database.
 /// Thread: values, no sharing. No throw beyond std::bad_alloc.
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -135,6 +136,24 @@ struct TimeRange {
   std::int64_t from_ns = std::numeric_limits<std::int64_t>::min();
   std::int64_t to_ns = std::numeric_limits<std::int64_t>::max();
   [[nodiscard]] bool contains(std::int64_t t) const noexcept { return t >= from_ns && t <= to_ns; }
+};
+
+/// Equal time buckets on the loop clock: bucket b < count covers
+/// [from_ns + b * bucket_ns, from_ns + (b + 1) * bucket_ns). A plot asks for one bucket per pixel
+/// column of its visible range; `sessions export --decimate N` for N over the session.
+struct BucketGrid {
+  std::int64_t from_ns = 0;
+  double bucket_ns = 1.0;  ///< > 0
+  std::size_t count = 1;   ///< >= 1
+
+  /// The `buckets` buckets over [first_ns, last_ns], both ends inside.
+  [[nodiscard]] static BucketGrid spanning(std::int64_t first_ns, std::int64_t last_ns,
+                                           std::size_t buckets) noexcept;
+  /// The last time inside the grid.
+  [[nodiscard]] std::int64_t lastNs() const noexcept;
+  /// The bucket that holds `t_ns`, or `count` when it lies outside the grid.
+  [[nodiscard]] std::size_t indexOf(std::int64_t t_ns) const noexcept;
+  friend bool operator==(const BucketGrid&, const BucketGrid&) = default;
 };
 
 }  // namespace hybridarm::core

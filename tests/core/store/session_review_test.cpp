@@ -174,6 +174,61 @@ TEST_F(ReviewTest, DecimatedMinMaxMatchesBruteForce) {
   EXPECT_TRUE(review->loadDecimated(s1_, names, {}, 10)[0].count.empty());
 }
 
+// #17: a grid as given, not clipped to the samples' span: a plot's pixel columns start before the
+// first sample and end after the last when zoomed out or panned. Each bucket is the brute-force
+// min/max of the samples inside [from + b w, from + (b + 1) w), computed here without indexOf().
+TEST_F(ReviewTest, DecimatedOnAGridIsTheMinMaxOfEachBucketsSpan) {
+  testing::SyntheticTelemetry synth;
+  std::vector<TelemetrySample> samples;
+  for (std::uint64_t i = 0; i < 12'000; ++i) samples.push_back(synth.sample(i));
+  record(*store_, s3_, samples);
+  auto review = SessionReview::open(path_);
+  const std::vector<std::string> names{"J2.Qe"};
+  // 2.5 ms wide from -1 s (400 empty buckets first), 700 px of 4.7 ms, 13 of 1 s, and a grid that
+  // reaches past the last sample (at 11.999 s).
+  for (const BucketGrid grid :
+       {BucketGrid{-1'000'000'000, 2.5e6, 2000}, BucketGrid{1'234'567'891, 4.7e6, 700},
+        BucketGrid{0, 1e9, 13}, BucketGrid{11'000'000'000, 0.37e6, 5000}}) {
+    const auto d = review->loadDecimated(s3_, names, grid);
+    ASSERT_EQ(d.size(), 1U);
+    ASSERT_EQ(d[0].from_ns, grid.from_ns);
+    ASSERT_EQ(d[0].count.size(), grid.count);
+    for (std::size_t b = 0; b < grid.count; ++b) {
+      const double lo_t =
+          static_cast<double>(grid.from_ns) + static_cast<double>(b) * grid.bucket_ns;
+      const double hi_t = lo_t + grid.bucket_ns;
+      double lo = std::numeric_limits<double>::infinity();
+      double hi = -lo;
+      std::uint64_t count = 0;
+      for (const auto& s : samples) {
+        const auto t = static_cast<double>(s.loop_time_ns);
+        if (t < lo_t || t >= hi_t) continue;
+        ++count;
+        lo = std::min(lo, s.outputs.joints[0].qe_nm);
+        hi = std::max(hi, s.outputs.joints[0].qe_nm);
+      }
+      ASSERT_EQ(d[0].count[b], count) << grid.count << " buckets, bucket " << b;
+      if (count == 0) {
+        EXPECT_TRUE(std::isnan(d[0].min[b]));
+        continue;
+      }
+      ASSERT_EQ(d[0].min[b], lo) << grid.count << " buckets, bucket " << b;
+      ASSERT_EQ(d[0].max[b], hi) << grid.count << " buckets, bucket " << b;
+    }
+  }
+  // lastNs() and indexOf() at the edges: 3 buckets of 2.5 ns from 10 cover 10..17.
+  const BucketGrid g{10, 2.5, 3};
+  EXPECT_EQ(g.lastNs(), 17);
+  EXPECT_EQ(g.indexOf(9), 3U);
+  EXPECT_EQ(g.indexOf(10), 0U);
+  EXPECT_EQ(g.indexOf(12), 0U);
+  EXPECT_EQ(g.indexOf(13), 1U);
+  EXPECT_EQ(g.indexOf(17), 2U);
+  EXPECT_EQ(g.indexOf(18), 3U);
+  EXPECT_THROW((void)review->loadDecimated(s3_, names, BucketGrid{0, 0.0, 10}), StoreError);
+  EXPECT_THROW((void)review->loadDecimated(s3_, names, BucketGrid{0, 1.0, 0}), StoreError);
+}
+
 // #18: a column stored as a repeat of an earlier one reads as that one; a reference that points
 // at itself or a later column (a damaged file) is refused, not followed.
 TEST_F(ReviewTest, ARepeatedColumnReadsAsTheOneItRepeatsAndABadReferenceIsRefused) {
