@@ -44,6 +44,7 @@ void TherapyHandler::onStart(const LoopStartInfo& /*info*/) noexcept {
   run_intent_ = options_.start_on_session_start;
   driving_ = false;
   next_arm_cycle_ = 0;
+  settle_wait_cycles_ = 0;
 }
 
 void TherapyHandler::onCommand(const LoopCommand& command) noexcept {
@@ -82,6 +83,12 @@ void TherapyHandler::pursueRunIntent(std::uint64_t cycle) noexcept {
   }
   if (!run_intent_ || cycle < next_arm_cycle_) return;
   if (state == SupervisorState::kDisabled) {
+    // The supervisor arms after arm_plausible_frames plausible frames in a row. Asked at once, it
+    // refused every session's first cycles, and the refusal was every record's first event (#17):
+    // wait for the sensors, and ask regardless after a retry pause, so that sensors that do not
+    // settle are refused and said so.
+    if (!supervisor_.sensorsSettled() && ++settle_wait_cycles_ < arm_retry_cycles_) return;
+    settle_wait_cycles_ = 0;
     supervisor_.request(SupervisorRequest::kArm);
     next_arm_cycle_ = cycle + arm_retry_cycles_;
   } else if (state == SupervisorState::kReady) {

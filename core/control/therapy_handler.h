@@ -104,6 +104,7 @@ class TherapyHandler final : public CycleHandler {
   bool driving_ = false;
   std::uint64_t next_arm_cycle_ = 0;
   std::uint64_t arm_retry_cycles_ = 1;
+  std::uint64_t settle_wait_cycles_ = 0;  // waited for the sensors to settle before arming
   std::uint64_t last_event_sequence_ = 0;
   TelemetrySample record_;
 };

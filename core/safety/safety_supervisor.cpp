@@ -269,14 +269,18 @@ void SafetySupervisor::acceptReset(std::uint32_t blocking) noexcept {
   }
 }
 
+bool SafetySupervisor::sensorsSettled() const noexcept {
+  return sensors_.plausibleFrames() >= limits_.plausibility.arm_plausible_frames &&
+         sensors_.last().plausible;
+}
+
 void SafetySupervisor::acceptArm(std::uint32_t blocking) noexcept {
   if (state_ != SupervisorState::kDisabled) {
     if (state_ != SupervisorState::kReady)
       reject(SupervisorRequest::kArm, RejectReason::kWrongState);
   } else if (blocking != 0) {
     reject(SupervisorRequest::kArm, RejectReason::kConditionActive, firstFault(blocking));
-  } else if (sensors_.plausibleFrames() < limits_.plausibility.arm_plausible_frames ||
-             !sensors_.last().plausible) {
+  } else if (!sensorsSettled()) {
     reject(SupervisorRequest::kArm, RejectReason::kSensorsNotSettled);
   } else {
     safe_.setGoal(SafeStateGoal::kHold);

@@ -61,6 +61,9 @@ class SafetySupervisor {
     return state_ == SupervisorState::kRunning;
   }
   [[nodiscard]] SupervisorState state() const noexcept { return state_; }
+  /// As of the last apply(): enough plausible frames in a row to arm (an arm request is not
+  /// refused for unsettled sensors).
+  [[nodiscard]] bool sensorsSettled() const noexcept;
   /// The reflex has made the device yield (Running, transparent) until a resume.
   [[nodiscard]] bool yielding() const noexcept { return interaction_.yielding(); }
   /// As of the last apply().

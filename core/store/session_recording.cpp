@@ -5,6 +5,76 @@
 #include "core/safety/fault_code.h"
 
 namespace hybridarm::core {
+namespace {
+
+std::string_view requestWords(SupervisorRequest request) noexcept {
+  switch (request) {
+    case SupervisorRequest::kArm:
+      return "The device could not get ready";
+    case SupervisorRequest::kDisarm:
+      return "The device could not be switched off";
+    case SupervisorRequest::kStart:
+      return "The motion could not start";
+    case SupervisorRequest::kStop:
+      return "Stop did not apply";
+    case SupervisorRequest::kReset:
+      return "The fault could not be reset";
+    case SupervisorRequest::kNone:
+      break;
+  }
+  return "A request was refused";
+}
+
+// A refusal as a clinician reads it: what did not happen and why, in their words (#17).
+std::string refusalText(const SupervisorEvent& ev) {
+  std::string why;
+  switch (static_cast<RejectReason>(ev.detail)) {
+    case RejectReason::kWrongState:
+      why = "the device was " + std::string(stateName(ev.from));
+      break;
+    case RejectReason::kConditionActive:
+      why = ev.fault == FaultCode::kNone ? std::string("a safety condition holds")
+                                         : std::string(clinicianMessage(ev.fault));
+      break;
+    case RejectReason::kSensorsNotSettled:
+      why = "the sensors had not yet given steady, plausible readings";
+      break;
+    case RejectReason::kOutsideHardLimits:
+      why = "the arm is beyond its hard limits";
+      break;
+    case RejectReason::kTooFast:
+      why = "the arm was moving faster than the velocity limit";
+      break;
+    case RejectReason::kSupersededByStop:
+      why = "stop was pressed at the same moment";
+      break;
+    case RejectReason::kNone:
+      return std::string(requestWords(ev.request));
+  }
+  return std::string(requestWords(ev.request)) + ": " + why;
+}
+
+// A change of the supervisor's state as a clinician reads it (#17).
+std::string stateChangeText(SupervisorState from, SupervisorState to) {
+  switch (to) {
+    case SupervisorState::kReady:
+      return from == SupervisorState::kStopping ? "The device stopped and is ready again"
+                                                : "The device is ready (armed)";
+    case SupervisorState::kRunning:
+      return "The device started driving the motion (running)";
+    case SupervisorState::kStopping:
+      return "The device is stopping: the motor ramps down";
+    case SupervisorState::kFault:
+      return "The device went to its safe state after a fault";
+    case SupervisorState::kDisabled:
+      return from == SupervisorState::kFault ? "The fault was reset; the device is off"
+                                             : "The device was switched off";
+  }
+  return "The device changed from " + std::string(stateName(from)) + " to " +
+         std::string(stateName(to));
+}
+
+}  // namespace
 
 std::vector<SessionEvent> sessionEventsFor(const SupervisorEvent& ev, std::int64_t t_ns) {
   std::vector<SessionEvent> out;
@@ -30,13 +100,12 @@ std::vector<SessionEvent> sessionEventsFor(const SupervisorEvent& ev, std::int64
       break;
     case SupervisorEventKind::kStateChanged:
       e.kind = EventKind::kNote;
-      e.text =
-          "supervisor: " + std::string(stateName(ev.from)) + " -> " + std::string(stateName(ev.to));
+      e.text = stateChangeText(ev.from, ev.to);
       out.push_back(e);
       break;
     case SupervisorEventKind::kRequestRejected:
       e.kind = EventKind::kNote;
-      e.text = "supervisor refused " + std::string(requestName(ev.request));
+      e.text = refusalText(ev);
       out.push_back(e);
       break;
     default:

@@ -258,6 +258,23 @@ TEST(SessionService, TheRecordSaysWhatRanWithWhichLimitsAndProfile) {
   EXPECT_EQ(d.joint_names, std::vector<std::string>{"J2"});
 }
 
+// #17: every session's record began with "supervisor refused arm" at 1 ms: the handler asked to
+// arm before the sensors had given the plausible frames in a row the supervisor needs. It now
+// waits for them: a fresh session arms and starts at its first try, and no refusal is recorded.
+TEST(SessionService, AFreshSessionArmsWithoutARefusal) {
+  Recorded db;
+  app::DevicePlantFactory plants;
+  const auto s = TherapySession::open(robotRequest(db.store.get(), db.patient), plants);
+  (void)s->run({});
+  const auto events = db.review()->events(s->sessionId());
+  std::vector<std::string> notes;
+  for (const core::SessionEvent& e : events) notes.push_back(e.text);
+  EXPECT_THAT(notes, ::testing::Not(::testing::Contains(::testing::HasSubstr("refused"))));
+  EXPECT_THAT(notes, ::testing::Not(::testing::Contains(::testing::HasSubstr("could not"))));
+  EXPECT_THAT(notes, ::testing::Contains(::testing::HasSubstr("running")))
+      << "the session drove: its start is recorded";
+}
+
 // #15: JSON is built by a library, not by concatenation: a quote or a backslash in the profile's
 // strings and in its file's name is recorded and reads back as it was.
 TEST(SessionService, QuotesAndBackslashesInTheProfileRecordAndReadBack) {

@@ -40,6 +40,28 @@ TEST(SessionEvents, PhaseChangesAreNotRecordedAndStateChangesAreNotes) {
   const auto out = sessionEventsFor(ev, 0);
   ASSERT_EQ(out.size(), 1U);
   EXPECT_EQ(out[0].kind, EventKind::kNote);
+  EXPECT_EQ(out[0].text, "The device started driving the motion (running)");  // #17: plain words
+}
+
+// #17: a refusal says what did not happen and why, in a clinician's words.
+TEST(SessionEvents, ARefusalSaysWhatDidNotHappenAndWhyInPlainWords) {
+  SupervisorEvent ev;
+  ev.kind = SupervisorEventKind::kRequestRejected;
+  ev.request = SupervisorRequest::kArm;
+  ev.detail = static_cast<std::uint32_t>(RejectReason::kSensorsNotSettled);
+  auto out = sessionEventsFor(ev, 1'000'000);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].kind, EventKind::kNote);
+  EXPECT_EQ(out[0].text,
+            "The device could not get ready: the sensors had not yet given steady, plausible "
+            "readings");
+  ev.request = SupervisorRequest::kStart;
+  ev.detail = static_cast<std::uint32_t>(RejectReason::kConditionActive);
+  ev.fault = FaultCode::kEmergencyStop;
+  out = sessionEventsFor(ev, 0);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].text, "The motion could not start: " +
+                             std::string(clinicianMessage(FaultCode::kEmergencyStop)));
 }
 
 }  // namespace
