@@ -51,14 +51,10 @@ ReviewSummary computeReviewSummary(core::SessionReview& review, std::int64_t ses
                                        "truth_valid", "state_code"};
   Accumulator driven;
   Accumulator all;
-  std::int64_t first_t = 0;
-  std::int64_t last_t = 0;
   bool truth = false;
   review.forEachChunk(session_id, names, {}, [&](const core::RawSeries& chunk) {
     const auto& c = chunk.channels;
     for (std::size_t i = 0; i < chunk.t_ns.size(); ++i) {
-      if (s.samples == 0) first_t = chunk.t_ns[i];
-      last_t = chunk.t_ns[i];
       ++s.samples;
       const bool has_truth = c[6].words[i] != 0;
       truth = truth || has_truth;
@@ -73,10 +69,7 @@ ReviewSummary computeReviewSummary(core::SessionReview& review, std::int64_t ses
   s.driven_samples = driven.n;
   s.qh_is_truth = truth;
   const Accumulator& a = driven.n > 0 ? driven : all;
-  if (s.samples > 0) {
-    s.duration_s =
-        static_cast<double>(last_t - first_t) * 1e-9 + 1.0 / std::max(1.0, details.summary.rate_hz);
-  }
+  s.duration_s = core::sessionDurationS(details.summary);
   if (a.n > 0) {
     s.q_min_deg = a.q_min;
     s.q_max_deg = a.q_max;

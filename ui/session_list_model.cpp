@@ -4,6 +4,8 @@
 #include <QDateTime>
 #include <QLocale>
 
+#include <cmath>
+
 #include "core/control/controller_config_json.h"
 #include "ui/controller_defaults.h"
 
@@ -12,9 +14,9 @@ namespace {
 
 QString tr(const char* s) { return QCoreApplication::translate("SessionListModel", s); }
 
+// The session's own time (core::sessionDurationS), not the wall clock's (#17).
 QString duration(const core::SessionSummary& s) {
-  if (!s.ended_unix_ns) return {};
-  const qint64 total = (*s.ended_unix_ns - s.started_unix_ns) / 1'000'000'000;
+  const auto total = static_cast<qint64>(std::llround(core::sessionDurationS(s)));
   return QStringLiteral("%1:%2").arg(total / 60).arg(total % 60, 2, 10, QLatin1Char('0'));
 }
 

@@ -4,6 +4,7 @@
 #include <QFileInfo>
 #include <QStandardPaths>
 #include <QTimeZone>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -78,7 +79,7 @@ std::string utc(std::int64_t unix_ns) {
 }
 
 std::string duration(const core::SessionSummary& s) {
-  const auto seconds = static_cast<long long>(static_cast<double>(s.samples_written) / s.rate_hz);
+  const auto seconds = std::llround(core::sessionDurationS(s));
   char buf[32];
   std::snprintf(buf, sizeof buf, "%02lld:%02lld:%02lld", seconds / 3600, seconds / 60 % 60,
                 seconds % 60);

@@ -95,6 +95,9 @@ void writeComments(SessionReview& review, const SessionDetails& d, const CsvExpo
     out << "# incomplete: " << commentText(s.incomplete_reason) << "\n";
   out << "# samples written " << s.samples_written << ", dropped " << s.samples_dropped << ", lost "
       << s.samples_lost << "\n";
+  std::array<char, 32> duration{};
+  std::snprintf(duration.data(), duration.size(), "%.3f", sessionDurationS(s));
+  out << "# duration: " << duration.data() << " s of the loop's clock (cycles / rate)\n";
   out << "# device " << commentText(s.device_kind) << " (" << commentText(s.device_name)
       << "), profile " << commentText(s.profile_name) << ", mode " << commentText(s.mode) << ", "
       << s.rate_hz << " Hz, HybridArm " << commentText(s.software_version) << "\n";

@@ -132,6 +132,7 @@ void writeMetadata(const Writer& w, hid_t root, SessionReview& review, const Ses
   attr(w, root, "samples_written", s.samples_written);
   attr(w, root, "samples_dropped", s.samples_dropped);
   attr(w, root, "samples_lost", s.samples_lost);
+  attr(w, root, "duration_s", sessionDurationS(s));
   attr(w, root, "device_kind", s.device_kind);
   attr(w, root, "device_name", s.device_name);
   attr(w, root, "profile_name", s.profile_name);

@@ -72,6 +72,11 @@ std::optional<EventKind> parseEventKind(std::string_view text) noexcept {
 }
 std::optional<Actor> parseActor(std::string_view text) noexcept { return parseName(kActors, text); }
 
+double sessionDurationS(const SessionSummary& s) noexcept {
+  if (!(s.rate_hz > 0.0)) return 0.0;
+  return static_cast<double>(s.samples_written + s.samples_dropped + s.samples_lost) / s.rate_hz;
+}
+
 BucketGrid BucketGrid::spanning(std::int64_t first_ns, std::int64_t last_ns,
                                 std::size_t buckets) noexcept {
   return {first_ns, (static_cast<double>(last_ns - first_ns) + 1.0) / static_cast<double>(buckets),

@@ -112,6 +112,12 @@ struct SessionSummary {
   }
 };
 
+/// The session's own duration [s]: its cycles (one sample each, written, dropped or lost) times
+/// the control period 1 / rate_hz. The loop's clock, never the wall clock: a session on the
+/// simulation clock runs its 7 s in a fraction of a second of wall time (#17). 0 without a rate.
+/// The one definition the review list and summary, `sessions list` and the exports show.
+[[nodiscard]] double sessionDurationS(const SessionSummary& s) noexcept;
+
 struct SessionDetails {
   SessionSummary summary;
   std::string profile_json;

@@ -64,5 +64,23 @@ TEST(SessionEvents, ARefusalSaysWhatDidNotHappenAndWhyInPlainWords) {
                              std::string(clinicianMessage(FaultCode::kEmergencyStop)));
 }
 
+// #17: a session's duration is its own time, cycles over the rate, whatever the wall clock did:
+// 7000 written + 4 dropped + 1 lost at 1 kHz = 7005 cycles = 7.005 s, although it ended 0.2 s of
+// wall time after it started (the simulation clock).
+TEST(SessionDuration, IsTheSessionsCyclesTimesItsPeriodNotTheWallClock) {
+  SessionSummary s;
+  s.started_unix_ns = 1'000'000'000;
+  s.ended_unix_ns = 1'200'000'000;
+  s.rate_hz = 1000.0;
+  s.samples_written = 7000;
+  s.samples_dropped = 4;
+  s.samples_lost = 1;
+  EXPECT_DOUBLE_EQ(sessionDurationS(s), 7.005);
+  s.rate_hz = 250.0;
+  EXPECT_DOUBLE_EQ(sessionDurationS(s), 28.02);
+  s.rate_hz = 0.0;  // a record without its rate says nothing rather than a wrong figure
+  EXPECT_EQ(sessionDurationS(s), 0.0);
+}
+
 }  // namespace
 }  // namespace hybridarm::core
