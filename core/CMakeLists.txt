@@ -18,6 +18,7 @@ add_library(hybridarm_core STATIC
   analysis/imposed_motion.cpp
   analysis/reproduction.cpp
   analysis/sweep.cpp
+  analysis/summary_figures.cpp
 )
 add_library(hybridarm::core ALIAS hybridarm_core)
 target_include_directories(hybridarm_core PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -291,17 +291,19 @@ void ReviewPanel::showSummary(const ReviewSummary& s) {
     for (QLabel* f : figures_) f->clear();
     return;
   }
-  const QString during =
-      s.driven_samples > 0 && s.driven_samples < s.samples ? tr(" while driving") : QString();
+  // The decimals `hybridarm-cli run` and `sessions show` print, so that the figures read alike.
   figures_[0]->setText(tr("%1 s").arg(number(s.duration_s, 1)));
-  figures_[1]->setText(tr("%1° – %2° (%3°)%4")
-                           .arg(number(s.q_min_deg, 1), number(s.q_max_deg, 1),
-                                number(s.q_max_deg - s.q_min_deg, 1), during));
+  figures_[1]->setText(tr("%1° – %2° (%3°)")
+                           .arg(number(s.q_min_deg, 2), number(s.q_max_deg, 2),
+                                number(s.q_max_deg - s.q_min_deg, 2)));
   figures_[2]->setText(tr("peak %1 N·m, RMS %2 N·m (%3)")
-                           .arg(number(s.peak_qh_nm, 2), number(s.rms_qh_nm, 2),
+                           .arg(number(s.peak_qh_nm, 3), number(s.rms_qh_nm, 3),
                                 s.qh_is_truth ? tr("simulated") : tr("estimated")));
-  figures_[3]->setText(tr("%1 N·m").arg(number(s.peak_qm_nm, 3)));
-  figures_[4]->setText(tr("%1 % of |Qp| + |Qe|").arg(number(100.0 * s.pneumatic_share, 0)));
+  figures_[3]->setText(tr("%1 N·m").arg(number(s.peak_qm_nm, 4)));
+  figures_[4]->setText(
+      s.driven_samples > 0
+          ? tr("%1 % of the joint torque").arg(number(100.0 * s.pneumatic_share, 1))
+          : tr("not driven"));
   figures_[5]->setText(
       s.faults == 0 ? tr("none")
                     : tr("%1, of which e-stops pressed: %2").arg(s.faults).arg(s.emergency_stops));

@@ -10,9 +10,11 @@
 
 #include "app/cli/cli_support.h"
 #include "app/common/profile_option.h"
+#include "core/model/units.h"
 #include "core/store/csv_export.h"
 #include "core/store/file_permissions.h"
 #include "core/store/hdf5_export.h"
+#include "core/store/session_figures.h"
 #include "core/store/session_review.h"
 
 namespace hybridarm::app {
@@ -177,6 +179,31 @@ void printEventsAndChanges(core::SessionReview& review, std::int64_t id) {
   }
 }
 
+// The summary figures (core/store/session_figures.h), in the lines and decimals `run` prints
+// them, so that a session reads the same from its run, from here and in the review (#17).
+void printFigures(core::SessionReview& review, std::int64_t id) {
+  const core::StoredSessionFigures stored = core::computeSessionFigures(review, id);
+  const core::SummaryFigures& f = stored.figures;
+  std::printf("figures (%s; docs/control.md \"Summary figures\")\n",
+              stored.joint.empty() ? "no joint" : stored.joint.c_str());
+  std::printf("  duration: %.3f s of session time\n", stored.duration_s);
+  if (f.samples == 0) return;
+  std::printf("  range reached: %.2f .. %.2f deg\n", core::radToDeg(f.q_min_rad),
+              core::radToDeg(f.q_max_rad));
+  std::printf("  interaction torque Qh%s: peak %.3f N m, RMS %.3f N m\n",
+              f.qh_from_truth ? " (simulated)" : " (estimated)", f.peak_qh_nm, f.rms_qh_nm);
+  if (f.driven_samples > 0) {
+    std::printf(
+        "  joint torque RMS: pneumatic Qp %.3f N m, electric Qe %.3f N m; pneumatic share %.1f "
+        "%%\n",
+        f.rms_qp_nm, f.rms_qe_nm, 100.0 * f.pneumatic_share);
+  }
+  std::printf("  motor torque Qm: peak %.4f N m, RMS %.4f N m\n", f.peak_motor_torque_nm,
+              f.rms_motor_torque_nm);
+  std::printf("  faults %d%s%s\n", stored.faults,
+              stored.first_fault.empty() ? "" : ", first: ", stored.first_fault.c_str());
+}
+
 int showSession(const QStringList& args) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
@@ -219,6 +246,7 @@ int showSession(const QStringList& args) {
     std::printf("  %-28s %-8s %s  %s\n", c.name.c_str(), c.unit.c_str(),
                 std::string(core::dtypeName(c.type)).c_str(), c.description.c_str());
   }
+  printFigures(*review, id);
   printEventsAndChanges(*review, id);
   const auto boxes = review->blackBoxes(id);
   if (!boxes.empty()) std::printf("black boxes: %zu (with the fault events)\n", boxes.size());

@@ -7,60 +7,61 @@
 
 namespace hybridarm::core {
 
+SummarySample ControlFiguresAccumulator::summarySample(const TelemetrySample& s,
+                                                       std::size_t joint) noexcept {
+  const JointControllerOutputs& out = s.outputs.joints[joint];
+  SummarySample x;
+  x.q_rad = s.sensors.joints[joint].q_rad;
+  x.qh_from_truth = s.sensors.truth_valid;
+  x.qh_nm =
+      s.sensors.truth_valid ? s.sensors.truth[joint].interaction_torque_nm : out.qh_estimate_nm;
+  x.motor_torque_nm = s.command.joints[joint].motor_torque_nm;
+  x.qp_nm = out.qp_nm;
+  x.qe_nm = out.qe_nm;
+  x.driven =
+      s.command.joints[joint].enable && s.outputs.supervisor_state == SupervisorState::kRunning;
+  return x;
+}
+
 void ControlFiguresAccumulator::add(const TelemetrySample& s) noexcept {
   if (joint_ >= s.sensors.joint_count) return;
-  const JointSensors& sensor = s.sensors.joints[joint_];
-  const JointControllerOutputs& out = s.outputs.joints[joint_];
-  const double q = sensor.q_rad;
-  if (f_.samples == 0) {
-    f_.q_min_rad = q;
-    f_.q_max_rad = q;
-  }
-  ++f_.samples;
-  f_.q_min_rad = std::min(f_.q_min_rad, q);
-  f_.q_max_rad = std::max(f_.q_max_rad, q);
-  const double qh =
-      s.sensors.truth_valid ? s.sensors.truth[joint_].interaction_torque_nm : out.qh_estimate_nm;
-  f_.qh_from_truth = f_.qh_from_truth && s.sensors.truth_valid;
-  f_.peak_qh_nm = std::max(f_.peak_qh_nm, std::abs(qh));
-  sum_qh2_ += qh * qh;
-  if (q >= free_min_rad_ && q <= free_max_rad_) {
+  const SummarySample x = summarySample(s, joint_);
+  summary_.add(x);
+  if (x.q_rad >= free_min_rad_ && x.q_rad <= free_max_rad_) {
     ++f_.free_samples;
-    f_.peak_qh_free_nm = std::max(f_.peak_qh_free_nm, std::abs(qh));
-    sum_qh2_free_ += qh * qh;
+    f_.peak_qh_free_nm = std::max(f_.peak_qh_free_nm, std::abs(x.qh_nm));
+    sum_qh2_free_ += x.qh_nm * x.qh_nm;
   }
-  const double qm = s.command.joints[joint_].motor_torque_nm;
-  f_.peak_motor_torque_nm = std::max(f_.peak_motor_torque_nm, std::abs(qm));
-  sum_qm2_ += qm * qm;
-  if (s.command.joints[joint_].enable && s.outputs.supervisor_state == SupervisorState::kRunning) {
-    ++f_.driven_samples;
-    if (out.phase ==
-        static_cast<std::uint32_t>(ControllerPhase::kFollowing)) {  // not ramp or approach
-      ++f_.following_samples;
-      const double err = q - out.target_q_rad;
-      f_.peak_tracking_error_rad = std::max(f_.peak_tracking_error_rad, std::abs(err));
-      sum_err2_ += err * err;
-    }
-    const double total = out.qp_nm + out.qe_nm;
-    sum_qp2_ += out.qp_nm * out.qp_nm;
-    sum_qe2_ += out.qe_nm * out.qe_nm;
-    sum_qp_q_ += out.qp_nm * total;
-    sum_q2_ += total * total;
+  const JointControllerOutputs& out = s.outputs.joints[joint_];
+  // Tracking is measured while following the trajectory, not in its ramp or approach.
+  if (x.driven && out.phase == static_cast<std::uint32_t>(ControllerPhase::kFollowing)) {
+    ++f_.following_samples;
+    const double err = x.q_rad - out.target_q_rad;
+    f_.peak_tracking_error_rad = std::max(f_.peak_tracking_error_rad, std::abs(err));
+    sum_err2_ += err * err;
   }
 }
 
 ControlFigures ControlFiguresAccumulator::figures() const noexcept {
   ControlFigures f = f_;
+  const SummaryFigures sf = summary_.figures();
   const auto rms = [](double sum, std::uint64_t n) {
     return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
   };
-  f.rms_qh_nm = rms(sum_qh2_, f.samples);
+  f.samples = sf.samples;
+  f.driven_samples = sf.driven_samples;
+  f.qh_from_truth = sf.qh_from_truth;
+  f.peak_qh_nm = sf.peak_qh_nm;
+  f.rms_qh_nm = sf.rms_qh_nm;
   f.rms_qh_free_nm = rms(sum_qh2_free_, f.free_samples);
-  f.rms_motor_torque_nm = rms(sum_qm2_, f.samples);
   f.rms_tracking_error_rad = rms(sum_err2_, f.following_samples);
-  f.rms_qp_nm = rms(sum_qp2_, f.driven_samples);
-  f.rms_qe_nm = rms(sum_qe2_, f.driven_samples);
-  f.pneumatic_share = sum_q2_ > 0.0 ? sum_qp_q_ / sum_q2_ : 0.0;
+  f.peak_motor_torque_nm = sf.peak_motor_torque_nm;
+  f.rms_motor_torque_nm = sf.rms_motor_torque_nm;
+  f.rms_qp_nm = sf.rms_qp_nm;
+  f.rms_qe_nm = sf.rms_qe_nm;
+  f.pneumatic_share = sf.pneumatic_share;
+  f.q_min_rad = sf.q_min_rad;
+  f.q_max_rad = sf.q_max_rad;
   return f;
 }
 

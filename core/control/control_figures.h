@@ -1,12 +1,15 @@
 #pragma once
 /// The figures of a controlled run, accumulated from telemetry samples: interaction torque Qh,
 /// tracking error, motor torque and the pneumatic drive's share. The same numbers are printed by
-/// `hybridarm-cli run` and asserted by the acceptance tests. Units: N m, rad. Not real-time (the
-/// consumer side); add() allocates nothing.
+/// `hybridarm-cli run` and asserted by the acceptance tests; the summary figures among them
+/// (range, Qh, motor torque, the drives' torques and share) are SummaryFiguresAccumulator's, the
+/// one definition the review and `sessions show` use too (#17). Units: N m, rad. Not real-time
+/// (the consumer side); add() allocates nothing.
 
 #include <cstddef>
 #include <cstdint>
 
+#include "core/analysis/summary_figures.h"
 #include "core/rt/telemetry_sample.h"
 
 namespace hybridarm::core {
@@ -27,10 +30,7 @@ struct ControlFigures {
   double rms_motor_torque_nm = 0.0;
   double rms_qp_nm = 0.0;  ///< Qp on the measurements while driven
   double rms_qe_nm = 0.0;
-  /// <Qp, Q> / <Q, Q> over the driven samples, Q = Qp + Qe: the share of the joint torque's mean
-  /// square the pneumatic drive carries; with the electric share it sums to 1 (either may be
-  /// negative when the drives oppose each other).
-  double pneumatic_share = 0.0;
+  double pneumatic_share = 0.0;  ///< SummaryFigures::pneumatic_share
   double q_min_rad = 0.0;
   double q_max_rad = 0.0;
 };
@@ -47,19 +47,18 @@ class ControlFiguresAccumulator {
   void add(const TelemetrySample& s) noexcept;
   [[nodiscard]] ControlFigures figures() const noexcept;
 
+  /// What the summary figures see of sample `s` at `joint` (< s.sensors.joint_count).
+  [[nodiscard]] static SummarySample summarySample(const TelemetrySample& s,
+                                                   std::size_t joint) noexcept;
+
  private:
   std::size_t joint_;
   double free_min_rad_;
   double free_max_rad_;
   ControlFigures f_;
-  double sum_qh2_ = 0.0;
+  SummaryFiguresAccumulator summary_;
   double sum_qh2_free_ = 0.0;
   double sum_err2_ = 0.0;
-  double sum_qm2_ = 0.0;
-  double sum_qp2_ = 0.0;
-  double sum_qe2_ = 0.0;
-  double sum_qp_q_ = 0.0;
-  double sum_q2_ = 0.0;
 };
 
 }  // namespace hybridarm::core

@@ -29,6 +29,7 @@ add_library(hybridarm_store STATIC
   csv_export.cpp
   file_permissions.cpp
   session_recording.cpp
+  session_figures.cpp
 )
 add_library(hybridarm::store ALIAS hybridarm_store)
 target_link_libraries(hybridarm_store

@@ -26,8 +26,12 @@ hybridarm_add_qt_test(NAME ui_parameters_panel_test SOURCES parameters_panel_tes
 hybridarm_add_qt_test(NAME ui_therapist_session_test
   SOURCES therapist_session_test.cpp session_driver.cpp stored_session.cpp LIBS hybridarm_gui)
 
-# #17: every pixel column of the review plot is the min..max of its samples.
-hybridarm_add_qt_test(NAME ui_review_plot_test SOURCES review_plot_test.cpp LIBS hybridarm_gui)
+# #17: every pixel column of the review plot is the min..max of its samples; the review, the list
+# and the CLI show one duration and the same figures for a session.
+hybridarm_add_qt_test(NAME ui_review_test SOURCES review_test.cpp
+  LIBS hybridarm_gui hybridarm_test_support)
+target_compile_definitions(ui_review_test PRIVATE HYBRIDARM_CLI="$<TARGET_FILE:hybridarm-cli>")
+add_dependencies(ui_review_test hybridarm-cli)
 
 hybridarm_add_qt_test(NAME ui_quick_start_test SOURCES quick_start_test.cpp session_driver.cpp
   LIBS hybridarm_gui)

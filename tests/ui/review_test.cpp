@@ -6,6 +6,7 @@
 // read back from the graph and placed in columns by the axis (as the screen shows them); the raw
 // samples come from the bit-exact load, not from the decimation under test.
 #include <QDir>
+#include <QRegularExpression>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -22,18 +23,22 @@
 #include "core/session/therapy_session.h"
 #include "core/store/session_review.h"
 #include "core/store/session_store.h"
+#include "tests/support/run_process.h"
 #include "ui/review_panel.h"
 #include "ui/review_plot.h"
 #include "ui/session_database.h"
+#include "ui/session_list_model.h"
 
 namespace hybridarm::ui {
 
-class ReviewPlotTest : public QObject {
+class ReviewTest : public QObject {
   Q_OBJECT
 
  private slots:
   void initTestCase();
   void everyPixelColumnIsTheMinAndMaxOfItsSamples();
+  void theListTheSummaryAndTheCliShowTheSessionsOwnDuration();
+  void theCliRunSessionsShowAndTheReviewPrintTheSameFigures();
 
  private:
   QTemporaryDir dir_;
@@ -135,14 +140,14 @@ QString compareColumns(const std::map<int, Extent>& raw, const std::map<int, Ext
 
 }  // namespace
 
-void ReviewPlotTest::initTestCase() {
+void ReviewTest::initTestCase() {
   QVERIFY(dir_.isValid());
   db_path_ = dir_.filePath(QStringLiteral("chirp.sqlite"));
   session_id_ = recordChirp(db_path_.toStdString());
   QVERIFY(session_id_ > 0);
 }
 
-void ReviewPlotTest::everyPixelColumnIsTheMinAndMaxOfItsSamples() {
+void ReviewTest::everyPixelColumnIsTheMinAndMaxOfItsSamples() {
   SessionDatabase database(db_path_.toStdString());
   QVERIFY2(database.available(), qPrintable(database.error()));
   const std::vector<std::string> names{kAngle};
@@ -192,7 +197,94 @@ void ReviewPlotTest::everyPixelColumnIsTheMinAndMaxOfItsSamples() {
   QVERIFY(panel.grab().save(artifacts + QStringLiteral("/review-plot-chirp.png")));
 }
 
+// #17: the review list showed 0:00 for sessions on the simulation clock (it took the wall clock's
+// start and end, a fraction of a second apart), the summary 7.0 s. All now show
+// core::sessionDurationS: cycles over the rate.
+void ReviewTest::theListTheSummaryAndTheCliShowTheSessionsOwnDuration() {
+  SessionDatabase database(db_path_.toStdString());
+  QVERIFY2(database.available(), qPrintable(database.error()));
+  const core::SessionSummary stored = database.review()->session(session_id_).summary;
+  const double duration_s = core::sessionDurationS(stored);
+  QVERIFY2(duration_s >= 7.0 && duration_s < 7.5, qPrintable(QString::number(duration_s)));
+  QVERIFY(*stored.ended_unix_ns - stored.started_unix_ns < 7'000'000'000);  // faster than time
+
+  ReviewPanel panel(database);
+  QVERIFY(panel.openSession(session_id_));
+  QSignalSpy ready(&panel, &ReviewPanel::summaryReady);
+  QVERIFY(ready.wait(20000));
+  QCOMPARE(panel.summary()->duration_s, duration_s);
+  const QString summary_line = panel.summaryText().section(QLatin1Char('\n'), 0, 0);
+  QCOMPARE(summary_line, QStringLiteral("%1 s").arg(QLocale().toString(duration_s, 'f', 1)));
+  const int row = panel.model()->rowOf(session_id_);
+  QCOMPARE(panel.model()->index(row, SessionListModel::kDuration).data().toString(),
+           QStringLiteral("0:07"));
+
+  const auto list =
+      test::runProcess({HYBRIDARM_CLI, "sessions", "list", "--db", db_path_.toStdString()});
+  QVERIFY2(list.exit_code == 0, list.err.c_str());
+  QVERIFY2(list.out.find("00:00:07") != std::string::npos, list.out.c_str());
+}
+
+namespace {
+
+/// The captures of `pattern` in `text`, or an empty list.
+QStringList figuresIn(const QString& text, const QString& pattern) {
+  const QRegularExpressionMatch m = QRegularExpression(pattern).match(text);
+  return m.hasMatch() ? m.capturedTexts().mid(1) : QStringList{};
+}
+
+}  // namespace
+
+// #17: for the same session, `hybridarm-cli run` printed a pneumatic share of 89 % and the review
+// 78 % (an RMS share against sum |Qp| / (sum |Qp| + sum |Qe|)). Each figure has one definition
+// now (core/analysis/summary_figures.h): the run's output, `sessions show` and the review's
+// summary print the same numbers for the session the run recorded.
+void ReviewTest::theCliRunSessionsShowAndTheReviewPrintTheSameFigures() {
+  const std::string db = dir_.filePath(QStringLiteral("cli.sqlite")).toStdString();
+  const auto run = test::runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "7",
+                                     "--velocity-limit", "6.5", "--db", db});
+  QVERIFY2(run.exit_code == 0, run.err.c_str());
+  const auto show = test::runProcess({HYBRIDARM_CLI, "sessions", "show", "1", "--db", db});
+  QVERIFY2(show.exit_code == 0, show.err.c_str());
+
+  SessionDatabase database(db);
+  QVERIFY2(database.available(), qPrintable(database.error()));
+  ReviewPanel panel(database);
+  QSignalSpy ready(&panel, &ReviewPanel::summaryReady);
+  QVERIFY(panel.openSession(1));
+  QVERIFY(ready.wait(20000));
+  const QStringList review = panel.summaryText().split(QLatin1Char('\n'));
+  QCOMPARE(review.size(), 6);
+
+  const QString n = QStringLiteral("(-?[0-9]+\\.[0-9]+)");
+  struct Figure {
+    const char* what;
+    QString cli;     // in the run's and in sessions show's output
+    QString review;  // in the review's line
+    int line;
+  };
+  const std::vector<Figure> figures{
+      {"range", QStringLiteral("range reached: %1 \\.\\. %1 deg").arg(n),
+       QStringLiteral("^%1° – %1°").arg(n), 1},
+      {"Qh", QStringLiteral("Qh \\(simulated\\): peak %1 N m, RMS %1 N m").arg(n),
+       QStringLiteral("^peak %1 N·m, RMS %1 N·m \\(simulated\\)").arg(n), 2},
+      {"Qm", QStringLiteral("motor torque Qm: peak %1 N m").arg(n),
+       QStringLiteral("^%1 N·m").arg(n), 3},
+      {"pneumatic share", QStringLiteral("pneumatic share %1 %").arg(n),
+       QStringLiteral("^%1 % of the joint torque").arg(n), 4},
+  };
+  const QString run_out = QString::fromStdString(run.out);
+  const QString show_out = QString::fromStdString(show.out);
+  for (const Figure& f : figures) {
+    const QStringList from_run = figuresIn(run_out, f.cli);
+    QVERIFY2(!from_run.isEmpty(), qPrintable(QStringLiteral("%1 in:\n%2").arg(f.what, run_out)));
+    QCOMPARE(figuresIn(show_out, f.cli), from_run);
+    QCOMPARE(figuresIn(review[f.line], f.review), from_run);
+  }
+  QVERIFY2(show_out.contains(QStringLiteral("duration: 7.")), qPrintable(show_out));
+}
+
 }  // namespace hybridarm::ui
 
-QTEST_MAIN(hybridarm::ui::ReviewPlotTest)
-#include "review_plot_test.moc"
+QTEST_MAIN(hybridarm::ui::ReviewTest)
+#include "review_test.moc"

@@ -1,0 +1,50 @@
+#include "core/analysis/summary_figures.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hybridarm::core {
+
+void SummaryFiguresAccumulator::add(const SummarySample& s) noexcept {
+  ++f_.samples;
+  if (std::isfinite(s.q_rad)) {
+    f_.q_min_rad = any_q_ ? std::min(f_.q_min_rad, s.q_rad) : s.q_rad;
+    f_.q_max_rad = any_q_ ? std::max(f_.q_max_rad, s.q_rad) : s.q_rad;
+    any_q_ = true;
+  }
+  f_.qh_from_truth = f_.qh_from_truth && s.qh_from_truth;
+  if (std::isfinite(s.qh_nm)) {
+    ++n_qh_;
+    f_.peak_qh_nm = std::max(f_.peak_qh_nm, std::abs(s.qh_nm));
+    sum_qh2_ += s.qh_nm * s.qh_nm;
+  }
+  if (std::isfinite(s.motor_torque_nm)) {
+    ++n_qm_;
+    f_.peak_motor_torque_nm = std::max(f_.peak_motor_torque_nm, std::abs(s.motor_torque_nm));
+    sum_qm2_ += s.motor_torque_nm * s.motor_torque_nm;
+  }
+  if (!s.driven) return;
+  ++f_.driven_samples;
+  if (!std::isfinite(s.qp_nm) || !std::isfinite(s.qe_nm)) return;
+  ++n_drive_;
+  const double total = s.qp_nm + s.qe_nm;
+  sum_qp2_ += s.qp_nm * s.qp_nm;
+  sum_qe2_ += s.qe_nm * s.qe_nm;
+  sum_qp_q_ += s.qp_nm * total;
+  sum_q2_ += total * total;
+}
+
+SummaryFigures SummaryFiguresAccumulator::figures() const noexcept {
+  SummaryFigures f = f_;
+  const auto rms = [](double sum, std::uint64_t n) {
+    return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+  };
+  f.rms_qh_nm = rms(sum_qh2_, n_qh_);
+  f.rms_motor_torque_nm = rms(sum_qm2_, n_qm_);
+  f.rms_qp_nm = rms(sum_qp2_, n_drive_);
+  f.rms_qe_nm = rms(sum_qe2_, n_drive_);
+  f.pneumatic_share = sum_q2_ > 0.0 ? sum_qp_q_ / sum_q2_ : 0.0;
+  return f;
+}
+
+}  // namespace hybridarm::core
