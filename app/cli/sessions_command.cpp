@@ -25,7 +25,7 @@ constexpr const char* kSessionsUsage =
     "                                   [--mode MODE] [--end-reason REASON] [--open]\n"
     "       hybridarm-cli sessions show ID [--db FILE]\n"
     "       hybridarm-cli sessions export ID --csv FILE [--channels A,B,...] [--events FILE]\n"
-    "                                   [--pseudonymize] [--db FILE]\n"
+    "                                   [--decimate N] [--pseudonymize] [--db FILE]\n"
     "       hybridarm-cli sessions export ID --hdf5 FILE [--channels A,B,...] [--pseudonymize]\n"
     "                                   [--db FILE]\n"
     "Times are UTC. Default database: ";
@@ -270,17 +270,33 @@ bool writeCsvFile(const QString& path, const char* option, Write&& write, std::u
   return true;
 }
 
+/// --decimate N: N >= 1, or 0 when not given.
+std::size_t decimateOption(const QCommandLineParser& parser) {
+  if (!parser.isSet(QStringLiteral("decimate"))) return 0;
+  const QString text = parser.value(QStringLiteral("decimate"));
+  bool ok = false;
+  const qulonglong n = text.toULongLong(&ok);
+  if (!ok || n == 0 || n > 100'000'000)
+    throw UsageError("--decimate: '" + text.toStdString() + "' is not a bucket count 1..1e8");
+  return static_cast<std::size_t>(n);
+}
+
 bool exportCsv(core::SessionReview& review, std::int64_t id, const QCommandLineParser& parser,
                const core::CsvExportOptions& options) {
   const QString csv_path = parser.value(QStringLiteral("csv"));
+  const std::size_t buckets = decimateOption(parser);
   std::uint64_t rows = 0;
   if (!writeCsvFile(
           csv_path, "csv",
-          [&](std::ostream& out) { return core::exportSamplesCsv(review, id, options, out); },
+          [&](std::ostream& out) {
+            return buckets > 0 ? core::exportDecimatedCsv(review, id, options, buckets, out)
+                               : core::exportSamplesCsv(review, id, options, out);
+          },
           rows))
     return false;
-  std::printf("wrote %llu samples of session %lld to %s\n", static_cast<unsigned long long>(rows),
-              static_cast<long long>(id), qPrintable(csv_path));
+  std::printf("wrote %llu %s of session %lld to %s\n", static_cast<unsigned long long>(rows),
+              buckets > 0 ? "buckets" : "samples", static_cast<long long>(id),
+              qPrintable(csv_path));
   if (!parser.isSet(QStringLiteral("events"))) return true;
   const QString events_path = parser.value(QStringLiteral("events"));
   if (!writeCsvFile(
@@ -321,6 +337,10 @@ void addExportOptions(QCommandLineParser& parser) {
   parser.addOption({QStringLiteral("events"),
                     QStringLiteral("With --csv: also write events and parameter changes to FILE."),
                     QStringLiteral("FILE")});
+  parser.addOption({QStringLiteral("decimate"),
+                    QStringLiteral("With --csv: N equal time buckets over the session, each "
+                                   "channel's min and max per bucket (what the review plots)."),
+                    QStringLiteral("N")});
   parser.addOption(
       {QStringLiteral("pseudonymize"),
        QStringLiteral("Leave out names (patient, therapist, authors) and free-text notes.")});
@@ -339,6 +359,9 @@ int exportSession(const QStringList& args) {
   const bool hdf5 = parser.isSet(QStringLiteral("hdf5"));
   if (!csv && !hdf5) throw UsageError("--csv FILE or --hdf5 FILE is required");
   if (parser.isSet(QStringLiteral("events")) && !csv) throw UsageError("--events needs --csv FILE");
+  if (parser.isSet(QStringLiteral("decimate")) && !csv)
+    throw UsageError("--decimate needs --csv FILE");
+  (void)decimateOption(parser);  // a bad count fails before any file is created
   core::CsvExportOptions options;
   options.pseudonymize = parser.isSet(QStringLiteral("pseudonymize"));
   if (parser.isSet(QStringLiteral("channels"))) {

@@ -7,6 +7,7 @@
 #include <bit>
 #include <charconv>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <string_view>
 
@@ -135,34 +136,54 @@ std::string formatUnixNs(std::int64_t unix_ns) {
   return buf.data();
 }
 
+namespace {
+
+// The caller's channels in the caller's order, or every channel; an unknown name is refused
+// before anything is written.
+std::vector<SessionChannel> chosenColumns(SessionReview& review, std::int64_t session_id,
+                                          const CsvExportOptions& options) {
+  std::vector<SessionChannel> columns = review.channels(session_id);
+  if (options.channels.empty()) return columns;
+  std::vector<SessionChannel> chosen;
+  for (const std::string& name : options.channels) {
+    const auto it = std::find_if(columns.begin(), columns.end(),
+                                 [&](const SessionChannel& c) { return c.name == name; });
+    if (it == columns.end()) {
+      throw StoreError(StoreErrorKind::kNotFound, "session " + std::to_string(session_id) +
+                                                      " has no channel '" + name +
+                                                      "'; `sessions show` lists them");
+    }
+    chosen.push_back(*it);
+  }
+  return chosen;
+}
+
+std::vector<std::string> namesOf(const std::vector<SessionChannel>& columns) {
+  std::vector<std::string> names;
+  names.reserve(columns.size());
+  for (const SessionChannel& c : columns) names.push_back(c.name);
+  return names;
+}
+
+void appendDouble(std::string& line, double v) {
+  if (std::isnan(v)) return;  // an empty cell: no sample of the bucket is a number
+  std::array<char, 32> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  line.append(buf.data(), r.ptr);
+}
+
+}  // namespace
+
 std::uint64_t exportSamplesCsv(SessionReview& review, std::int64_t session_id,
                                const CsvExportOptions& options, std::ostream& out) {
   const SessionDetails details = review.session(session_id);
-  std::vector<SessionChannel> columns = review.channels(session_id);
-  if (!options.channels.empty()) {
-    // The caller's order; an unknown name is refused before anything is written.
-    std::vector<SessionChannel> chosen;
-    for (const std::string& name : options.channels) {
-      const auto it = std::find_if(columns.begin(), columns.end(),
-                                   [&](const SessionChannel& c) { return c.name == name; });
-      if (it == columns.end()) {
-        throw StoreError(StoreErrorKind::kNotFound, "session " + std::to_string(session_id) +
-                                                        " has no channel '" + name +
-                                                        "'; `sessions show` lists them");
-      }
-      chosen.push_back(*it);
-    }
-    columns = std::move(chosen);
-  }
+  const std::vector<SessionChannel> columns = chosenColumns(review, session_id, options);
   writeComments(review, details, options, out);
   std::string line = "t [s]";
   for (const SessionChannel& c : columns) line += "," + csvField(c.name + " [" + c.unit + "]");
   out << line << "\n";
   std::uint64_t rows = 0;
-  std::vector<std::string> names;
-  names.reserve(columns.size());
-  for (const SessionChannel& c : columns) names.push_back(c.name);
-  review.forEachChunk(session_id, names, options.range, [&](const RawSeries& piece) {
+  review.forEachChunk(session_id, namesOf(columns), options.range, [&](const RawSeries& piece) {
     for (std::size_t i = 0; i < piece.t_ns.size(); ++i) {
       line = formatSeconds(piece.t_ns[i]);
       for (const ChannelSeries& ch : piece.channels) {
@@ -175,6 +196,40 @@ std::uint64_t exportSamplesCsv(SessionReview& review, std::int64_t session_id,
     rows += piece.t_ns.size();
   });
   return rows;
+}
+
+std::uint64_t exportDecimatedCsv(SessionReview& review, std::int64_t session_id,
+                                 const CsvExportOptions& options, std::size_t buckets,
+                                 std::ostream& out) {
+  const SessionDetails details = review.session(session_id);
+  const std::vector<SessionChannel> columns = chosenColumns(review, session_id, options);
+  const auto series = review.loadDecimated(session_id, namesOf(columns), options.range, buckets);
+  writeComments(review, details, options, out);
+  out << "# decimated: " << buckets
+      << " equal buckets of loop time, each channel's min and max over the bucket's samples\n";
+  std::string line = "bucket_start [s],bucket_end [s],samples [-]";
+  for (const SessionChannel& c : columns) {
+    line += "," + csvField(c.name + " min [" + c.unit + "]");
+    line += "," + csvField(c.name + " max [" + c.unit + "]");
+  }
+  out << line << "\n";
+  if (series.empty() || series.front().count.empty()) return 0;
+  const DecimatedSeries& first = series.front();
+  const BucketGrid grid{first.from_ns, first.bucket_ns, first.count.size()};
+  for (std::size_t b = 0; b < grid.count; ++b) {
+    const std::int64_t end = b + 1 < grid.count ? grid.firstNs(b + 1) - 1 : grid.lastNs();
+    line = formatSeconds(grid.firstNs(b)) + "," + formatSeconds(end) + "," +
+           std::to_string(first.count[b]);
+    for (const DecimatedSeries& d : series) {
+      line += ',';
+      appendDouble(line, d.min[b]);
+      line += ',';
+      appendDouble(line, d.max[b]);
+    }
+    line += '\n';
+    out << line;
+  }
+  return grid.count;
 }
 
 std::uint64_t exportEventsCsv(SessionReview& review, std::int64_t session_id,

@@ -31,6 +31,16 @@ struct CsvExportOptions {
 std::uint64_t exportSamplesCsv(SessionReview& review, std::int64_t session_id,
                                const CsvExportOptions& options, std::ostream& out);
 
+/// Writes `buckets` (>= 1) equal time buckets over the session's samples in options.range:
+/// the '#' lines, then "bucket_start [s],bucket_end [s],samples [-]" and each channel's
+/// "<name> min [unit]" and "<name> max [unit]", one row per bucket, its first and last ns as
+/// seconds (loop time, nine decimals) and the min/max of its samples (empty where none is a
+/// number). SessionReview::loadDecimated, the API the review plot draws from (#17). Returns the
+/// number of rows. Throws kInvalidArgument for 0 buckets.
+std::uint64_t exportDecimatedCsv(SessionReview& review, std::int64_t session_id,
+                                 const CsvExportOptions& options, std::size_t buckets,
+                                 std::ostream& out);
+
 /// Writes the events and parameter changes; returns the number of rows.
 std::uint64_t exportEventsCsv(SessionReview& review, std::int64_t session_id,
                               const CsvExportOptions& options, std::ostream& out);

@@ -93,4 +93,12 @@ std::size_t BucketGrid::indexOf(std::int64_t t_ns) const noexcept {
                   static_cast<std::size_t>(static_cast<double>(t_ns - from_ns) / bucket_ns));
 }
 
+std::int64_t BucketGrid::firstNs(std::size_t b) const noexcept {
+  // Computed, then corrected by the division indexOf() does, so that both agree to the ns.
+  auto t = from_ns + static_cast<std::int64_t>(std::ceil(static_cast<double>(b) * bucket_ns));
+  while (t > from_ns && indexOf(t - 1) >= b && indexOf(t - 1) < count) --t;
+  while (indexOf(t) < b) ++t;
+  return t;
+}
+
 }  // namespace hybridarm::core

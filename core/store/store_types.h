@@ -159,6 +159,8 @@ struct BucketGrid {
   [[nodiscard]] std::int64_t lastNs() const noexcept;
   /// The bucket that holds `t_ns`, or `count` when it lies outside the grid.
   [[nodiscard]] std::size_t indexOf(std::int64_t t_ns) const noexcept;
+  /// The first time in bucket b < count (indexOf() of it is b, of the time before it is not).
+  [[nodiscard]] std::int64_t firstNs(std::size_t b) const noexcept;
   friend bool operator==(const BucketGrid&, const BucketGrid&) = default;
 };
 

@@ -117,6 +117,74 @@ TEST_F(CsvExportTest, ValuesReadBackToTheSameBits) {
   EXPECT_THROW((void)exportSamples(options), StoreError);
 }
 
+// "s.nnnnnnnnn" (formatSeconds) back to ns, exactly.
+std::int64_t nsOf(std::string cell) {
+  cell.erase(cell.find('.'), 1);
+  return std::stoll(cell);
+}
+
+// #17: `sessions export --decimate N` is the review plot's API (loadDecimated); every bucket's
+// min and max must be those of the raw samples between its start and its end, the buckets must
+// tile the session's samples, and a bucket without a number leaves its cells empty.
+TEST_F(CsvExportTest, DecimatedRowsAreTheMinAndMaxOfTheRawSamplesInEachBucket) {
+  CsvExportOptions options;
+  options.channels = {"J2.Qe", "J2.q"};
+  const RawSeries raw = review_->loadRaw(id_, options.channels);
+  for (const std::size_t buckets : {1UL, 7UL, 256UL, 5000UL}) {
+    std::ostringstream out;
+    ASSERT_EQ(exportDecimatedCsv(*review_, id_, options, buckets, out), buckets);
+    const auto lines = dataLines(out.str());
+    ASSERT_EQ(lines.size(), buckets + 1);
+    ASSERT_EQ(lines[0],
+              "bucket_start [s],bucket_end [s],samples [-],J2.Qe min [N m],J2.Qe max [N m],"
+              "J2.q min [rad],J2.q max [rad]");
+    std::int64_t next_start = raw.t_ns.front();
+    std::uint64_t total = 0;
+    for (std::size_t b = 0; b < buckets; ++b) {
+      const auto cells = split(lines[b + 1]);
+      ASSERT_EQ(cells.size(), 7U);
+      const std::int64_t start = nsOf(cells[0]);
+      const std::int64_t end = nsOf(cells[1]);
+      ASSERT_EQ(start, next_start) << buckets << " buckets, bucket " << b;
+      next_start = end + 1;
+      std::uint64_t count = 0;
+      for (std::size_t k = 0; k < 2; ++k) {
+        double lo = std::numeric_limits<double>::infinity();
+        double hi = -lo;
+        bool any = false;
+        count = 0;
+        for (std::size_t i = 0; i < raw.t_ns.size(); ++i) {
+          if (raw.t_ns[i] < start || raw.t_ns[i] > end) continue;
+          ++count;
+          const double v = raw.channels[k].value(i);
+          if (std::isnan(v)) continue;
+          lo = any ? std::min(lo, v) : v;
+          hi = any ? std::max(hi, v) : v;
+          any = true;
+        }
+        const std::string& min_cell = cells[3 + 2 * k];
+        const std::string& max_cell = cells[4 + 2 * k];
+        if (!any) {
+          EXPECT_TRUE(min_cell.empty() && max_cell.empty()) << "bucket " << b;
+          continue;
+        }
+        double min_v = 0.0;
+        double max_v = 0.0;
+        std::from_chars(min_cell.data(), min_cell.data() + min_cell.size(), min_v);
+        std::from_chars(max_cell.data(), max_cell.data() + max_cell.size(), max_v);
+        ASSERT_EQ(min_v, lo) << buckets << " buckets, bucket " << b << ", " << min_cell;
+        ASSERT_EQ(max_v, hi) << buckets << " buckets, bucket " << b << ", " << max_cell;
+      }
+      ASSERT_EQ(std::to_string(count), cells[2]) << buckets << " buckets, bucket " << b;
+      total += count;
+    }
+    EXPECT_EQ(next_start, raw.t_ns.back() + 1) << "the last bucket ends at the last sample";
+    EXPECT_EQ(total, raw.t_ns.size());
+  }
+  std::ostringstream out;
+  EXPECT_THROW((void)exportDecimatedCsv(*review_, id_, options, 0, out), StoreError);
+}
+
 TEST_F(CsvExportTest, PseudonymizeLeavesOutNamesAndNotes) {
   std::ostringstream events;
   exportEventsCsv(*review_, id_, {}, events);

@@ -93,6 +93,31 @@ TEST_F(SessionsCli, ExportsCsvWithUnitsAndPseudonymizes) {
   EXPECT_NE(all.find("controller.gain"), std::string::npos);
 }
 
+// #17: --decimate N from the command line; the min/max per bucket are checked against the raw
+// samples in csv_export_test.cpp. 500 samples 1 ms apart in 5 buckets of (499 ms + 1 ns) / 5 =
+// 99.8 ms: the first holds samples 0..99, from 0 to 99.8 ms.
+TEST_F(SessionsCli, ExportsDecimatedCsvAndRefusesABadBucketCount) {
+  const auto csv = dir_.file("d.csv");
+  auto r = runProcess(cli({"export", std::to_string(id_), "--db", db_.string(), "--csv",
+                           csv.string(), "--channels", "J2.q", "--decimate", "5"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote 5 buckets"), std::string::npos) << r.out;
+  const std::string text = test::fileBytes(csv);
+  EXPECT_NE(text.find("\nbucket_start [s],bucket_end [s],samples [-],J2.q min [rad],J2.q max "
+                      "[rad]\n0.000000000,0.099800000,100,0,"),
+            std::string::npos)
+      << text;
+  for (const char* bad : {"0", "-3", "many"}) {
+    r = runProcess(cli({"export", std::to_string(id_), "--db", db_.string(), "--csv",
+                        dir_.file("bad.csv").string(), "--decimate", bad}));
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+  }
+  r = runProcess(cli({"export", std::to_string(id_), "--db", db_.string(), "--hdf5",
+                      dir_.file("d.h5").string(), "--decimate", "5"}));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--decimate needs --csv"), std::string::npos) << r.err;
+}
+
 // #18: the HDF5 export from the command line; its content is checked in hdf5_export_test.cpp.
 TEST_F(SessionsCli, ExportsHdf5AndCsvTogetherPseudonymized) {
   const auto h5 = dir_.file("s.h5");
