@@ -349,6 +349,7 @@ void ReviewPlot::reloadIfColumnsMoved() {
 }
 
 void ReviewPlot::reload() {
+  reload_timer_.stop();  // this load answers the zoom or resize that started it
   if (review_ == nullptr || session_id_ <= 0 || plot_->graphCount() == 0) {
     plot_->replot();
     return;

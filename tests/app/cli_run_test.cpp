@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include <cstdlib>
 
 #include <cctype>
 #include <cstdio>
@@ -131,7 +133,14 @@ TEST(RunCommand, TheEmulatedCanPathGivesTheSimulationsFigures) {
   const auto sim = run("sim");
   const auto can = run("can-emulated");
   EXPECT_EQ(can["plant"], "can-emulated");
-  EXPECT_EQ(can["cycles"], sim["cycles"]);  // 7 s, then the same stop
+  // 7 s, then the stop, whose ramp takes the motor torque of that moment to zero in steps of
+  // 0.787 N m x 1 ms / 0.2 s = 3.9 mN m: the arm rests at 7 s, held by |Qm| <= ~0.01 N m that
+  // differ with the PDO quantisation, so the ramps may differ by up to 0.01 / 0.0039 = 3 cycles
+  // (#17: since the device arms 40 ms earlier, once its sensors have settled, seed 3 stops in 2
+  // cycles on sim and in 3 on can-emulated).
+  EXPECT_GE(can["cycles"].get<long long>(), 7001);
+  EXPECT_GE(sim["cycles"].get<long long>(), 7001);
+  EXPECT_LE(std::abs(can["cycles"].get<long long>() - sim["cycles"].get<long long>()), 3);
   EXPECT_EQ(can["faults"], 0);
   EXPECT_EQ(can["final_state"], "ready");
   EXPECT_LE(can["rms_tracking_error_deg"].get<double>(), 1.0);

@@ -53,7 +53,7 @@ RunRequest paperSweep(RunMode mode) {
   RunRequest r;
   r.mode = mode;
   // The patient's sweep: 1 s before it, the 5 s sweep, its 1 s fade-out. The controller's own
-  // reference (robot, assist) starts at 0.1 s and has come to rest at 6.1 s.
+  // reference (robot, assist) starts at 0.06 s and has come to rest at 6.06 s.
   r.duration_s = 7.0;
   // The paper's sweep reaches qm * 6 rad/s = 5.76 rad/s (qm = 55 deg), above the supervisor's
   // default 180 deg/s: the session raises the limit explicitly, as a therapist would have to.

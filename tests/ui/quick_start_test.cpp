@@ -16,6 +16,8 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <qcustomplot.h>
+
 #include "app/gui/gui_app.h"
 #include "tests/ui/session_driver.h"
 #include "ui/live_plot_panel.h"
@@ -162,13 +164,11 @@ void QuickStartTest::theQuickStartsSteps() {
   QVERIFY(review->summary()->duration_s > 8.0);
   QVERIFY(review->summary()->q_max_deg - review->summary()->q_min_deg > 20.0);
   QVERIFY(review->summary()->emergency_stops >= 1);
-  // The plot's first load takes its bucket count before the plot is laid out, and draws a few
-  // straight segments (issue #17 fixes it); a zoom in and out, the quick start's advice until
-  // then, reloads it at the plot's width.
-  const int loads = review->reviewPlot()->loads();
-  review->reviewPlot()->setTimeRange(2.0, 6.0);
-  review->reviewPlot()->setTimeRange(0.0, review->summary()->duration_s);
-  QVERIFY(review->reviewPlot()->loads() >= loads + 2);
+  // #17: the plot loads one bucket per pixel column of its laid-out width by itself; the zoom in
+  // and out that the quick start advised until then is not needed.
+  ReviewPlot* plot = review->reviewPlot();
+  QTRY_VERIFY_WITH_TIMEOUT(
+      static_cast<int>(plot->loadedGrid().count) == plot->plot()->axisRect(0)->width(), 5000);
   screenshot(w, kWindowSize, QStringLiteral("quick-start-review.png"));
 
   // 8. Export CSV, pseudonymised: the patient's code, not the name.
