@@ -4,14 +4,17 @@
 #include <QFileInfo>
 #include <QStandardPaths>
 #include <QTimeZone>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
 #include "app/cli/cli_support.h"
 #include "app/common/profile_option.h"
+#include "core/model/units.h"
 #include "core/store/csv_export.h"
 #include "core/store/file_permissions.h"
 #include "core/store/hdf5_export.h"
+#include "core/store/session_figures.h"
 #include "core/store/session_review.h"
 
 namespace hybridarm::app {
@@ -22,7 +25,7 @@ constexpr const char* kSessionsUsage =
     "                                   [--mode MODE] [--end-reason REASON] [--open]\n"
     "       hybridarm-cli sessions show ID [--db FILE]\n"
     "       hybridarm-cli sessions export ID --csv FILE [--channels A,B,...] [--events FILE]\n"
-    "                                   [--pseudonymize] [--db FILE]\n"
+    "                                   [--decimate N] [--pseudonymize] [--db FILE]\n"
     "       hybridarm-cli sessions export ID --hdf5 FILE [--channels A,B,...] [--pseudonymize]\n"
     "                                   [--db FILE]\n"
     "Times are UTC. Default database: ";
@@ -78,7 +81,7 @@ std::string utc(std::int64_t unix_ns) {
 }
 
 std::string duration(const core::SessionSummary& s) {
-  const auto seconds = static_cast<long long>(static_cast<double>(s.samples_written) / s.rate_hz);
+  const auto seconds = std::llround(core::sessionDurationS(s));
   char buf[32];
   std::snprintf(buf, sizeof buf, "%02lld:%02lld:%02lld", seconds / 3600, seconds / 60 % 60,
                 seconds % 60);
@@ -176,6 +179,31 @@ void printEventsAndChanges(core::SessionReview& review, std::int64_t id) {
   }
 }
 
+// The summary figures (core/store/session_figures.h), in the lines and decimals `run` prints
+// them, so that a session reads the same from its run, from here and in the review (#17).
+void printFigures(core::SessionReview& review, std::int64_t id) {
+  const core::StoredSessionFigures stored = core::computeSessionFigures(review, id);
+  const core::SummaryFigures& f = stored.figures;
+  std::printf("figures (%s; docs/control.md \"Summary figures\")\n",
+              stored.joint.empty() ? "no joint" : stored.joint.c_str());
+  std::printf("  duration: %.3f s of session time\n", stored.duration_s);
+  if (f.samples == 0) return;
+  std::printf("  range reached: %.2f .. %.2f deg\n", core::radToDeg(f.q_min_rad),
+              core::radToDeg(f.q_max_rad));
+  std::printf("  interaction torque Qh%s: peak %.3f N m, RMS %.3f N m\n",
+              f.qh_from_truth ? " (simulated)" : " (estimated)", f.peak_qh_nm, f.rms_qh_nm);
+  if (f.driven_samples > 0) {
+    std::printf(
+        "  joint torque RMS: pneumatic Qp %.3f N m, electric Qe %.3f N m; pneumatic share %.1f "
+        "%%\n",
+        f.rms_qp_nm, f.rms_qe_nm, 100.0 * f.pneumatic_share);
+  }
+  std::printf("  motor torque Qm: peak %.4f N m, RMS %.4f N m\n", f.peak_motor_torque_nm,
+              f.rms_motor_torque_nm);
+  std::printf("  faults %d%s%s\n", stored.faults,
+              stored.first_fault.empty() ? "" : ", first: ", stored.first_fault.c_str());
+}
+
 int showSession(const QStringList& args) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
@@ -218,6 +246,7 @@ int showSession(const QStringList& args) {
     std::printf("  %-28s %-8s %s  %s\n", c.name.c_str(), c.unit.c_str(),
                 std::string(core::dtypeName(c.type)).c_str(), c.description.c_str());
   }
+  printFigures(*review, id);
   printEventsAndChanges(*review, id);
   const auto boxes = review->blackBoxes(id);
   if (!boxes.empty()) std::printf("black boxes: %zu (with the fault events)\n", boxes.size());
@@ -241,17 +270,33 @@ bool writeCsvFile(const QString& path, const char* option, Write&& write, std::u
   return true;
 }
 
+/// --decimate N: N >= 1, or 0 when not given.
+std::size_t decimateOption(const QCommandLineParser& parser) {
+  if (!parser.isSet(QStringLiteral("decimate"))) return 0;
+  const QString text = parser.value(QStringLiteral("decimate"));
+  bool ok = false;
+  const qulonglong n = text.toULongLong(&ok);
+  if (!ok || n == 0 || n > 100'000'000)
+    throw UsageError("--decimate: '" + text.toStdString() + "' is not a bucket count 1..1e8");
+  return static_cast<std::size_t>(n);
+}
+
 bool exportCsv(core::SessionReview& review, std::int64_t id, const QCommandLineParser& parser,
                const core::CsvExportOptions& options) {
   const QString csv_path = parser.value(QStringLiteral("csv"));
+  const std::size_t buckets = decimateOption(parser);
   std::uint64_t rows = 0;
   if (!writeCsvFile(
           csv_path, "csv",
-          [&](std::ostream& out) { return core::exportSamplesCsv(review, id, options, out); },
+          [&](std::ostream& out) {
+            return buckets > 0 ? core::exportDecimatedCsv(review, id, options, buckets, out)
+                               : core::exportSamplesCsv(review, id, options, out);
+          },
           rows))
     return false;
-  std::printf("wrote %llu samples of session %lld to %s\n", static_cast<unsigned long long>(rows),
-              static_cast<long long>(id), qPrintable(csv_path));
+  std::printf("wrote %llu %s of session %lld to %s\n", static_cast<unsigned long long>(rows),
+              buckets > 0 ? "buckets" : "samples", static_cast<long long>(id),
+              qPrintable(csv_path));
   if (!parser.isSet(QStringLiteral("events"))) return true;
   const QString events_path = parser.value(QStringLiteral("events"));
   if (!writeCsvFile(
@@ -292,6 +337,10 @@ void addExportOptions(QCommandLineParser& parser) {
   parser.addOption({QStringLiteral("events"),
                     QStringLiteral("With --csv: also write events and parameter changes to FILE."),
                     QStringLiteral("FILE")});
+  parser.addOption({QStringLiteral("decimate"),
+                    QStringLiteral("With --csv: N equal time buckets over the session, each "
+                                   "channel's min and max per bucket (what the review plots)."),
+                    QStringLiteral("N")});
   parser.addOption(
       {QStringLiteral("pseudonymize"),
        QStringLiteral("Leave out names (patient, therapist, authors) and free-text notes.")});
@@ -310,6 +359,9 @@ int exportSession(const QStringList& args) {
   const bool hdf5 = parser.isSet(QStringLiteral("hdf5"));
   if (!csv && !hdf5) throw UsageError("--csv FILE or --hdf5 FILE is required");
   if (parser.isSet(QStringLiteral("events")) && !csv) throw UsageError("--events needs --csv FILE");
+  if (parser.isSet(QStringLiteral("decimate")) && !csv)
+    throw UsageError("--decimate needs --csv FILE");
+  (void)decimateOption(parser);  // a bad count fails before any file is created
   core::CsvExportOptions options;
   options.pseudonymize = parser.isSet(QStringLiteral("pseudonymize"));
   if (parser.isSet(QStringLiteral("channels"))) {

@@ -30,6 +30,7 @@ add_library(hybridarm_store STATIC
   file_permissions.cpp
   session_recording.cpp
   recorded_motion.cpp
+  session_figures.cpp
 )
 add_library(hybridarm::store ALIAS hybridarm_store)
 target_link_libraries(hybridarm_store

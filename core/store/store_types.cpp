@@ -1,6 +1,8 @@
 #include "core/store/store_types.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <utility>
 
 namespace hybridarm::core {
@@ -69,5 +71,34 @@ std::optional<EventKind> parseEventKind(std::string_view text) noexcept {
   return parseName(kEventKinds, text);
 }
 std::optional<Actor> parseActor(std::string_view text) noexcept { return parseName(kActors, text); }
+
+double sessionDurationS(const SessionSummary& s) noexcept {
+  if (!(s.rate_hz > 0.0)) return 0.0;
+  return static_cast<double>(s.samples_written + s.samples_dropped + s.samples_lost) / s.rate_hz;
+}
+
+BucketGrid BucketGrid::spanning(std::int64_t first_ns, std::int64_t last_ns,
+                                std::size_t buckets) noexcept {
+  return {first_ns, (static_cast<double>(last_ns - first_ns) + 1.0) / static_cast<double>(buckets),
+          buckets};
+}
+
+std::int64_t BucketGrid::lastNs() const noexcept {
+  return from_ns + static_cast<std::int64_t>(std::ceil(static_cast<double>(count) * bucket_ns)) - 1;
+}
+
+std::size_t BucketGrid::indexOf(std::int64_t t_ns) const noexcept {
+  if (t_ns < from_ns || t_ns > lastNs()) return count;
+  return std::min(count - 1,
+                  static_cast<std::size_t>(static_cast<double>(t_ns - from_ns) / bucket_ns));
+}
+
+std::int64_t BucketGrid::firstNs(std::size_t b) const noexcept {
+  // Computed, then corrected by the division indexOf() does, so that both agree to the ns.
+  auto t = from_ns + static_cast<std::int64_t>(std::ceil(static_cast<double>(b) * bucket_ns));
+  while (t > from_ns && indexOf(t - 1) >= b && indexOf(t - 1) < count) --t;
+  while (indexOf(t) < b) ++t;
+  return t;
+}
 
 }  // namespace hybridarm::core

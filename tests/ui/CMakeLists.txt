@@ -29,6 +29,12 @@ hybridarm_add_qt_test(NAME ui_therapist_session_test
 # #16: the profile in force and its confirmation, the settings' ranges, closing during a session.
 hybridarm_add_qt_test(NAME ui_main_window_test SOURCES main_window_test.cpp session_driver.cpp
   LIBS hybridarm_gui hybridarm_store nlohmann_json::nlohmann_json)
+# #17: every pixel column of the review plot is the min..max of its samples; the review, the list
+# and the CLI show one duration and the same figures for a session.
+hybridarm_add_qt_test(NAME ui_review_test SOURCES review_test.cpp
+  LIBS hybridarm_gui hybridarm_test_support)
+target_compile_definitions(ui_review_test PRIVATE HYBRIDARM_CLI="$<TARGET_FILE:hybridarm-cli>")
+add_dependencies(ui_review_test hybridarm-cli)
 
 hybridarm_add_qt_test(NAME ui_quick_start_test SOURCES quick_start_test.cpp session_driver.cpp
   LIBS hybridarm_gui)

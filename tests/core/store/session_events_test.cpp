@@ -40,6 +40,46 @@ TEST(SessionEvents, PhaseChangesAreNotRecordedAndStateChangesAreNotes) {
   const auto out = sessionEventsFor(ev, 0);
   ASSERT_EQ(out.size(), 1U);
   EXPECT_EQ(out[0].kind, EventKind::kNote);
+  EXPECT_EQ(out[0].text, "The device started driving the motion (running)");  // #17: plain words
+}
+
+// #17: a refusal says what did not happen and why, in a clinician's words.
+TEST(SessionEvents, ARefusalSaysWhatDidNotHappenAndWhyInPlainWords) {
+  SupervisorEvent ev;
+  ev.kind = SupervisorEventKind::kRequestRejected;
+  ev.request = SupervisorRequest::kArm;
+  ev.detail = static_cast<std::uint32_t>(RejectReason::kSensorsNotSettled);
+  auto out = sessionEventsFor(ev, 1'000'000);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].kind, EventKind::kNote);
+  EXPECT_EQ(out[0].text,
+            "The device could not get ready: the sensors had not yet given steady, plausible "
+            "readings");
+  ev.request = SupervisorRequest::kStart;
+  ev.detail = static_cast<std::uint32_t>(RejectReason::kConditionActive);
+  ev.fault = FaultCode::kEmergencyStop;
+  out = sessionEventsFor(ev, 0);
+  ASSERT_EQ(out.size(), 1U);
+  EXPECT_EQ(out[0].text, "The motion could not start: " +
+                             std::string(clinicianMessage(FaultCode::kEmergencyStop)));
+}
+
+// #17: a session's duration is its own time, cycles over the rate, whatever the wall clock did:
+// 7000 written + 4 dropped + 1 lost at 1 kHz = 7005 cycles = 7.005 s, although it ended 0.2 s of
+// wall time after it started (the simulation clock).
+TEST(SessionDuration, IsTheSessionsCyclesTimesItsPeriodNotTheWallClock) {
+  SessionSummary s;
+  s.started_unix_ns = 1'000'000'000;
+  s.ended_unix_ns = 1'200'000'000;
+  s.rate_hz = 1000.0;
+  s.samples_written = 7000;
+  s.samples_dropped = 4;
+  s.samples_lost = 1;
+  EXPECT_DOUBLE_EQ(sessionDurationS(s), 7.005);
+  s.rate_hz = 250.0;
+  EXPECT_DOUBLE_EQ(sessionDurationS(s), 28.02);
+  s.rate_hz = 0.0;  // a record without its rate says nothing rather than a wrong figure
+  EXPECT_EQ(sessionDurationS(s), 0.0);
 }
 
 }  // namespace
