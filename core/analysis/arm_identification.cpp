@@ -74,7 +74,7 @@ void checkInput(const IdentificationInput& in, int h) {
       in.motor_torque_nm.size() != n || (!in.driving.empty() && in.driving.size() != n)) {
     throw std::invalid_argument("identification: the recorded channels differ in length");
   }
-  if (n < static_cast<std::size_t>(2 * h + 2))
+  if (n < 2 * static_cast<std::size_t>(h) + 2)
     throw std::invalid_argument("identification: the record is shorter than the derivative window");
 }
 
