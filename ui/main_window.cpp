@@ -25,6 +25,7 @@
 #include "ui/session_controller.h"
 #include "ui/session_database.h"
 #include "ui/session_status_bar.h"
+#include "ui/simulated_arm_dialog.h"
 #include "ui/therapy_controls.h"
 #include "ui/therapy_page.h"
 
@@ -144,6 +145,9 @@ void MainWindow::buildMenus() {
   QAction* patient =
       session->addAction(tr("&New patient…"), session_bar_, &SessionBar::createPatient);
   patient->setShortcut(QKeySequence::New);
+  session->addAction(tr("Simulated &arm…"), this, &MainWindow::chooseSimulatedArm)
+      ->setToolTip(tr("The arm and the joint friction the simulation carries, unknown to the "
+                      "controller"));
   session->addSeparator();
   QAction* quit = session->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -193,8 +197,22 @@ std::optional<QString> MainWindow::startFromPanels() {
   setup.therapist = session_bar_->therapist();
   setup.simulated_patient = session_bar_->simulatedPatient();
   setup.device = session_bar_->device();
+  // The real exoskeleton carries the patient's own arm: a simulated one is for simulations.
+  if (setup.device != core::DeviceKind::kCan) setup.plant_truth = plant_truth_;
   core::ControllerConfig config = therapy_->parametersPanel()->config();
   return controller_.start(setup, config);
+}
+
+void MainWindow::setPlantTruth(const core::PlantTruth& truth) {
+  plant_truth_ = truth;
+  controls_->showNotice(
+      SimulatedArmDialog::describe(controller_.profile().profile.drivenJoint(), plant_truth_),
+      false);
+}
+
+void MainWindow::chooseSimulatedArm() {
+  SimulatedArmDialog dialog(controller_.profile().profile.drivenJoint(), plant_truth_, this);
+  if (dialog.exec() == QDialog::Accepted) setPlantTruth(dialog.truth());
 }
 
 void MainWindow::chooseProfile() {

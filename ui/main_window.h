@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "core/session/session_request.h"
 #include "ui/plot_style.h"
 
 class QTabWidget;
@@ -52,6 +53,10 @@ class MainWindow : public QMainWindow {
   /// Starts a session with what the session bar and the settings hold (as Start does); the
   /// reason when it is refused (also shown to the therapist).
   std::optional<QString> startFromPanels();
+  /// The simulated arm and friction of the next sessions on a simulated device (#20); says so in
+  /// the notice line. Session ▸ Simulated arm… sets it through SimulatedArmDialog.
+  void setPlantTruth(const core::PlantTruth& truth);
+  [[nodiscard]] const core::PlantTruth& plantTruth() const noexcept { return plant_truth_; }
   void restoreSettings();
   void saveSettings() const;
   /// Loads the profile file at `path` and asks (modal, object name "profileConfirmation", buttons
@@ -67,6 +72,7 @@ class MainWindow : public QMainWindow {
   void buildMenus();
   void chooseProfile();
   void setTheme(Theme theme);
+  void chooseSimulatedArm();
 
   SessionController& controller_;
   FacadeAdapter& adapter_;
@@ -78,6 +84,7 @@ class MainWindow : public QMainWindow {
   ReviewPanel* review_;
   PaperFiguresPanel* paper_figures_;
   SessionStatusBar* status_;
+  core::PlantTruth plant_truth_;  // the simulated arm for the next session (#20)
   bool close_after_stop_ = false;
 };
 

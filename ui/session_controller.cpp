@@ -58,6 +58,7 @@ core::SessionRequest sessionRequestFor(const SessionSetup& setup,
   r.profile_source = profile.source.toStdString();
   r.controller = config;
   r.patient = core::simulatedPatientScenario(setup.simulated_patient);
+  r.plant_truth = setup.plant_truth;
   r.clock = core::ClockMode::kRealtime;
   r.drive_at_start = false;
   r.record = {store, setup.patient_id, setup.therapist.trimmed().toStdString()};

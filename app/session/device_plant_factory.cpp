@@ -9,10 +9,10 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "app/session/plant_truth.h"
 #include "core/control/controller_config_json.h"
 #include "core/control/pressure_allocation.h"
 #include "core/model/units.h"
+#include "core/session/plant_truth.h"
 #include "device/can/canopen/socketcan_plant.h"
 #include "device/can/emulation/emulated_can_plant.h"
 #include "device/can/transport/candump_recorder.h"
@@ -222,7 +222,7 @@ class SimulatedSessionPlant final : public core::SessionPlant {
         {"name", p.name()},
         {"sensor_seed", request_.sensor_seed},
         {"simulated_patient", patientJson(request_)},
-        {"plant_truth", plantTruthJson(request_.profile, request_.plant_truth)},
+        {"plant_truth", core::plantTruthJson(request_.profile, request_.plant_truth)},
         {"start", {{"q_rad", start_.q_rad}, {"pa_kpa", start_.pa_kpa}, {"pb_kpa", start_.pb_kpa}}},
         {"can_log", log_ ? log_->path() : nlohmann::json()}};
   }
@@ -311,8 +311,8 @@ std::unique_ptr<device::SimulatedPlant> makeSimulation(const SessionRequest& r) 
       std::max(1, static_cast<int>(std::ceil(r.profile.control_period_s / substep_s - 1e-9)));
   // The plant integrates its own truth (the patient's arm, the joint's friction, #20); the
   // controller, the supervisor and the emulated nodes keep the profile they were given.
-  auto plant =
-      std::make_unique<device::SimulatedPlant>(plantTruthProfile(r.profile, r.plant_truth), sim);
+  auto plant = std::make_unique<device::SimulatedPlant>(
+      core::plantTruthProfile(r.profile, r.plant_truth), sim);
   setUpSimulation(*plant, r);
   return plant;
 }

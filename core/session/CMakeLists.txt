@@ -12,6 +12,7 @@ add_library(hybridarm_session STATIC
   device_safety_rules.cpp
   event_pump.cpp
   session_record.cpp
+  plant_truth.cpp
   therapy_session.cpp
 )
 add_library(hybridarm::session ALIAS hybridarm_session)

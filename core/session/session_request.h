@@ -104,7 +104,7 @@ struct SafetyOverrides {
 /// on the real device, whose patient is whoever sits in it. Simulated devices only.
 /// The arm is the part of the profile's exoskeleton_with_arm load (4.2) that is not the
 /// exoskeleton (4.1): M_arm = M_with_arm - M_exo, its centre of mass and inertia likewise
-/// (app/session/plant_truth.h; docs/simulation.md "The plant's truth").
+/// (core/session/plant_truth.h; docs/simulation.md "The plant's truth").
 struct PlantTruth {
   std::optional<double> arm_mass_kg;       ///< M of the arm alone
   std::optional<double> arm_com_m;         ///< distance of the arm's centre of mass from the axis

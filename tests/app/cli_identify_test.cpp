@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "app/session/plant_truth.h"
+#include "core/session/plant_truth.h"
 #include "tests/support/run_process.h"
 
 namespace hybridarm {
@@ -52,7 +52,7 @@ TEST_F(IdentifyCommand, FindsTheHiddenArmAndFrictionOfARecordedSweep) {
   truth.arm_mass_kg = 3.6456;
   truth.friction_scale = 1.5;
   const core::JointProfile hidden =
-      app::plantTruthProfile(core::defaultProfile(), truth).drivenJoint();
+      core::plantTruthProfile(core::defaultProfile(), truth).drivenJoint();
   const core::LoadParams& wa = hidden.loads.exoskeleton_with_arm;
   ASSERT_TRUE(j["accepted"].get<bool>()) << j.dump(2);
   // M g |rho| = 9.81 x |0.882 [0.219, 0.039] + 3.6456 [0.29926, 0.000125]| = 12.602 N m.

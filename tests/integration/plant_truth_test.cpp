@@ -1,7 +1,7 @@
 // The simulated plant's own truth (#20): the patient's arm and the joint's friction may differ
 // from the profile, the plant integrates them, the controller never sees them, the record keeps
 // them. Hand-computed values from resources/profiles/paper-j2.json's loads (4.1, 4.2).
-#include "app/session/plant_truth.h"
+#include "core/session/plant_truth.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -29,13 +29,13 @@ const core::JointProfile& paperJoint() {
 TEST(PlantTruth, TheArmIsTheLoadWithTheArmLessTheExoskeleton) {
   // M = 4.354 - 0.882 = 3.472 kg; rho = (4.354 [0.283, 0.008] - 0.882 [0.219, 0.039]) / 3.472
   //   = [1.039024, 0.000434] / 3.472 = [0.299258, 0.000125] m; J = 0.594 - 0.061 = 0.533 kg m^2.
-  const core::LoadParams arm = app::armOf(paperJoint());
+  const core::LoadParams arm = core::armOf(paperJoint());
   EXPECT_NEAR(arm.mass_kg, 3.472, 1e-12);
   EXPECT_NEAR(arm.com_m.x(), 1.039024 / 3.472, 1e-9);
   EXPECT_NEAR(arm.com_m.y(), 0.000434 / 3.472, 1e-9);
   EXPECT_NEAR(arm.inertia_kgm2, 0.533, 1e-12);
   // And back: the exoskeleton with that arm is the profile's 4.2 load.
-  const core::LoadParams sum = app::withArm(paperJoint().loads.exoskeleton, arm);
+  const core::LoadParams sum = core::withArm(paperJoint().loads.exoskeleton, arm);
   const core::LoadParams& wa = paperJoint().loads.exoskeleton_with_arm;
   EXPECT_NEAR(sum.mass_kg, wa.mass_kg, 1e-12);
   EXPECT_NEAR((sum.com_m - wa.com_m).norm(), 0.0, 1e-12);
@@ -43,7 +43,7 @@ TEST(PlantTruth, TheArmIsTheLoadWithTheArmLessTheExoskeleton) {
 }
 
 TEST(PlantTruth, NoTruthIsTheProfileItself) {
-  const core::DeviceProfile p = app::plantTruthProfile(core::defaultProfile(), {});
+  const core::DeviceProfile p = core::plantTruthProfile(core::defaultProfile(), {});
   const core::LoadParams& wa = p.drivenJoint().loads.exoskeleton_with_arm;
   EXPECT_EQ(wa.mass_kg, paperJoint().loads.exoskeleton_with_arm.mass_kg);
   EXPECT_EQ(wa.com_m, paperJoint().loads.exoskeleton_with_arm.com_m);
@@ -53,7 +53,7 @@ TEST(PlantTruth, NoTruthIsTheProfileItself) {
 
 // #20's mismatched arm: 30 % heavier, its centre of mass 20 % further out, friction 50 % higher.
 core::PlantTruth mismatchedArm() {
-  const core::LoadParams arm = app::armOf(paperJoint());
+  const core::LoadParams arm = core::armOf(paperJoint());
   core::PlantTruth t;
   t.arm_mass_kg = 1.3 * arm.mass_kg;
   t.arm_com_m = 1.2 * arm.com_m.norm();
@@ -62,14 +62,14 @@ core::PlantTruth mismatchedArm() {
 }
 
 TEST(PlantTruth, AHeavierArmFurtherOutWeighsAsMuchMoreAsItsMomentSays) {
-  const core::DeviceProfile p = app::plantTruthProfile(core::defaultProfile(), mismatchedArm());
+  const core::DeviceProfile p = core::plantTruthProfile(core::defaultProfile(), mismatchedArm());
   const core::JointProfile& j = p.drivenJoint();
   // M = 0.882 + 1.3 x 3.472 = 5.3956 kg. The arm's inertia, not given, scales as m l^2:
   // 0.533 x 1.3 x 1.2^2 = 0.997776 kg m^2, plus the exoskeleton's 0.061.
   EXPECT_NEAR(j.loads.exoskeleton_with_arm.mass_kg, 5.3956, 1e-12);
   EXPECT_NEAR(j.loads.exoskeleton_with_arm.inertia_kgm2, 0.061 + 0.997776, 1e-9);
   // Gravity (10) is linear in M rho: at any q, Qg = Qg_exo + 1.3 x 1.2 x Qg_arm.
-  const core::LoadParams arm = app::armOf(paperJoint());
+  const core::LoadParams arm = core::armOf(paperJoint());
   for (const double q_deg : {190.0, 235.0, 270.0}) {
     const double q = core::degToRad(q_deg);
     const double expected = core::gravityTorque(paperJoint().loads.exoskeleton, 9.81, q) +
@@ -88,7 +88,7 @@ TEST(PlantTruth, AnExplicitFrictionWinsOverTheScale) {
   core::PlantTruth t;
   t.friction_scale = 2.0;
   t.coulomb_friction_nm = 0.1;
-  const core::DeviceProfile p = app::plantTruthProfile(core::defaultProfile(), t);
+  const core::DeviceProfile p = core::plantTruthProfile(core::defaultProfile(), t);
   EXPECT_DOUBLE_EQ(p.drivenJoint().params.drive_train.coulomb_friction_nm, 0.1);
   EXPECT_DOUBLE_EQ(p.drivenJoint().params.drive_train.viscous_friction_nms, 0.5);
 }
@@ -96,7 +96,7 @@ TEST(PlantTruth, AnExplicitFrictionWinsOverTheScale) {
 TEST(PlantTruth, AValueOutsideItsRangeIsRefusedByName) {
   const auto refused = [](core::PlantTruth t, const char* field) {
     try {
-      (void)app::plantTruthProfile(core::defaultProfile(), t);
+      (void)core::plantTruthProfile(core::defaultProfile(), t);
       ADD_FAILURE() << field << " was accepted";
     } catch (const std::invalid_argument& e) {
       EXPECT_THAT(e.what(), ::testing::HasSubstr(field));
@@ -138,7 +138,7 @@ TEST(PlantTruth, TheSimulationWeighsTheTruthsArmAndTheRequestKeepsTheProfile) {
   const auto params = app::DevicePlantFactory().open(r)->parameters();
   EXPECT_NEAR(params["plant_truth"]["arm_mass_kg"].get<double>(), 1.3 * 3.472, 1e-12);
   EXPECT_NEAR(params["plant_truth"]["arm_com_m"].get<double>(),
-              1.2 * app::armOf(paperJoint()).com_m.norm(), 1e-12);
+              1.2 * core::armOf(paperJoint()).com_m.norm(), 1e-12);
   EXPECT_EQ(params["plant_truth"]["differs_from_profile"],
             (nlohmann::json{"arm_mass_kg", "arm_com_m", "friction_scale"}));
 }

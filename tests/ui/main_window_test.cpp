@@ -4,6 +4,7 @@
 // ratings (and the core's refusal beyond them), and closing the window: nothing asked when no
 // session runs; during a session, the stop ramp, the safe frame and the record closed as stopped.
 #include <QApplication>
+#include <QDir>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QLabel>
@@ -27,6 +28,7 @@
 #include "ui/field_row.h"
 #include "ui/parameters_panel.h"
 #include "ui/session_bar.h"
+#include "ui/simulated_arm_dialog.h"
 #include "ui/therapy_page.h"
 
 namespace hybridarm::ui {
@@ -78,6 +80,7 @@ class MainWindowTest : public QObject {
   void theProfileInForceIsShownWithItsHash();
   void aChosenProfileBecomesTheDefaultOnlyWhenConfirmed();
   void theSettingsRangesComeFromTheProfile();
+  void theSimulatedArmIsTheDialogsAndTheRecordKeepsIt();
   void closingTheWindowWithNothingRunningAsksNothing();
   void closingTheWindowDuringASessionStopsItAndClosesTheRecord();
   void cleanupTestCase();
@@ -213,6 +216,49 @@ void MainWindowTest::theSettingsRangesComeFromTheProfile() {
                         std::string(core::defaultProfileText())};
   QVERIFY(!gui_->controller().setProfile(std::move(builtin)).has_value());
   QCOMPARE(params->paField()->spin()->maximum(), 600.0);
+}
+
+// #20: the arm the simulation carries is set in its dialog, starts at the profile's own, and is
+// what the session's record says the plant ran with.
+void MainWindowTest::theSimulatedArmIsTheDialogsAndTheRecordKeepsIt() {
+  MainWindow& w = gui_->window();
+  SessionController& c = gui_->controller();
+  const core::JointProfile& joint = c.profile().profile.drivenJoint();
+  SimulatedArmDialog dialog(joint, w.plantTruth(), &w);
+  // The profile's arm: 4.354 - 0.882 = 3.472 kg, 0.299 m out; nothing differs yet.
+  QCOMPARE(dialog.massBox()->value(), 3.472);
+  QCOMPARE(dialog.comBox()->value(), 0.299);
+  QCOMPARE(dialog.frictionBox()->value(), 1.0);
+  QVERIFY(!dialog.truth().any());
+  dialog.massBox()->setValue(4.5);
+  dialog.frictionBox()->setValue(1.5);
+  dialog.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+  const QString artifacts = QStringLiteral(HYBRIDARM_TEST_ARTIFACTS);
+  QVERIFY(QDir().mkpath(artifacts));
+  QVERIFY(dialog.grab().save(artifacts + QStringLiteral("/simulated-arm-dialog.png")));
+  dialog.hide();
+  const core::PlantTruth truth = dialog.truth();
+  QVERIFY(truth.arm_mass_kg && *truth.arm_mass_kg == 4.5);
+  QVERIFY(!truth.arm_com_m);
+  QVERIFY(truth.friction_scale && *truth.friction_scale == 1.5);
+  w.setPlantTruth(truth);
+
+  const auto why = gui_->startDemoSession(QStringLiteral("P-ARM"), QStringLiteral("Therapist"));
+  QVERIFY2(!why.has_value(), qPrintable(why.value_or(QString())));
+  const std::int64_t id = c.sessionId();
+  QVERIFY(driver_->driveToRunning());
+  QVERIFY(driver_->runFor(0.5));
+  c.stop();
+  QVERIFY(driver_->waitForPhase(SessionPhase::kIdle));
+  w.setPlantTruth({});
+
+  auto review = core::SessionReview::open(db_.toStdString());
+  const auto params = nlohmann::json::parse(review->session(id).parameters_json);
+  const auto& recorded = params["device"]["plant_truth"];
+  QCOMPARE(recorded["arm_mass_kg"].get<double>(), 4.5);
+  QCOMPARE(recorded["coulomb_friction_nm"].get<double>(), 1.5 * 0.36);
+  QVERIFY(recorded["differs_from_profile"] == (nlohmann::json{"arm_mass_kg", "friction_scale"}));
 }
 
 void MainWindowTest::closingTheWindowWithNothingRunningAsksNothing() {

@@ -1,4 +1,4 @@
-#include "app/session/plant_truth.h"
+#include "core/session/plant_truth.h"
 
 #include <nlohmann/json.hpp>
 
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace hybridarm::app {
+namespace hybridarm::core {
 namespace {
 
 /// `value` if set, checked to lie in [lo, hi] (lo excluded when `open_low`).
@@ -27,13 +27,13 @@ std::optional<double> checked(const std::optional<double>& value, const char* fi
 }
 
 struct ResolvedTruth {
-  core::LoadParams arm;
+  LoadParams arm;
   double coulomb_nm = 0.0;
   double viscous_nms = 0.0;
 };
 
-ResolvedTruth resolve(const core::JointProfile& joint, const core::PlantTruth& t) {
-  const core::LoadParams profile_arm = armOf(joint);
+ResolvedTruth resolve(const JointProfile& joint, const PlantTruth& t) {
+  const LoadParams profile_arm = armOf(joint);
   const auto mass = checked(t.arm_mass_kg, "arm_mass_kg", 0.0, 50.0, true);
   const auto com = checked(t.arm_com_m, "arm_com_m", 0.0, 1.0, true);
   const auto inertia = checked(t.arm_inertia_kgm2, "arm_inertia_kgm2", 0.0, 10.0, true);
@@ -62,10 +62,10 @@ ResolvedTruth resolve(const core::JointProfile& joint, const core::PlantTruth& t
 
 }  // namespace
 
-core::LoadParams armOf(const core::JointProfile& joint) {
-  const core::LoadParams& e = joint.loads.exoskeleton;
-  const core::LoadParams& wa = joint.loads.exoskeleton_with_arm;
-  core::LoadParams arm;
+LoadParams armOf(const JointProfile& joint) {
+  const LoadParams& e = joint.loads.exoskeleton;
+  const LoadParams& wa = joint.loads.exoskeleton_with_arm;
+  LoadParams arm;
   arm.mass_kg = wa.mass_kg - e.mass_kg;
   if (arm.mass_kg <= 0.0) {
     throw std::invalid_argument(
@@ -77,19 +77,18 @@ core::LoadParams armOf(const core::JointProfile& joint) {
   return arm;
 }
 
-core::LoadParams withArm(const core::LoadParams& exoskeleton, const core::LoadParams& arm) {
-  core::LoadParams sum;
+LoadParams withArm(const LoadParams& exoskeleton, const LoadParams& arm) {
+  LoadParams sum;
   sum.mass_kg = exoskeleton.mass_kg + arm.mass_kg;
   sum.com_m = (exoskeleton.mass_kg * exoskeleton.com_m + arm.mass_kg * arm.com_m) / sum.mass_kg;
   sum.inertia_kgm2 = exoskeleton.inertia_kgm2 + arm.inertia_kgm2;
   return sum;
 }
 
-core::DeviceProfile plantTruthProfile(const core::DeviceProfile& profile,
-                                      const core::PlantTruth& truth) {
-  core::DeviceProfile out = profile;
+DeviceProfile plantTruthProfile(const DeviceProfile& profile, const PlantTruth& truth) {
+  DeviceProfile out = profile;
   if (!truth.any()) return out;
-  core::JointProfile& joint = out.joints.front();  // the driven joint
+  JointProfile& joint = out.joints.front();  // the driven joint
   const ResolvedTruth r = resolve(joint, truth);
   joint.loads.exoskeleton_with_arm = withArm(joint.loads.exoskeleton, r.arm);
   joint.params.drive_train.coulomb_friction_nm = r.coulomb_nm;
@@ -97,7 +96,7 @@ core::DeviceProfile plantTruthProfile(const core::DeviceProfile& profile,
   return out;
 }
 
-nlohmann::json plantTruthJson(const core::DeviceProfile& profile, const core::PlantTruth& truth) {
+nlohmann::json plantTruthJson(const DeviceProfile& profile, const PlantTruth& truth) {
   const ResolvedTruth r = resolve(profile.drivenJoint(), truth);
   nlohmann::json changed = nlohmann::json::array();
   const auto note = [&changed](const std::optional<double>& v, const char* name) {
@@ -114,4 +113,4 @@ nlohmann::json plantTruthJson(const core::DeviceProfile& profile, const core::Pl
           {"viscous_friction_nms", r.viscous_nms},  {"differs_from_profile", changed}};
 }
 
-}  // namespace hybridarm::app
+}  // namespace hybridarm::core
