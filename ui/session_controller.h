@@ -59,7 +59,7 @@ struct SessionSetup {
   QString therapist;
   core::SimulatedPatientKind simulated_patient = core::SimulatedPatientKind::kCooperative;
   core::DeviceKind device = core::DeviceKind::kSimulated;
-  core::PlantTruth plant_truth;  ///< the simulated arm and friction (#20); simulated devices
+  core::PlantTruth plant_truth{};  ///< the simulated arm and friction (#20); simulated devices
 };
 
 /// The GUI's session as the service takes it: the device, the profile as loaded, the panels'

@@ -42,7 +42,7 @@ struct RunRequest {
   std::optional<double> spasm_start_s;     ///< spasm: when it starts (plant time)
   std::optional<double> spasm_torque_nm;   ///< spasm: its torque (sign: direction)
   std::optional<double> spasm_duration_s;
-  core::PlantTruth plant_truth;  ///< the simulated arm and friction, where not the profile's
+  core::PlantTruth plant_truth{};  ///< the simulated arm and friction, where not the profile's
   std::optional<double> stiffness_nm_per_rad;
   std::optional<double> damping_nms_per_rad;
   std::optional<double> q0_rad;           ///< default 235 deg

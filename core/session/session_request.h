@@ -136,7 +136,7 @@ struct SessionRequest {
   std::optional<ControllerConfig> controller;
   SimulatedPatient patient;  ///< simulated devices only
   SimulationStart start;     ///< simulated devices only
-  PlantTruth plant_truth;    ///< simulated devices only
+  PlantTruth plant_truth{};  ///< simulated devices only
   std::uint64_t sensor_seed = 1;
   SafetyOverrides safety;
   ClockMode clock = ClockMode::kRealtime;
