@@ -132,6 +132,22 @@ std::string format(const char* pattern, double a, double b = 0.0) {
   return text;
 }
 
+/// Where the record is not evenly spaced in time (dropped samples), the derivative window's
+/// weights would be wrong: such a record is refused rather than fitted.
+std::string refusalForGaps(std::span<const double> t_s) {
+  const std::size_t n = t_s.size();
+  const double dt = (t_s[n - 1] - t_s[0]) / static_cast<double>(n - 1);
+  for (std::size_t k = 1; k < n; ++k) {
+    if (!(std::abs(t_s[k] - t_s[k - 1] - dt) <= 0.25 * dt)) {
+      return format(
+          "the record is not evenly spaced in time at %.3f s (samples missing?): "
+          "record the motion again",
+          t_s[k - 1] - t_s[0]);
+    }
+  }
+  return {};
+}
+
 /// Why the rows cannot identify the load, before any fit; empty when they can.
 std::string refusalBeforeFit(const Regression& r, const IdentificationOptions& o) {
   if (r.rows.size() < o.min_rows) {
@@ -156,8 +172,10 @@ std::string refusalBeforeFit(const Regression& r, const IdentificationOptions& o
 IdentifiedLoad identifyLoad(const JointProfile& joint, double gravity_m_s2,
                             const IdentificationInput& in, const IdentificationOptions& options) {
   checkInput(in, options.derivative_half_window);
-  const Regression reg = buildRows(joint, gravity_m_s2, in, options);
   IdentifiedLoad out;
+  out.refusal = refusalForGaps(in.t_s);
+  if (!out.accepted()) return out;
+  const Regression reg = buildRows(joint, gravity_m_s2, in, options);
   out.rows = reg.rows.size();
   out.range_rad = reg.rows.empty() ? 0.0 : reg.q_max - reg.q_min;
   out.refusal = refusalBeforeFit(reg, options);
@@ -191,7 +209,7 @@ IdentifiedLoad identifyLoad(const JointProfile& joint, double gravity_m_s2,
   out.com_angle_rad = std::atan2(my, mx);
   out.residual_rms_nm = std::sqrt(residual.squaredNorm() / static_cast<double>(m));
   out.relative_residual = out.residual_rms_nm / std::sqrt(y.squaredNorm() / static_cast<double>(m));
-  if (out.relative_residual > options.max_relative_residual) {
+  if (!(out.relative_residual <= options.max_relative_residual)) {  // NaN too: no torque at all
     out.refusal = format(
         "the fit explains too little of the torques (residual %.2f N m, %.0f %% "
         "of them): was the patient relaxed during the motion?",

@@ -116,6 +116,15 @@ TEST(ArmIdentification, NoDrivingNoRows) {
   EXPECT_THAT(r.refusal, ::testing::HasSubstr("too few samples of motion"));
 }
 
+// A recorder that dropped samples leaves a gap the derivative window would not see.
+TEST(ArmIdentification, ARecordWithMissingSamplesIsRefused) {
+  Motion m = motionOf(defaultProfile().drivenJoint(), {}, 0.5, 10.0);
+  for (std::size_t k = 5000; k < m.t.size(); ++k) m.t[k] += 0.05;  // 50 samples' worth lost
+  const IdentifiedLoad r = identify(m);
+  EXPECT_FALSE(r.accepted());
+  EXPECT_THAT(r.refusal, ::testing::HasSubstr("not evenly spaced in time at 4.999 s"));
+}
+
 TEST(ArmIdentification, ChannelsOfDifferentLengthsAreAnError) {
   Motion m = motionOf(defaultProfile().drivenJoint(), {}, 0.5, 1.0);
   m.pa.pop_back();
