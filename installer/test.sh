@@ -35,7 +35,9 @@ stage "dev suite" ctest --preset dev -j "$jobs"
 stage "package: cpack on dev, installed and checked" installer/check-package.sh build/dev
 stage "style: clang-format, clang-tidy as errors" scripts/check-style.sh build/dev
 stage "asan build (ASan + UBSan)" installer/build.sh asan
-stage "asan suite: core, device and the CLI" ctest --preset asan -j "$jobs" -L 'core|device|app'
+# The real CAN stack under qemu (label vcan) is a timing test and runs in the dev suite: its ASan
+# build inside a guest without KVM once missed 294 of 2000 exchanges and failed on time alone.
+stage "asan suite: core, device and the CLI" ctest --preset asan -j "$jobs" -L 'core|device|app' -LE vcan
 stage "tsan build (threaded tests)" installer/build.sh tsan
 stage "tsan suite: label threads" ctest --preset tsan -j "$jobs"
 stage "libFuzzer targets, 10 s each" scripts/fuzz.sh 10
