@@ -19,6 +19,8 @@ if(HYBRIDARM_BUILD_CLI)
     cli/sessions_command.cpp
     cli/can_command.cpp
     cli/identify_command.cpp
+    cli/run_support.cpp
+    cli/calibrate_command.cpp
   )
   # The CAN tools' headers have members called `signals` (DBC signals): no Qt keyword macros there.
   set_source_files_properties(cli/can_command.cpp PROPERTIES COMPILE_DEFINITIONS QT_NO_KEYWORDS)

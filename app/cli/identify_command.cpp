@@ -11,43 +11,15 @@
 #include "app/common/profile_option.h"
 #include "core/analysis/arm_identification.h"
 #include "core/model/units.h"
+#include "core/session/arm_calibration.h"
 #include "core/store/file_permissions.h"
 #include "core/store/recorded_motion.h"
 #include "core/store/session_review.h"
 #include "core/store/store_error.h"
 
 namespace hybridarm::app {
-namespace {
 
-nlohmann::json estimateJson(const core::Estimate& e) {
-  return {{"value", e.value}, {"ci95", e.ci95}};
-}
-
-nlohmann::json identifiedJson(const core::IdentifiedLoad& r, const core::JointProfile& joint,
-                              double g) {
-  const core::LoadParams& wa = joint.loads.exoskeleton_with_arm;
-  return {{"accepted", r.accepted()},
-          {"refusal", r.refusal},
-          {"rows", r.rows},
-          {"range_deg", core::radToDeg(r.range_rad)},
-          {"residual_rms_nm", r.residual_rms_nm},
-          {"relative_residual", r.relative_residual},
-          {"inertia_kgm2", estimateJson(r.inertia_kgm2)},
-          {"mass_com_x_kgm", estimateJson(r.mass_com_x_kgm)},
-          {"mass_com_y_kgm", estimateJson(r.mass_com_y_kgm)},
-          {"gravity_moment_nm", estimateJson(r.gravity_moment_nm)},
-          {"com_angle_deg", core::radToDeg(r.com_angle_rad)},
-          {"viscous_nms", estimateJson(r.viscous_nms)},
-          {"coulomb_nm", estimateJson(r.coulomb_nm)},
-          {"profile",
-           {{"inertia_kgm2", wa.inertia_kgm2},
-            {"gravity_moment_nm", g * wa.mass_kg * wa.com_m.norm()},
-            {"com_angle_deg", core::radToDeg(std::atan2(wa.com_m.y(), wa.com_m.x()))},
-            {"viscous_nms", joint.params.drive_train.viscous_friction_nms},
-            {"coulomb_nm", joint.params.drive_train.coulomb_friction_nm}}}};
-}
-
-void printIdentified(const core::IdentifiedLoad& r, const core::JointProfile& joint, double g) {
+void printIdentifiedLoad(const core::IdentifiedLoad& r, const core::JointProfile& joint, double g) {
   const core::LoadParams& wa = joint.loads.exoskeleton_with_arm;
   const auto& d = joint.params.drive_train;
   std::printf("identified from %zu samples over %.1f deg of motion\n", r.rows,
@@ -66,8 +38,6 @@ void printIdentified(const core::IdentifiedLoad& r, const core::JointProfile& jo
               100.0 * r.relative_residual);
   if (!r.accepted()) std::printf("refused: %s\n", r.refusal.c_str());
 }
-
-}  // namespace
 
 int runIdentifyCommand(const QStringList& args) {
   QCommandLineParser parser;
@@ -96,9 +66,9 @@ int runIdentifyCommand(const QStringList& args) {
   const double g = motion.profile.gravity_m_s2;
   const core::IdentifiedLoad result = core::identifyLoad(joint, g, motion.input());
   if (parser.isSet(QStringLiteral("json"))) {
-    std::printf("%s\n", identifiedJson(result, joint, g).dump(2).c_str());
+    std::printf("%s\n", core::identifiedLoadJson(result, joint, g).dump(2).c_str());
   } else {
-    printIdentified(result, joint, g);
+    printIdentifiedLoad(result, joint, g);
   }
   return result.accepted() ? kExitOk : kExitFailure;
 }

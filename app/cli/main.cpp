@@ -38,6 +38,9 @@ constexpr const char* kUsage =
     "  sessions list|show|export ...     the recorded sessions: list, one in detail, CSV export\n"
     "  can load|decode ...               the CAN bus: its load for the profile, a capture decoded\n"
     "  identify --session ID [--db FILE] the arm's weight, inertia and friction from a session\n"
+    "  calibrate --patient-code CODE [--db FILE] [--range DEG..DEG]\n"
+    "                                    calibrate a patient's arm: a guarded motion, the fit,\n"
+    "                                    stored for the patient's later sessions\n"
     "\n"
     "Every command takes --help and --profile FILE (default: the built-in paper-j2 profile).\n"
     "Options:\n"
@@ -90,6 +93,7 @@ int dispatch(QStringList args) {
     if (command == QLatin1String("sessions")) return hybridarm::app::runSessionsCommand(args);
     if (command == QLatin1String("can")) return hybridarm::app::runCanCommand(args);
     if (command == QLatin1String("identify")) return hybridarm::app::runIdentifyCommand(args);
+    if (command == QLatin1String("calibrate")) return hybridarm::app::runCalibrateCommand(args);
     std::fprintf(stderr, "hybridarm-cli: unknown command '%s'\n\n%s", qPrintable(command), kUsage);
     return hybridarm::app::kExitUsage;
   } catch (const hybridarm::app::UsageError& e) {

@@ -12,87 +12,19 @@
 
 #include "app/cli/cli_support.h"
 #include "app/cli/commands.h"
+#include "app/cli/run_support.h"
 #include "app/common/profile_option.h"
 #include "app/session/device_plant_factory.h"
 #include "app/session/run_request.h"
 #include "core/control/control_figures.h"
 #include "core/model/units.h"
+#include "core/session/arm_calibration.h"
 #include "core/session/therapy_session.h"
 #include "core/store/file_permissions.h"
 #include "core/store/session_store.h"
 
 namespace hybridarm::app {
 namespace {
-
-// Ctrl-C and SIGTERM (a shutdown) end the run as Stop does (#16): the loop winds down with the
-// supervisor's stop ramp, the device gets its safe frame, and the record closes as stopped.
-std::atomic<bool> g_stop_signal{false};
-std::atomic<int> g_signal_number{0};
-extern "C" void onStopSignal(int signal_number) {
-  g_signal_number.store(signal_number);
-  g_stop_signal.store(true);
-}
-
-/// Installs the handlers for the run, and restores the default ones when it ends.
-class StopSignals {
- public:
-  StopSignals() {
-    struct sigaction a {};
-    a.sa_handler = onStopSignal;
-    sigemptyset(&a.sa_mask);
-    sigaction(SIGINT, &a, &old_int_);
-    sigaction(SIGTERM, &a, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
-
-void addOption(QCommandLineParser& p, const char* name, const char* help,
-               const char* value = nullptr, const char* fallback = nullptr) {
-  QCommandLineOption o(QString::fromLatin1(name), QString::fromUtf8(help));
-  if (value != nullptr) o.setValueName(QString::fromLatin1(value));
-  if (fallback != nullptr) o.setDefaultValue(QString::fromLatin1(fallback));
-  p.addOption(o);
-}
-
-/// The simulated plant's own arm and friction (#20), where they differ from the profile's.
-void addPlantTruthOptions(QCommandLineParser& p) {
-  addOption(p, "arm-mass-kg",
-            "Simulation: the patient's arm weighs this [kg] (default: the profile's arm, its "
-            "exoskeleton_with_arm load less the exoskeleton). The controller keeps the profile's.",
-            "KG");
-  addOption(p, "arm-com-m", "Simulation: the arm's centre of mass this far from the axis [m].",
-            "M");
-  addOption(p, "arm-inertia",
-            "Simulation: the arm's inertia about the axis [kg m^2] (default: "
-            "the profile's arm's, scaled as m l^2).",
-            "KGM2");
-  addOption(p, "friction-scale",
-            "Simulation: the joint's Coulomb and viscous friction (11) times this.", "F");
-  addOption(p, "coulomb-friction", "Simulation: the joint's Coulomb friction Tc [N m].", "NM");
-  addOption(p, "viscous-friction", "Simulation: the joint's viscous friction N [N m s/rad].",
-            "NMS");
-}
-
-void readPlantTruth(const QCommandLineParser& p, core::PlantTruth& t) {
-  const auto number = [&](const char* name, std::optional<double>& into) {
-    if (p.isSet(QLatin1String(name))) into = numberValue(p, QLatin1String(name));
-  };
-  number("arm-mass-kg", t.arm_mass_kg);
-  number("arm-com-m", t.arm_com_m);
-  number("arm-inertia", t.arm_inertia_kgm2);
-  number("friction-scale", t.friction_scale);
-  number("coulomb-friction", t.coulomb_friction_nm);
-  number("viscous-friction", t.viscous_friction_nms);
-}
 
 void addRunOptions(QCommandLineParser& p) {
   addOption(
@@ -143,6 +75,9 @@ void addRunOptions(QCommandLineParser& p) {
             "Pseudonymous patient code the recorded session belongs to (created if new).", "CODE",
             "SIM-CLI");
   addOption(p, "therapist", "Who ran the recorded session.", "NAME", "hybridarm-cli");
+  addOption(p, "without-calibration",
+            "The controller models the arm by the profile even for a patient with an arm "
+            "calibration (hybridarm-cli calibrate); by default it uses their latest.");
 }
 
 template <typename E>
@@ -196,6 +131,7 @@ RunRequest requestFrom(const QCommandLineParser& p) {
   r.seed = seed.toULongLong(&ok);
   if (!ok) throw UsageError("--seed: '" + seed.toStdString() + "' is not a non-negative integer");
   r.realtime = p.isSet(QStringLiteral("realtime"));
+  r.use_patient_calibration = !p.isSet(QStringLiteral("without-calibration"));
   if (p.isSet(QStringLiteral("patient"))) {
     r.patient =
         choice<PatientKind>(p, "patient", parsePatientKind,
@@ -212,32 +148,6 @@ RunRequest requestFrom(const QCommandLineParser& p) {
         "--arm-mass-kg, --arm-com-m, --arm-inertia and the friction options set the "
         "simulated plant's truth: the real exoskeleton (--plant can) has the "
         "patient's own");
-  }
-  return r;
-}
-
-/// The database side of `run --db`: opens (or creates) the store, closes sessions a crash left
-/// open, finds or creates the patient.
-struct CliRecording {
-  std::unique_ptr<core::SessionStore> store;
-  std::int64_t patient_id = 0;
-  std::vector<std::int64_t> recovered;
-};
-
-CliRecording openRecording(const QString& db, const QString& patient_code) {
-  if (patient_code.trimmed().isEmpty()) throw UsageError("--patient-code must not be empty");
-  CliRecording r;
-  r.store = core::SessionStore::open(db.toStdString());
-  for (const std::string& w : core::databasePermissionWarnings(db.toStdString()))
-    std::fprintf(stderr, "hybridarm-cli: %s\n", w.c_str());
-  r.recovered = r.store->recoverCrashedSessions();
-  const std::string code = patient_code.trimmed().toStdString();
-  if (const auto existing = r.store->findPatient(code)) {
-    r.patient_id = existing->id;
-  } else {
-    core::PatientInfo info;
-    info.code = code;
-    r.patient_id = r.store->createPatient(info);
   }
   return r;
 }
@@ -264,34 +174,36 @@ nlohmann::json outcomeJson(const RunOutcome& o) {
   const auto& f = o.figures;
   const auto& range = o.session.limits().range;
   const core::SessionEventSummary events = o.session.eventSummary();
-  nlohmann::json j{{"mode", runModeName(o.request.mode)},
-                   {"plant", o.session.plantName()},
-                   {"cycles", o.summary.loop.cycles},
-                   {"plant_time_s", o.summary.loop_time_s},
-                   {"realtime", o.request.realtime},
-                   {"latency_p50_us", static_cast<double>(lat.p50_ns) * 1e-3},
-                   {"latency_p99_us", static_cast<double>(lat.p99_ns) * 1e-3},
-                   {"latency_max_us", static_cast<double>(lat.max_ns) * 1e-3},
-                   {"overruns", o.summary.loop.overruns},
-                   {"peak_qh_nm", f.peak_qh_nm},
-                   {"rms_qh_nm", f.rms_qh_nm},
-                   {"free_range_min_deg", deg(range.soft_min_rad)},
-                   {"free_range_max_deg", deg(range.soft_max_rad)},
-                   {"free_range_samples", f.free_samples},
-                   {"peak_qh_free_nm", f.peak_qh_free_nm},
-                   {"rms_qh_free_nm", f.rms_qh_free_nm},
-                   {"rms_tracking_error_deg", deg(f.rms_tracking_error_rad)},
-                   {"peak_tracking_error_deg", deg(f.peak_tracking_error_rad)},
-                   {"peak_motor_torque_nm", f.peak_motor_torque_nm},
-                   {"rms_qp_nm", f.rms_qp_nm},
-                   {"rms_qe_nm", f.rms_qe_nm},
-                   {"pneumatic_share", f.pneumatic_share},
-                   {"q_min_deg", deg(f.q_min_rad)},
-                   {"q_max_deg", deg(f.q_max_rad)},
-                   {"faults", events.faults},
-                   {"final_state", finalStateName(o.session)},
-                   {"safety_rule", o.session.safetyRule().name},
-                   {"profile_sha256", o.session.profileSha256()}};
+  nlohmann::json j{
+      {"mode", runModeName(o.request.mode)},
+      {"plant", o.session.plantName()},
+      {"cycles", o.summary.loop.cycles},
+      {"plant_time_s", o.summary.loop_time_s},
+      {"realtime", o.request.realtime},
+      {"latency_p50_us", static_cast<double>(lat.p50_ns) * 1e-3},
+      {"latency_p99_us", static_cast<double>(lat.p99_ns) * 1e-3},
+      {"latency_max_us", static_cast<double>(lat.max_ns) * 1e-3},
+      {"overruns", o.summary.loop.overruns},
+      {"peak_qh_nm", f.peak_qh_nm},
+      {"rms_qh_nm", f.rms_qh_nm},
+      {"free_range_min_deg", deg(range.soft_min_rad)},
+      {"free_range_max_deg", deg(range.soft_max_rad)},
+      {"free_range_samples", f.free_samples},
+      {"peak_qh_free_nm", f.peak_qh_free_nm},
+      {"rms_qh_free_nm", f.rms_qh_free_nm},
+      {"rms_tracking_error_deg", deg(f.rms_tracking_error_rad)},
+      {"peak_tracking_error_deg", deg(f.peak_tracking_error_rad)},
+      {"peak_motor_torque_nm", f.peak_motor_torque_nm},
+      {"rms_qp_nm", f.rms_qp_nm},
+      {"rms_qe_nm", f.rms_qe_nm},
+      {"pneumatic_share", f.pneumatic_share},
+      {"q_min_deg", deg(f.q_min_rad)},
+      {"q_max_deg", deg(f.q_max_rad)},
+      {"arm_calibration", core::armCalibrationJson(o.session.request().arm_calibration)},
+      {"faults", events.faults},
+      {"final_state", finalStateName(o.session)},
+      {"safety_rule", o.session.safetyRule().name},
+      {"profile_sha256", o.session.profileSha256()}};
   if (const auto rs = o.session.recorderStatus()) {
     j["recorded_session_id"] = o.session.sessionId();
     j["samples_written"] = rs->samples_written;
@@ -320,6 +232,12 @@ void printLoopAndRange(const RunOutcome& o) {
   }
   std::printf("range reached: %.2f .. %.2f deg\n", deg(o.figures.q_min_rad),
               deg(o.figures.q_max_rad));
+  if (const auto& c = o.session.request().arm_calibration) {
+    std::printf("arm model: the patient's calibration %lld (from session %lld)\n",
+                static_cast<long long>(c->id), static_cast<long long>(c->session_id));
+  } else {
+    std::printf("arm model: the profile's\n");
+  }
 }
 
 void printTorques(const RunOutcome& o) {

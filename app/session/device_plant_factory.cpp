@@ -12,6 +12,7 @@
 #include "core/control/controller_config_json.h"
 #include "core/control/pressure_allocation.h"
 #include "core/model/units.h"
+#include "core/session/arm_calibration.h"
 #include "core/session/plant_truth.h"
 #include "device/can/canopen/socketcan_plant.h"
 #include "device/can/emulation/emulated_can_plant.h"
@@ -100,13 +101,15 @@ ResolvedStart resolvedStart(const SessionRequest& r) {
     s.pb_kpa = *r.start.pb_kpa;
     return s;
   }
-  const core::JointProfile& joint = r.profile.drivenJoint();
+  // Balanced for the controller's model (the patient's calibration, if any), not for the truth.
+  const core::DeviceProfile model = core::controllerProfile(r);
+  const core::JointProfile& joint = model.drivenJoint();
   const auto& g = joint.params.geometry;
   const bool arm = core::carriesArmWeight(r.patient.kind);
   const core::PressurePair p = core::balanceGravity(
       joint.params.pneumatics, g.pulley_radius_m, {g.bundle_q_min_rad, g.bundle_q_max_rad},
-      arm ? joint.loads.exoskeleton_with_arm : joint.loads.exoskeleton, r.profile.gravity_m_s2,
-      s.q_rad, 0.0);
+      arm ? joint.loads.exoskeleton_with_arm : joint.loads.exoskeleton, model.gravity_m_s2, s.q_rad,
+      0.0);
   s.pa_kpa = p.pa_kpa;
   s.pb_kpa = p.pb_kpa;
   return s;

@@ -159,6 +159,7 @@ core::SessionRequest sessionRequestFor(const RunRequest& r, const core::DevicePr
   s.duration_s = r.duration_s;
   s.drive_at_start = r.start_on_session_start;
   s.can_log_path = r.can_log_path;
+  s.use_patient_calibration = r.use_patient_calibration;
   return s;
 }
 

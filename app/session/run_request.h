@@ -63,6 +63,9 @@ struct RunRequest {
   /// The interaction reflex's yield threshold for this patient [N m]; default: the profile's
   /// (safety.interaction_yield_nm). Lower only: above the profile's it is refused by name.
   std::optional<double> interaction_yield_nm;
+  /// false: the profile's arm model even for a patient with a calibration (#20); true: a recorded
+  /// patient's latest calibration, if any (core::SessionRequest::use_patient_calibration).
+  bool use_patient_calibration = true;
   /// Start driving at the first cycle (headless runs); false waits for TherapyCommand::kStart.
   bool start_on_session_start = true;
 };

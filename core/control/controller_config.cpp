@@ -73,6 +73,11 @@ std::optional<std::string> checkControllerConfig(const ControllerConfig& c,
   if (auto e = outside("inertia compensation", c.inertia_compensation, 0.0, 1.0, "")) return e;
   if (auto e = outside("blend time", c.blend_time_s, 0.01, 5.0, "s")) return e;
   if (auto e = outside("approach speed", c.approach_speed_rad_s, 0.05, 2.0, "rad/s")) return e;
+  if (auto e = outside("load adaptation time", c.load_adaptation_s, 0.0, 5.0, "s")) return e;
+  if (auto e = outside("load adaptation bound", c.load_adaptation_max_nm, 0.0, 12.0, "N m"))
+    return e;
+  if (c.load_adaptation_s > 0.0 && c.mode != ControlMode::kRobotInCharge)
+    return std::string("the load adaptation is the calibration's, robot in charge only");
   if (auto e = outside("resistive viscosity", c.resist.viscous_nms_per_rad, 0.0, 20.0, "N m s/rad"))
     return e;
   if (auto e = outside("resistive torque", c.resist.constant_nm, 0.0, 10.0, "N m")) return e;

@@ -57,6 +57,12 @@ struct ControllerConfig {
   PneumaticConfig pneumatic;
   double blend_time_s = 0.5;          ///< bumpless transfer of a mode or parameter change
   double approach_speed_rad_s = 0.5;  ///< peak speed of the move to a trajectory's start
+  /// The calibration's load adaptation (#20, docs/control.md "Calibrating the arm"); robot in
+  /// charge only. > 0: an integral of the impedance torque Qd with this time constant [s] carries
+  /// what the model lacks (an arm heavier than the profile's), bounded by load_adaptation_max_nm;
+  /// it counts as the model's, not as a push toward the patient. 0: off, as in therapy.
+  double load_adaptation_s = 0.0;
+  double load_adaptation_max_nm = 6.0;  ///< [N m at the joint], 0..12
 };
 
 /// Fixed settings of the loop: estimator and pressure loop.

@@ -85,6 +85,8 @@ std::vector<NamedValue> flattenConfig(const ControllerConfig& c) {
       named("controller.pneumatic.pb_kpa", number(p.pb_kpa)),
       named("controller.blend_time_s", number(c.blend_time_s)),
       named("controller.approach_speed_rad_s", number(c.approach_speed_rad_s)),
+      named("controller.load_adaptation_s", number(c.load_adaptation_s)),
+      named("controller.load_adaptation_max_nm", number(c.load_adaptation_max_nm)),
   };
 }
 

@@ -69,6 +69,7 @@ void HybridController::start(const JointSensors& measured) noexcept {
   offset_step_nm_ = 0.0;
   rebase_pending_ = false;
   ramp_ = 0.0;
+  adapted_nm_ = 0.0;
   last_q_nm_ = 0.0;
   last_qe_nm_ = 0.0;
 }
@@ -162,6 +163,15 @@ double HybridController::impedanceTorque(const JointEstimate& est, const Referen
   return qd_term + load_term;
 }
 
+void HybridController::adaptLoad(bool tracks) noexcept {
+  // The calibration's weighing: d/dt Qa = Qd / Ta, |Qa| <= bound. Frozen while yielded: the arm
+  // keeps the weight found so far, and nothing pushes toward the target.
+  if (config_.load_adaptation_s <= 0.0 || !tracks) return;
+  const double bound = config_.load_adaptation_max_nm;
+  adapted_nm_ =
+      std::clamp(adapted_nm_ + last_qd_nm_ * period_s_ / config_.load_adaptation_s, -bound, bound);
+}
+
 double HybridController::blended(double q_new) noexcept {
   if (rebase_pending_) {
     offset_nm_ = last_q_nm_ - q_new;
@@ -202,7 +212,9 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
       efficiencyFunction(powerFlowDirection(last_qe_nm_, est.qd_rad_s), dt.gearhead_efficiency);
   // (4) Q = Qd + Qf - Qh: the device has no interaction torque sensor, so the Qh term is zero,
   // as in both of the paper's simulated modes (docs/control.md).
-  const double q_cmd = blended(impedanceTorque(est, ref, tracks) + feedForward(k_ff, c_drive));
+  const double qd = impedanceTorque(est, ref, tracks);
+  adaptLoad(tracks);
+  const double q_cmd = blended(qd + adapted_nm_ + feedForward(k_ff, c_drive));
 
   updatePneumatics(measured, q_cmd, command);
   const double qp = pneumaticTorque(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_,
@@ -246,7 +258,9 @@ void HybridController::reportModel(const JointSensors& measured, const JointKine
   const EvaluationConditions cond{n, c_drive, gravity_m_s2_, mounting_, 0.0, 0.0};
   const double qr_model = resistanceTorque(joint_, load_, cond, k_est).total_nm;
   outputs.qr_nm = qr_model;
-  outputs.qh_estimate_nm = qr_model - qp - measured.motor_torque_actual_nm * n / c_actual;
+  // The load adaptation is the model's part of the torque (a heavier arm), not the patient's.
+  outputs.qh_estimate_nm =
+      qr_model + adapted_nm_ - qp - measured.motor_torque_actual_nm * n / c_actual;
 }
 
 }  // namespace hybridarm::core

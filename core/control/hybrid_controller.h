@@ -73,6 +73,7 @@ class HybridController {
   Reference reference() noexcept;
   double feedForward(const JointKinematics& k, double c) const noexcept;
   /// Qd of (4) with the damping Bd, and assist/resist's load [N m at the joint].
+  void adaptLoad(bool tracks) noexcept;
   [[nodiscard]] double impedanceTorque(const JointEstimate& est, const Reference& ref,
                                        bool tracks) noexcept;
   /// Q with the bumpless offset of a change, blended out over blend_time_s [N m].
@@ -85,6 +86,7 @@ class HybridController {
   void refreshLoad() noexcept;
 
   double last_qd_nm_ = 0.0;  // Qd of the last update
+  double adapted_nm_ = 0.0;  // the calibration's load adaptation (config_.load_adaptation_s)
   bool yielding_ = false;
   JointParams joint_;
   JointLoads loads_;

@@ -13,6 +13,7 @@ add_library(hybridarm_session STATIC
   event_pump.cpp
   session_record.cpp
   plant_truth.cpp
+  arm_calibration.cpp
   therapy_session.cpp
 )
 add_library(hybridarm::session ALIAS hybridarm_session)

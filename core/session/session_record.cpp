@@ -9,6 +9,7 @@
 
 #include "core/control/controller_config_json.h"
 #include "core/safety/safety_limits_json.h"
+#include "core/session/arm_calibration.h"
 #include "core/session/therapy_session.h"
 #include "core/store/session_recording.h"
 
@@ -33,6 +34,8 @@ nlohmann::json sessionParametersJson(const SessionRequest& r, const SessionPlant
   nlohmann::json o;
   o["controller"] = r.controller ? controllerConfigJson(*r.controller) : nlohmann::json();
   o["device"] = plant.parameters();
+  // The arm model the controller ran with: the patient's calibration, or null for the profile's.
+  o["arm_calibration"] = armCalibrationJson(r.arm_calibration);
   o["safety"] = {
       {"rule", rule.name},
       {"reason", rule.reason},

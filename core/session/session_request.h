@@ -14,6 +14,7 @@
 #include "core/control/trajectory.h"
 #include "core/profile/device_profile.h"
 #include "core/rt/loop_status.h"
+#include "core/store/store_types.h"
 
 namespace hybridarm::core {
 
@@ -147,6 +148,14 @@ struct SessionRequest {
   /// CAN devices: every frame the master sends and receives goes into this candump log ("": none).
   std::string can_log_path;
   SessionRecordRequest record;
+  /// The controller's model of the patient's arm and the joint's friction (#20): a calibration
+  /// (core/session/arm_calibration.h) replaces the profile's exoskeleton_with_arm load and
+  /// friction for the controller only. nullopt with use_patient_calibration: TherapySession::open
+  /// takes the recorded patient's latest from the store, if they have one.
+  std::optional<ArmCalibration> arm_calibration;
+  /// false: the profile's model even for a calibrated patient (a calibration's own motion, or a
+  /// comparison without calibration).
+  bool use_patient_calibration = true;
 };
 
 }  // namespace hybridarm::core

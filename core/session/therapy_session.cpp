@@ -9,6 +9,7 @@
 
 #include "core/control/controller_config_json.h"
 #include "core/safety/safety_limits_json.h"
+#include "core/session/arm_calibration.h"
 #include "core/session/session_record.h"
 #include "core/store/session_recording.h"
 
@@ -47,8 +48,13 @@ std::unique_ptr<TherapyHandler> makeTherapyHandler(const SessionRequest& request
   TherapyHandlerOptions options;
   options.joint_index = joint_index;
   options.start_on_session_start = request.drive_at_start;
-  return std::make_unique<TherapyHandler>(request.profile, *request.controller, limits,
-                                          request.profile.control_period_s, options);
+  // The controller models the patient's arm by their calibration, if the session has one; the
+  // plant (factory.open) keeps the profile and its own truth.
+  const DeviceProfile profile =
+      request.arm_calibration ? calibratedProfile(request.profile, request.arm_calibration->model)
+                              : request.profile;
+  return std::make_unique<TherapyHandler>(profile, *request.controller, limits,
+                                          profile.control_period_s, options);
 }
 
 std::unique_ptr<TherapySession> TherapySession::open(SessionRequest request,
@@ -68,6 +74,8 @@ std::unique_ptr<TherapySession> TherapySession::open(SessionRequest request,
         "the real exoskeleton's arm and friction are the patient's and the joint's own: the "
         "simulated plant's truth (--arm-mass-kg, --friction-scale, ...) is for simulated devices");
   }
+  if (!request.arm_calibration && request.use_patient_calibration && request.record.store)
+    request.arm_calibration = request.record.store->latestArmCalibration(request.record.patient_id);
   std::unique_ptr<TherapySession> s(new TherapySession());
   s->request_ = std::move(request);
   const SessionRequest& r = s->request_;

@@ -127,7 +127,27 @@ ALTER TABLE session ADD COLUMN safety_limits_json TEXT
   CHECK (safety_limits_json IS NULL OR json_valid(safety_limits_json));
 )sql";
 
-constexpr std::array kMigrations{Migration{1, kSchemaV1}, Migration{2, kSchemaV2}};
+// #20: a patient's arm calibrations, each with the session whose motion it was identified from.
+// The controller of that patient's later sessions models the arm and the joint's friction by the
+// latest one (docs/control.md "Calibrating the arm").
+constexpr const char* kSchemaV3 = R"sql(
+CREATE TABLE arm_calibration (
+  id                   INTEGER PRIMARY KEY,
+  patient_id           INTEGER NOT NULL REFERENCES patient(id),
+  session_id           INTEGER NOT NULL REFERENCES session(id),
+  created_unix_ns      INTEGER NOT NULL,
+  inertia_kgm2         REAL NOT NULL CHECK (inertia_kgm2 > 0),
+  mass_com_x_kgm       REAL NOT NULL,
+  mass_com_y_kgm       REAL NOT NULL,
+  viscous_friction_nms REAL NOT NULL CHECK (viscous_friction_nms >= 0),
+  coulomb_friction_nm  REAL NOT NULL CHECK (coulomb_friction_nm >= 0),
+  result_json          TEXT NOT NULL CHECK (json_valid(result_json))
+);
+CREATE INDEX arm_calibration_by_patient ON arm_calibration(patient_id, created_unix_ns, id);
+)sql";
+
+constexpr std::array kMigrations{Migration{1, kSchemaV1}, Migration{2, kSchemaV2},
+                                 Migration{3, kSchemaV3}};
 static_assert(kMigrations.back().version == kSchemaVersion);
 
 }  // namespace

@@ -14,7 +14,7 @@ namespace hybridarm::core {
 /// "HyAr": marks a SQLite file as a HybridArm session database.
 inline constexpr std::int32_t kApplicationId = 0x48794172;
 /// The schema version this build writes and reads.
-inline constexpr std::int32_t kSchemaVersion = 2;
+inline constexpr std::int32_t kSchemaVersion = 3;
 
 /// One forward step: the SQL that takes a database from version - 1 to `version`.
 struct Migration {

@@ -47,6 +47,21 @@ std::int64_t insertEvent(sqlite::Database& db, std::int64_t session_id, const Se
   return db.lastInsertRowid();
 }
 
+void validateArmModel(const ArmModel& m) {
+  const auto require = [](double v, bool ok, const char* field) {
+    if (!std::isfinite(v) || !ok)
+      invalid(std::string("arm calibration: ") + field + " " + std::to_string(v) +
+              " is out of range");
+  };
+  require(m.inertia_kgm2, m.inertia_kgm2 > 0.0 && m.inertia_kgm2 <= 10.0, "inertia_kgm2 (0, 10]");
+  require(m.mass_com_x_kgm, std::abs(m.mass_com_x_kgm) <= 50.0, "mass_com_x_kgm [-50, 50]");
+  require(m.mass_com_y_kgm, std::abs(m.mass_com_y_kgm) <= 50.0, "mass_com_y_kgm [-50, 50]");
+  require(m.viscous_friction_nms, m.viscous_friction_nms >= 0.0 && m.viscous_friction_nms <= 50.0,
+          "viscous_friction_nms [0, 50]");
+  require(m.coulomb_friction_nm, m.coulomb_friction_nm >= 0.0 && m.coulomb_friction_nm <= 50.0,
+          "coulomb_friction_nm [0, 50]");
+}
+
 }  // namespace
 
 SessionStore::SessionStore(OpenedDatabase opened, std::filesystem::path path)
@@ -313,6 +328,52 @@ void SessionStore::beginRecording(std::int64_t session_id) {
 void SessionStore::endRecording(std::int64_t session_id) noexcept {
   std::lock_guard lock(mutex_);
   recording_.erase(session_id);
+}
+
+std::int64_t SessionStore::saveArmCalibration(const ArmCalibration& c) {
+  validateArmModel(c.model);
+  std::lock_guard lock(mutex_);
+  requireJson(db_, c.result_json, "result_json");
+  requireSession(db_, c.session_id);
+  auto& owner = db_.cached("SELECT patient_id FROM session WHERE id = ?1");
+  owner.bind(1, c.session_id);
+  owner.step();
+  const std::int64_t session_patient = owner.columnInt(0);
+  owner.reset();
+  if (session_patient != c.patient_id) {
+    invalid("session " + std::to_string(c.session_id) + " is not patient " +
+            std::to_string(c.patient_id) + "'s: a calibration belongs to the patient it moved");
+  }
+  auto& st = db_.cached(
+      "INSERT INTO arm_calibration (patient_id, session_id, created_unix_ns, inertia_kgm2, "
+      "mass_com_x_kgm, mass_com_y_kgm, viscous_friction_nms, coulomb_friction_nm, result_json) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  st.bind(1, c.patient_id).bind(2, c.session_id).bind(3, c.created_unix_ns);
+  st.bind(4, c.model.inertia_kgm2).bind(5, c.model.mass_com_x_kgm).bind(6, c.model.mass_com_y_kgm);
+  st.bind(7, c.model.viscous_friction_nms).bind(8, c.model.coulomb_friction_nm);
+  st.bind(9, std::string_view(c.result_json));
+  st.run();
+  return db_.lastInsertRowid();
+}
+
+std::optional<ArmCalibration> SessionStore::latestArmCalibration(std::int64_t patient_id) {
+  std::lock_guard lock(mutex_);
+  auto& st = db_.cached(
+      "SELECT id, session_id, created_unix_ns, inertia_kgm2, mass_com_x_kgm, mass_com_y_kgm, "
+      "viscous_friction_nms, coulomb_friction_nm, result_json FROM arm_calibration "
+      "WHERE patient_id = ?1 ORDER BY created_unix_ns DESC, id DESC LIMIT 1");
+  st.bind(1, patient_id);
+  if (!st.step()) return std::nullopt;
+  ArmCalibration c;
+  c.id = st.columnInt(0);
+  c.patient_id = patient_id;
+  c.session_id = st.columnInt(1);
+  c.created_unix_ns = st.columnInt(2);
+  c.model = {st.columnDouble(3), st.columnDouble(4), st.columnDouble(5), st.columnDouble(6),
+             st.columnDouble(7)};
+  c.result_json = st.columnText(8);
+  st.reset();
+  return c;
 }
 
 }  // namespace hybridarm::core

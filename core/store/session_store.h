@@ -60,6 +60,13 @@ class SessionStore {
                         std::span<const TelemetrySample> black_box);
   std::int64_t logParameterChange(std::int64_t session_id, const ParameterChange& change);
 
+  /// Stores a calibration of the patient's arm (calibration.id is ignored) and returns its id.
+  /// kNotFound for an unknown patient or session, kInvalidArgument for a session of another
+  /// patient, a model value out of range (the field named) or a result_json that is not JSON.
+  std::int64_t saveArmCalibration(const ArmCalibration& calibration);
+  /// The patient's latest calibration (by creation time, then id), if any.
+  [[nodiscard]] std::optional<ArmCalibration> latestArmCalibration(std::int64_t patient_id);
+
   /// Closes every session left open by an earlier run as kCrashed, keeps its committed samples,
   /// sets samples_written from them and the end time to the start plus the last sample's time.
   /// Sessions this process is recording are left alone. Returns the ids closed.

@@ -164,4 +164,27 @@ struct BucketGrid {
   friend bool operator==(const BucketGrid&, const BucketGrid&) = default;
 };
 
+/// The controller's model of one patient's arm (#20): the load of the exoskeleton with the arm
+/// (13), (10) and the joint's friction (11), as a calibration identified them
+/// (core/analysis/arm_identification.h). The gravity term is the product M rho: the fit cannot
+/// part the mass from its centre of mass. Units SI: kg m^2, kg m, N m s/rad, N m.
+struct ArmModel {
+  double inertia_kgm2 = 0.0;          ///< Jl, > 0
+  double mass_com_x_kgm = 0.0;        ///< M rho1
+  double mass_com_y_kgm = 0.0;        ///< M rho2
+  double viscous_friction_nms = 0.0;  ///< N, >= 0
+  double coulomb_friction_nm = 0.0;   ///< Tc, >= 0
+  friend bool operator==(const ArmModel&, const ArmModel&) = default;
+};
+
+/// One stored calibration of a patient's arm.
+struct ArmCalibration {
+  std::int64_t id = 0;  ///< 0 until stored
+  std::int64_t patient_id = 0;
+  std::int64_t session_id = 0;  ///< the session whose recorded motion it was identified from
+  std::int64_t created_unix_ns = 0;
+  ArmModel model{};
+  std::string result_json;  ///< the identification's report: estimates, intervals, residual
+};
+
 }  // namespace hybridarm::core

@@ -18,3 +18,7 @@ hybridarm_add_test(NAME interaction_reflex_test LABELS "integration;device"
 hybridarm_add_test(NAME plant_truth_test LABELS "integration;device"
   SOURCES plant_truth_test.cpp
   LIBS hybridarm_app_session nlohmann_json::nlohmann_json)
+# Calibrating the arm (#20): the motion, its refusals, the controller's calibrated profile.
+hybridarm_add_test(NAME arm_calibration_test LABELS "integration;core"
+  SOURCES arm_calibration_test.cpp
+  LIBS hybridarm_session nlohmann_json::nlohmann_json)

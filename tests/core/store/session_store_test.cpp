@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "core/store/session_review.h"
@@ -85,6 +86,50 @@ TEST_F(SessionStoreTest, ASessionKeepsItsSetupAndVersion) {
   EXPECT_EQ(d.safety_limits_json, R"({"velocity":{"limit_rad_s":3.14}})");
   EXPECT_EQ(d.joint_names, (std::vector<std::string>{"J2"}));
   EXPECT_EQ(review->channels(id).size(), makeSessionChannels(d.joint_names).size());
+}
+
+TEST_F(SessionStoreTest, APatientsLatestArmCalibrationComesBackWithItsSession) {
+  const std::int64_t first = test::beginTestSession(*store_, "P-0001");
+  const std::int64_t second = test::beginTestSession(*store_, "P-0001");
+  const std::int64_t other = test::beginTestSession(*store_, "P-0002");
+  const std::int64_t patient = store_->findPatient("P-0001")->id;
+  EXPECT_FALSE(store_->latestArmCalibration(patient));
+  ArmCalibration c;
+  c.patient_id = patient;
+  c.session_id = first;
+  c.created_unix_ns = 1000;
+  c.model = {1.06, 1.82, 0.04, 0.48, 0.54};
+  c.result_json = R"({"accepted":true})";
+  const std::int64_t older = store_->saveArmCalibration(c);
+  c.session_id = second;
+  c.created_unix_ns = 2000;
+  c.model.inertia_kgm2 = 1.1;
+  const std::int64_t newer = store_->saveArmCalibration(c);
+  EXPECT_GT(newer, older);
+  const auto latest = store_->latestArmCalibration(patient);
+  ASSERT_TRUE(latest);
+  EXPECT_EQ(latest->id, newer);
+  EXPECT_EQ(latest->session_id, second);
+  EXPECT_EQ(latest->created_unix_ns, 2000);
+  EXPECT_EQ(latest->model, c.model);
+  EXPECT_EQ(latest->result_json, R"({"accepted":true})");
+  EXPECT_FALSE(store_->latestArmCalibration(store_->findPatient("P-0002")->id));
+
+  // Another patient's session, an unknown one, a value out of range, a report that is not JSON.
+  c.session_id = other;
+  EXPECT_EQ(kindOf([&] { store_->saveArmCalibration(c); }), StoreErrorKind::kInvalidArgument);
+  c.session_id = 99;
+  EXPECT_EQ(kindOf([&] { store_->saveArmCalibration(c); }), StoreErrorKind::kNotFound);
+  c.session_id = second;
+  c.model.inertia_kgm2 = 0.0;
+  EXPECT_EQ(kindOf([&] { store_->saveArmCalibration(c); }), StoreErrorKind::kInvalidArgument);
+  c.model.inertia_kgm2 = 1.1;
+  c.model.coulomb_friction_nm = std::nan("");
+  EXPECT_EQ(kindOf([&] { store_->saveArmCalibration(c); }), StoreErrorKind::kInvalidArgument);
+  c.model.coulomb_friction_nm = 0.5;
+  c.result_json = "{";
+  EXPECT_EQ(kindOf([&] { store_->saveArmCalibration(c); }), StoreErrorKind::kInvalidArgument);
+  EXPECT_EQ(store_->latestArmCalibration(patient)->id, newer);
 }
 
 TEST_F(SessionStoreTest, BeginSessionRefusesWhatItCannotStore) {

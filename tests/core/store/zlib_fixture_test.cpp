@@ -150,6 +150,11 @@ TEST(ZlibFixture, ADatabaseOfDeflateColumnsOpensAndReadsBitForBit) {  // #18
   const auto path = fixtureCopy(dir);
   // Every blob is codec 0 (formats 1 and 2): the test reads the deflate path, nothing else.
   EXPECT_EQ(formatsOf(path), kFixtureFormats);
+  // The fixture is schema version 2: a reader asks for the upgrade, which a writer makes once
+  // (it adds tables and leaves the samples alone).
+  EXPECT_THROW((void)SessionReview::open(path), StoreError);
+  (void)SessionStore::open(path);
+  EXPECT_EQ(formatsOf(path), kFixtureFormats);
   auto review = SessionReview::open(path);
   const auto sessions = review->listSessions();
   ASSERT_EQ(sessions.size(), 1U);
