@@ -77,8 +77,9 @@ void ParametersPanel::build() {
 }
 
 void ParametersPanel::buildImpedanceFields(QFormLayout& impedance, QFormLayout& resist) {
-  kd_ = new FieldRow(0.0, core::kMaxStiffness, 1, 5.0, tr("N·m/rad"), this);
-  bd_ = new FieldRow(0.0, core::kMaxDamping, 2, 0.5, tr("N·m·s/rad"), this);
+  // The profile's ratings bound these (updateRanges()); the spin boxes never offer more.
+  kd_ = new FieldRow(0.0, joint_.ratings.stiffness_max_nm_per_rad, 1, 5.0, tr("N·m/rad"), this);
+  bd_ = new FieldRow(0.0, joint_.ratings.damping_max_nms_per_rad, 2, 0.5, tr("N·m·s/rad"), this);
   impedance.addRow(tr("Stiffness Kd"), kd_);
   impedance.addRow(tr("Damping Bd"), bd_);
   viscous_ = new FieldRow(0.0, 20.0, 2, 0.5, tr("N·m·s/rad"), this);
@@ -95,8 +96,9 @@ void ParametersPanel::buildTrajectoryFields(QFormLayout& form) {
                        static_cast<int>(core::TrajectoryKind::kSweep));
   q0_ = new FieldRow(0.0, 360.0, 1, 1.0, tr("deg"), this);
   amplitude_ = new FieldRow(0.0, 90.0, 1, 1.0, tr("deg"), this);
-  frequency_ = new FieldRow(0.01, 12.0 / kTwoPi, 2, 0.05, tr("Hz"), this);
-  final_frequency_ = new FieldRow(0.01, 12.0 / kTwoPi, 2, 0.05, tr("Hz"), this);
+  const double f_max_hz = joint_.ratings.frequency_max_rad_s / kTwoPi;
+  frequency_ = new FieldRow(0.01, f_max_hz, 2, 0.05, tr("Hz"), this);
+  final_frequency_ = new FieldRow(0.01, f_max_hz, 2, 0.05, tr("Hz"), this);
   length_box_ = new QComboBox(this);
   length_box_->addItem(tr("Repetitions"));
   length_box_->addItem(tr("Duration"));
@@ -182,6 +184,7 @@ void ParametersPanel::setJoint(const core::JointProfile& joint, double gravity_m
   joint_ = joint;
   gravity_m_s2_ = gravity_m_s2;
   updateRanges();
+  updateVisibility();  // the Kd hint names the profile's rating
   loadFields(configs_[static_cast<std::size_t>(modeIndex(mode_))]);
   revalidate();
 }
@@ -203,6 +206,11 @@ void ParametersPanel::updateRanges() {
   pb_->setRange(0.0, pn.bundle_b.max_pressure_kpa);
   cocontraction_->setRange(0.0,
                            std::min(pn.bundle_a.max_pressure_kpa, pn.bundle_b.max_pressure_kpa));
+  const core::ControllerRatings& rated = joint_.ratings;
+  kd_->setRange(0.0, rated.stiffness_max_nm_per_rad);
+  bd_->setRange(0.0, rated.damping_max_nms_per_rad);
+  frequency_->setRange(0.01, rated.frequency_max_rad_s / kTwoPi);
+  final_frequency_->setRange(0.01, rated.frequency_max_rad_s / kTwoPi);
 }
 
 void ParametersPanel::setMode(core::ControlMode mode) {
@@ -316,7 +324,7 @@ void ParametersPanel::updateVisibility() {
   pf->setRowVisible(balance_label_, pm == core::PneumaticMode::kGravityBalance);
   pf->setRowVisible(pa_, pm == core::PneumaticMode::kFixed);
   pf->setRowVisible(pb_, pm == core::PneumaticMode::kFixed);
-  const double kd_max = patient ? core::kPatientInChargeMaxStiffness : core::kMaxStiffness;
+  const double kd_max = core::maxStiffness(mode_, joint_.ratings);
   kd_->setHint(tr("0 – %1 in this mode").arg(QLocale().toString(kd_max, 'f', 0)));
 }
 

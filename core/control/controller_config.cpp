@@ -22,6 +22,7 @@ std::optional<std::string> checkTrajectory(const TrajectorySpec& t, const JointP
   const auto& g = joint.params.geometry;
   const double lo = radToDeg(g.range_min_rad);
   const double hi = radToDeg(g.range_max_rad);
+  const double w_max = joint.ratings.frequency_max_rad_s;
   const auto in_range = [&](std::string_view field, double q_rad) {
     return outside(field, radToDeg(q_rad), lo, hi, "deg (the joint's range)");
   };
@@ -38,9 +39,9 @@ std::optional<std::string> checkTrajectory(const TrajectorySpec& t, const JointP
         return e;
       if (auto e = in_range("lowest angle q0 - qm", t.q0_rad - t.qm_rad)) return e;
       if (auto e = in_range("highest angle q0 + qm", t.q0_rad + t.qm_rad)) return e;
-      if (auto e = outside("frequency", t.omega_start_rad_s, 0.01, 12.0, "rad/s")) return e;
+      if (auto e = outside("frequency", t.omega_start_rad_s, 0.01, w_max, "rad/s")) return e;
       if (t.kind == TrajectoryKind::kSweep) {
-        if (auto e = outside("final frequency", t.omega_end_rad_s, 0.01, 12.0, "rad/s")) return e;
+        if (auto e = outside("final frequency", t.omega_end_rad_s, 0.01, w_max, "rad/s")) return e;
       }
       if (auto e = outside("fade-in time", t.fade_in_s, 0.0, 600.0, "s")) return e;
       if (auto e = outside("fade-out time", t.fade_out_s, 0.0, 600.0, "s")) return e;
@@ -63,12 +64,19 @@ std::string_view controlModeName(ControlMode m) {
   return "?";
 }
 
+double maxStiffness(ControlMode mode, const ControllerRatings& ratings) noexcept {
+  return mode == ControlMode::kPatientInCharge
+             ? std::min(kPatientInChargeMaxStiffness, ratings.stiffness_max_nm_per_rad)
+             : ratings.stiffness_max_nm_per_rad;
+}
+
 std::optional<std::string> checkControllerConfig(const ControllerConfig& c,
                                                  const JointProfile& joint) {
-  const double kd_max =
-      c.mode == ControlMode::kPatientInCharge ? kPatientInChargeMaxStiffness : kMaxStiffness;
-  if (auto e = outside("stiffness Kd", c.stiffness_nm_per_rad, 0.0, kd_max, "N m/rad")) return e;
-  if (auto e = outside("damping Bd", c.damping_nms_per_rad, 0.0, kMaxDamping, "N m s/rad"))
+  if (auto e = outside("stiffness Kd", c.stiffness_nm_per_rad, 0.0,
+                       maxStiffness(c.mode, joint.ratings), "N m/rad"))
+    return e;
+  if (auto e = outside("damping Bd", c.damping_nms_per_rad, 0.0,
+                       joint.ratings.damping_max_nms_per_rad, "N m s/rad"))
     return e;
   if (auto e = outside("inertia compensation", c.inertia_compensation, 0.0, 1.0, "")) return e;
   if (auto e = outside("blend time", c.blend_time_s, 0.01, 5.0, "s")) return e;

@@ -73,8 +73,11 @@ struct ControllerTuning {
 };
 
 inline constexpr double kPatientInChargeMaxStiffness = 5.0;  ///< N m/rad: "a low stiffness"
-inline constexpr double kMaxStiffness = 500.0;               ///< N m/rad
-inline constexpr double kMaxDamping = 50.0;                  ///< N m s/rad
+
+/// The highest Kd the mode allows on a joint of these ratings [N m/rad]: the profile's
+/// stiffness_max_nm_per_rad, and at most the "low stiffness" in patient in charge. Bd and the
+/// frequencies: ratings.damping_max_nms_per_rad, ratings.frequency_max_rad_s.
+[[nodiscard]] double maxStiffness(ControlMode mode, const ControllerRatings& ratings) noexcept;
 
 /// The first problem with a configuration for this joint, as a sentence naming the field, its value
 /// and the allowed range (the UI shows it beside the field); nullopt when it can be applied.

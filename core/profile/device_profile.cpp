@@ -335,6 +335,11 @@ ProfileSafety readSafety(ObjectReader& parent, std::string_view source) {
   count("watchdog_overruns_per_window", s.watchdog_overruns_per_window);
   number("position_disagreement_deg", s.position_disagreement_rad, {0.2, 20.0}, "deg", kDeg);
   number("operator_lease_ms", s.operator_lease_s, {100.0, 5000.0}, "ms", 1e-3);
+  number("stiffness_max_nm_per_rad", s.controller.stiffness_max_nm_per_rad, {1.0, 1000.0},
+         "N m/rad", 1.0);
+  number("damping_max_nms_per_rad", s.controller.damping_max_nms_per_rad, {0.1, 100.0}, "N m s/rad",
+         1.0);
+  number("frequency_max_rad_s", s.controller.frequency_max_rad_s, {0.1, 12.0}, "rad/s", 1.0);
   if (s.interaction_stop_nm <= s.interaction_yield_nm) {
     r.fail("safety.interaction_stop_nm",
            "must exceed interaction_yield_nm: the safe stop comes after the yield");
@@ -448,6 +453,7 @@ DeviceProfile parseProfile(std::string_view json_text, std::string_view source) 
     p.joints.push_back(std::move(j));
   }
   if (r.has("safety")) p.safety = readSafety(r, source);
+  for (JointProfile& j : p.joints) j.ratings = p.safety.controller;
   if (r.has("can")) p.can = readCan(r, source);
   r.rejectUnknown();
   return p;

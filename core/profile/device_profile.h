@@ -35,9 +35,23 @@ struct JointLoads {
   LoadParams exoskeleton_with_arm;  ///< 4.2 robot in charge: exoskeleton + arm of a 70 kg person
 };
 
+/// What the device is rated to do to the patient through a driven joint (#16 "limits without
+/// bounds"): the ceilings of the controller's settings that checkControllerConfig() enforces for
+/// the GUI and the CLI alike. From the profile's "safety" section (device-wide), each bounded by
+/// parseProfile(); the defaults are the ceilings the code held before.
+struct ControllerRatings {
+  /// "stiffness_max_nm_per_rad" 1..1000 (500): Kd of robot in charge and assist.
+  double stiffness_max_nm_per_rad = 500.0;
+  /// "damping_max_nms_per_rad" 0.1..100 (50): Bd.
+  double damping_max_nms_per_rad = 50.0;
+  /// "frequency_max_rad_s" 0.1..12 (12): a harmonic's or a sweep's frequency.
+  double frequency_max_rad_s = 12.0;
+};
+
 struct JointProfile {
   JointParams params;
   JointLoads loads;
+  ControllerRatings ratings{};  ///< the profile's "safety" section's, copied to every joint
 };
 
 /// The profile's "safety" section (optional, and every field in it; docs/safety.md): the ratings
@@ -66,6 +80,8 @@ struct ProfileSafety {
   /// The operator interface's lease: a session whose screen stops taking telemetry this long is
   /// stopped, "operator_lease_ms" 100..5000 (500).
   double operator_lease_s = 0.5;
+  /// The controller's ceilings (ControllerRatings), which parseProfile() copies to each joint.
+  ControllerRatings controller{};
 };
 
 struct DeviceProfile {

@@ -153,6 +153,49 @@ TEST(SessionLimits, AnOverrideAboveTheProfilesCeilingIsRefusedByName) {
   }
 }
 
+// #16: Kd, Bd and the trajectory's frequency are bounded by the profile's ratings, not by the
+// code's constants: a profile rated for 300 N m/rad refuses Kd 400 by name, for the GUI (which
+// asks checkControllerConfig) and the CLI (TherapySession::open) alike; the ratings themselves are
+// bounded.
+TEST(SessionLimits, TheControllersSettingsAreBoundedByTheProfilesRatings) {
+  nlohmann::json text = nlohmann::json::parse(core::defaultProfileText());
+  text["safety"]["stiffness_max_nm_per_rad"] = 300.0;
+  text["safety"]["damping_max_nms_per_rad"] = 20.0;
+  text["safety"]["frequency_max_rad_s"] = 4.0;
+  const core::DeviceProfile rated = core::parseProfile(text.dump(), "rated.json");
+  const core::JointProfile& joint = rated.drivenJoint();
+  EXPECT_EQ(joint.ratings.stiffness_max_nm_per_rad, 300.0);
+  core::ControllerConfig c;
+  c.mode = core::ControlMode::kRobotInCharge;
+  c.trajectory.kind = core::TrajectoryKind::kHarmonic;
+  c.trajectory.q0_rad = 4.1;
+  c.trajectory.qm_rad = 0.2;
+  c.trajectory.omega_start_rad_s = 3.0;
+  c.stiffness_nm_per_rad = 300.0;
+  c.damping_nms_per_rad = 20.0;
+  EXPECT_EQ(core::checkControllerConfig(c, joint), std::nullopt);
+  c.stiffness_nm_per_rad = 400.0;
+  EXPECT_THAT(core::checkControllerConfig(c, joint).value_or(""),
+              testing::HasSubstr("stiffness Kd"));
+  EXPECT_EQ(core::checkControllerConfig(c, core::defaultProfile().drivenJoint()), std::nullopt)
+      << "the built-in profile keeps its 500 N m/rad";
+  c.stiffness_nm_per_rad = 300.0;
+  c.damping_nms_per_rad = 25.0;
+  EXPECT_THAT(core::checkControllerConfig(c, joint).value_or(""), testing::HasSubstr("damping Bd"));
+  c.damping_nms_per_rad = 20.0;
+  c.trajectory.omega_start_rad_s = 5.0;
+  EXPECT_THAT(core::checkControllerConfig(c, joint).value_or(""), testing::HasSubstr("frequency"));
+  EXPECT_EQ(core::maxStiffness(core::ControlMode::kPatientInCharge, joint.ratings),
+            core::kPatientInChargeMaxStiffness);
+  text["safety"]["stiffness_max_nm_per_rad"] = 5000.0;
+  try {
+    (void)core::parseProfile(text.dump(), "rated.json");
+    ADD_FAILURE() << "a rating of 5000 N m/rad was accepted";
+  } catch (const core::ProfileError& e) {
+    EXPECT_EQ(e.field(), "safety.stiffness_max_nm_per_rad");
+  }
+}
+
 TEST(SessionRecord, TheLimitsRoundTripThroughTheirJson) {
   const core::DeviceProfile profile = core::defaultProfile();
   core::SafetyLimits l = core::defaultSafetyLimits(profile.drivenJoint());

@@ -18,6 +18,7 @@
 #include <QtTest>
 
 #include <algorithm>
+#include <cmath>
 
 #include <nlohmann/json.hpp>
 
@@ -116,12 +117,15 @@ void MainWindowTest::cleanupTestCase() {
   gui_.reset();
 }
 
-/// paper-j2 with another name, bundles rated 500 and 400 kPa, a 200..270 deg range and a
-/// velocity rating of 60 deg/s.
+/// paper-j2 with another name, bundles rated 500 and 400 kPa, a 200..270 deg range, a velocity
+/// rating of 60 deg/s and the controller rated 200 N m/rad, 15 N m s/rad, 8 rad/s.
 QString MainWindowTest::writeNarrowProfile() {
   auto j = nlohmann::json::parse(core::defaultProfileText());
   j["name"] = "narrow-test";
   j["safety"]["velocity_limit_max_deg_s"] = 60.0;
+  j["safety"]["stiffness_max_nm_per_rad"] = 200.0;
+  j["safety"]["damping_max_nms_per_rad"] = 15.0;
+  j["safety"]["frequency_max_rad_s"] = 8.0;
   auto& joint = j["joints"][0];
   joint["bundle_a"]["max_pressure_kpa"] = 500.0;
   joint["bundle_b"]["max_pressure_kpa"] = 400.0;
@@ -185,6 +189,11 @@ void MainWindowTest::theSettingsRangesComeFromTheProfile() {
   QCOMPARE(params->centreField()->spin()->minimum(), 200.0);
   QCOMPARE(params->centreField()->spin()->maximum(), 270.0);
   QCOMPARE(params->amplitudeField()->spin()->maximum(), 35.0);  // half the 70 deg range
+  // Kd, Bd and the frequency by the profile's ratings (200 N m/rad, 15 N m s/rad, 8 rad/s).
+  QCOMPARE(params->stiffnessField()->spin()->maximum(), 200.0);
+  QCOMPARE(params->dampingField()->spin()->maximum(), 15.0);
+  QCOMPARE(params->frequencyField()->spin()->maximum(),
+           std::round(800.0 / (2.0 * 3.14159265358979323846)) / 100.0);
   // The core refuses what the widgets cannot show: a motion faster than the profile's 60 deg/s.
   QCOMPARE(gui_->controller().velocityLimitRadS(), 60.0 * 3.14159265358979323846 / 180.0);
   core::ControllerConfig fast = params->config();
