@@ -36,6 +36,7 @@ add_library(hybridarm_ui STATIC
   review_plot.cpp
   review_panel.cpp
   simulated_arm_dialog.cpp
+  session_limits_dialog.cpp
   main_window.cpp
 )
 add_library(hybridarm::ui ALIAS hybridarm_ui)

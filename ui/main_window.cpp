@@ -24,6 +24,7 @@
 #include "ui/session_bar.h"
 #include "ui/session_controller.h"
 #include "ui/session_database.h"
+#include "ui/session_limits_dialog.h"
 #include "ui/session_status_bar.h"
 #include "ui/simulated_arm_dialog.h"
 #include "ui/therapy_controls.h"
@@ -148,6 +149,9 @@ void MainWindow::buildMenus() {
   session->addAction(tr("Simulated &arm…"), this, &MainWindow::chooseSimulatedArm)
       ->setToolTip(tr("The arm and the joint friction the simulation carries, unknown to the "
                       "controller"));
+  session->addAction(tr("Safety &limits…"), this, &MainWindow::chooseSessionLimits)
+      ->setToolTip(tr("The next session's joint-velocity limit and interaction threshold, "
+                      "at most the profile's"));
   session->addSeparator();
   QAction* quit = session->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -207,6 +211,15 @@ void MainWindow::setPlantTruth(const core::PlantTruth& truth) {
   plant_truth_ = truth;
   controls_->showNotice(
       SimulatedArmDialog::describe(controller_.profile().profile.drivenJoint(), plant_truth_),
+      false);
+}
+
+void MainWindow::chooseSessionLimits() {
+  SessionLimitsDialog dialog(controller_.profile().profile, controller_.sessionLimits(), this);
+  if (dialog.exec() != QDialog::Accepted) return;
+  if (controller_.setSessionLimits(dialog.overrides())) return;  // the refusal is shown already
+  controls_->showNotice(
+      SessionLimitsDialog::describe(controller_.profile().profile, controller_.sessionLimits()),
       false);
 }
 

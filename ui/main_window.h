@@ -73,6 +73,8 @@ class MainWindow : public QMainWindow {
   void chooseProfile();
   void setTheme(Theme theme);
   void chooseSimulatedArm();
+  /// Session ▸ Safety limits…: the next session's velocity limit and interaction threshold.
+  void chooseSessionLimits();
 
   SessionController& controller_;
   FacadeAdapter& adapter_;

@@ -36,10 +36,12 @@ QString rejectionText(const core::SupervisorEvent& e) {
 
 std::string text(std::string_view v) { return std::string(v); }
 
-/// The device's rule changes only the timing watchdogs, so the velocity limit is the profile's on
-/// every device.
-double sessionVelocityLimit(const core::DeviceProfile& profile) {
-  return core::sessionSafetyLimits(profile, core::DeviceKind::kSimulated, {}).velocity.limit_rad_s;
+/// The device's rule changes only the timing watchdogs, so the velocity limit is the same on
+/// every device: the profile's, or the session's own.
+double sessionVelocityLimit(const core::DeviceProfile& profile,
+                            const core::SafetyOverrides& overrides = {}) {
+  return core::sessionSafetyLimits(profile, core::DeviceKind::kSimulated, overrides)
+      .velocity.limit_rad_s;
 }
 
 }  // namespace
@@ -59,6 +61,7 @@ core::SessionRequest sessionRequestFor(const SessionSetup& setup,
   r.controller = config;
   r.patient = core::simulatedPatientScenario(setup.simulated_patient);
   r.plant_truth = setup.plant_truth;
+  r.safety = setup.safety;
   r.clock = core::ClockMode::kRealtime;
   r.drive_at_start = false;
   r.record = {store, setup.patient_id, setup.therapist.trimmed().toStdString()};
@@ -121,12 +124,26 @@ std::optional<QString> SessionController::setProfile(ProfileChoice profile) {
   profile_ = std::move(profile);
   joint_ = profile_.profile.drivenJoint();
   velocity_limit_rad_s_ = velocity_limit_rad_s;
+  overrides_ = {};  // the limits were the old profile's to bound
   Q_EMIT profileChanged(joint_);
   return std::nullopt;
 }
 
-std::optional<QString> SessionController::start(const SessionSetup& setup,
+std::optional<QString> SessionController::setSessionLimits(const core::SafetyOverrides& overrides) {
+  if (session_) return refuse(tr("The safety limits cannot change during a session."));
+  try {
+    velocity_limit_rad_s_ = sessionVelocityLimit(profile_.profile, overrides);
+  } catch (const std::invalid_argument& e) {
+    return refuse(tr("These limits cannot be used: %1.").arg(QString::fromStdString(e.what())));
+  }
+  overrides_ = overrides;
+  return std::nullopt;
+}
+
+std::optional<QString> SessionController::start(const SessionSetup& requested_setup,
                                                 const core::ControllerConfig& requested) {
+  SessionSetup setup = requested_setup;
+  setup.safety = overrides_;  // the limits are the session's, set before it starts
   if (session_) return refuse(tr("A session is already running. Stop it before starting another."));
   if (!database_.available()) {
     return refuse(tr("Sessions cannot be recorded, so none can start: %1").arg(database_.error()));

@@ -60,6 +60,7 @@ struct SessionSetup {
   core::SimulatedPatientKind simulated_patient = core::SimulatedPatientKind::kCooperative;
   core::DeviceKind device = core::DeviceKind::kSimulated;
   core::PlantTruth plant_truth{};  ///< the simulated arm and friction (#20); simulated devices
+  core::SafetyOverrides safety{};  ///< the session's own limits (#16); SessionController's
 };
 
 /// The GUI's session as the service takes it: the device, the profile as loaded, the panels'
@@ -114,8 +115,14 @@ class SessionController : public QObject {
   [[nodiscard]] std::int64_t sessionId() const noexcept;
   [[nodiscard]] const core::ControllerConfig& appliedConfig() const noexcept { return applied_; }
   [[nodiscard]] const ProfileChoice& profile() const noexcept { return profile_; }
-  /// The joint-velocity limit the supervisor of a session on this profile enforces [rad/s].
+  /// The joint-velocity limit the supervisor of the next session enforces [rad/s]: the
+  /// profile's default, or the therapist's lower one (setSessionLimits()).
   [[nodiscard]] double velocityLimitRadS() const noexcept { return velocity_limit_rad_s_; }
+  /// The next session's own limits (#16): a lower velocity limit and interaction threshold for
+  /// this patient. Refused, with the reason, during a session or beyond the profile's ceilings
+  /// (core::sessionSafetyLimits). A new profile clears them.
+  std::optional<QString> setSessionLimits(const core::SafetyOverrides& overrides);
+  [[nodiscard]] const core::SafetyOverrides& sessionLimits() const noexcept { return overrides_; }
   [[nodiscard]] const core::JointProfile& joint() const noexcept { return joint_; }
   [[nodiscard]] core::FaultCode fault() const noexcept { return fault_; }
   [[nodiscard]] SessionStatus status() const;
@@ -153,6 +160,7 @@ class SessionController : public QObject {
   ProfileChoice profile_;
   core::JointProfile joint_;
   double velocity_limit_rad_s_ = 0.0;
+  core::SafetyOverrides overrides_;
   core::ControllerConfig applied_;
   std::unique_ptr<core::TherapySession> session_;
   SessionSetup setup_;

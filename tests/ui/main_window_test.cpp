@@ -29,6 +29,7 @@
 #include "ui/field_row.h"
 #include "ui/parameters_panel.h"
 #include "ui/session_bar.h"
+#include "ui/session_limits_dialog.h"
 #include "ui/simulated_arm_dialog.h"
 #include "ui/therapy_page.h"
 
@@ -82,6 +83,7 @@ class MainWindowTest : public QObject {
   void aChosenProfileBecomesTheDefaultOnlyWhenConfirmed();
   void theSettingsRangesComeFromTheProfile();
   void theSimulatedArmIsTheDialogsAndTheRecordKeepsIt();
+  void theSessionsLimitsAreTheDialogsAndTheRecordKeepsThem();
   void closingTheWindowWithNothingRunningAsksNothing();
   void closingTheWindowDuringASessionStopsItAndClosesTheRecord();
   void cleanupTestCase();
@@ -268,6 +270,57 @@ void MainWindowTest::theSimulatedArmIsTheDialogsAndTheRecordKeepsIt() {
   QCOMPARE(recorded["arm_mass_kg"].get<double>(), 4.5);
   QCOMPARE(recorded["coulomb_friction_nm"].get<double>(), 1.5 * 0.36);
   QVERIFY(recorded["differs_from_profile"] == (nlohmann::json{"arm_mass_kg", "friction_scale"}));
+}
+
+// #16: the GUI sets a session's own velocity limit and interaction threshold (Session > Safety
+// limits...), never above the profile's ceilings, and the record keeps the limits in force.
+void MainWindowTest::theSessionsLimitsAreTheDialogsAndTheRecordKeepsThem() {
+  MainWindow& w = gui_->window();
+  SessionController& c = gui_->controller();
+  const core::DeviceProfile& profile = c.profile().profile;
+  SessionLimitsDialog dialog(profile, c.sessionLimits(), &w);
+  // The built-in profile (back in force since the simulated-arm test) is rated 400 deg/s and
+  // limits a session to 180 deg/s (pi rad/s) by default; its reflex yields at 6 N m.
+  QCOMPARE(profile.name, std::string("paper-j2"));
+  QCOMPARE(dialog.velocityBox()->maximum(), 400.0);
+  QCOMPARE(dialog.velocityBox()->value(), 180.0);
+  QCOMPARE(dialog.interactionBox()->maximum(), 6.0);
+  QCOMPARE(dialog.interactionBox()->value(), 6.0);
+  QVERIFY(!dialog.overrides().velocity_limit_rad_s && !dialog.overrides().interaction_yield_nm);
+  dialog.velocityBox()->setValue(150.0);
+  dialog.interactionBox()->setValue(4.0);
+  dialog.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+  const QString artifacts = QStringLiteral(HYBRIDARM_TEST_ARTIFACTS);
+  QVERIFY(QDir().mkpath(artifacts));
+  QVERIFY(dialog.grab().save(artifacts + QStringLiteral("/session-limits-dialog.png")));
+  dialog.hide();
+  const core::SafetyOverrides limits = dialog.overrides();
+  QVERIFY(!c.setSessionLimits(limits).has_value());
+  const double limit_rad_s = 150.0 * 3.14159265358979323846 / 180.0;
+  QVERIFY(std::abs(c.velocityLimitRadS() - limit_rad_s) < 1e-12);
+  // The controller (the core) refuses beyond the ceiling too, and keeps what it had.
+  core::SafetyOverrides high;
+  high.interaction_yield_nm = 9.0;
+  const auto refused = c.setSessionLimits(high);
+  QVERIFY(refused.has_value());
+  QVERIFY2(refused->contains(QStringLiteral("interaction_yield_nm")), qPrintable(*refused));
+  QCOMPARE(c.sessionLimits().interaction_yield_nm.value_or(0.0), 4.0);
+
+  const auto why = gui_->startDemoSession(QStringLiteral("P-LIMITS"), QStringLiteral("Therapist"));
+  QVERIFY2(!why.has_value(), qPrintable(why.value_or(QString())));
+  const std::int64_t id = c.sessionId();
+  QVERIFY2(c.setSessionLimits({}).has_value(), "not during a session");
+  QVERIFY(driver_->driveToRunning());
+  QVERIFY(driver_->runFor(0.3));
+  c.stop();
+  QVERIFY(driver_->waitForPhase(SessionPhase::kIdle));
+  QVERIFY(!c.setSessionLimits({}).has_value());
+
+  auto review = core::SessionReview::open(db_.toStdString());
+  const auto recorded = nlohmann::json::parse(review->session(id).safety_limits_json);
+  QVERIFY(std::abs(recorded["velocity"]["limit_rad_s"].get<double>() - limit_rad_s) < 1e-12);
+  QCOMPARE(recorded["interaction"]["yield_nm"].get<double>(), 4.0);
 }
 
 void MainWindowTest::closingTheWindowWithNothingRunningAsksNothing() {
