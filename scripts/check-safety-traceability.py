@@ -2,10 +2,10 @@
 """Every test docs/safety.md names exists (#16, the traceability table).
 
 Reads the back-quoted test names of docs/safety.md: `Suite.Name` (exact), `Suite.Prefix…` or
-`Suite.Prefix*` (a prefix), `Suite.*` (the suite), and `…Part` or `…Part…` (a test of the suite
-named last on the same line whose name contains Part). Lists the tests of every GoogleTest
-executable under the build tree (--gtest_list_tests) and fails, naming each one, when a named
-test matches none.
+`Suite.Prefix*` (a prefix), `Suite.*` (the suite), `…Part` or `…Part…` (a test of the suite
+named last on the same line whose name contains Part), and Qt Test's `Class::function`. Lists the
+tests of every test executable under the build tree: GoogleTest's (--gtest_list_tests) and Qt
+Test's (-datatags, offscreen), and fails, naming each one, when a named test matches none.
 Usage: check-safety-traceability.py DOCS_SAFETY_MD BUILD_DIR
 """
 import os
@@ -13,7 +13,26 @@ import re
 import subprocess
 import sys
 
-NAME = re.compile(r"`([A-Z][a-z][A-Za-z0-9]*)\.([A-Za-z0-9]+[…*]?|\*)`|`…([A-Za-z0-9]+)…?`")
+# Qt Test's classes end in "Test" (MainWindowTest::name); other `A::b` are C++ names, not tests.
+NAME = re.compile(r"`([A-Z][a-z][A-Za-z0-9]*)\.([A-Za-z0-9]+[…*]?|\*)`|`…([A-Za-z0-9]+)…?`"
+                  r"|`([A-Z][A-Za-z0-9]*Test)::([A-Za-z0-9]+)`")
+QT_ENV = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+
+
+def qt_tests(path):
+    """A Qt Test executable's functions as (class, function): -datatags prints
+    "namespace::Class function [tag]" per function; a GoogleTest one prints nothing of the kind."""
+    try:
+        out = subprocess.run([path, "-datatags"], capture_output=True, text=True, timeout=60,
+                             env=QT_ENV).stdout
+    except (OSError, subprocess.TimeoutExpired):
+        return set()
+    found = set()
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) >= 2 and "::" in parts[0] and re.fullmatch(r"[A-Za-z0-9_]+", parts[1]):
+            found.add((parts[0].split("::")[-1], parts[1]))
+    return found
 
 
 def listed_tests(build_dir):
@@ -29,6 +48,9 @@ def listed_tests(build_dir):
                 out = subprocess.run([path, "--gtest_list_tests"], capture_output=True, text=True,
                                      timeout=60).stdout
             except (OSError, subprocess.TimeoutExpired):
+                continue
+            if "[==========]" not in out and not any(l.endswith(".") for l in out.splitlines()):
+                tests |= qt_tests(path)
                 continue
             suite = None
             for line in out.splitlines():
@@ -65,6 +87,8 @@ def main():
             for m in NAME.finditer(line):
                 if m.group(1):
                     suite, pattern, contains = m.group(1), m.group(2), False
+                elif m.group(4):
+                    suite, pattern, contains = m.group(4), m.group(5), False
                 elif suite:
                     pattern, contains = m.group(3), True
                 else:
