@@ -82,6 +82,12 @@ void ParametersPanel::buildImpedanceFields(QFormLayout& impedance, QFormLayout& 
   bd_ = new FieldRow(0.0, joint_.ratings.damping_max_nms_per_rad, 2, 0.5, tr("N·m·s/rad"), this);
   impedance.addRow(tr("Stiffness Kd"), kd_);
   impedance.addRow(tr("Damping Bd"), bd_);
+  // Percent at this edge; a share 0..1 inside (ControllerConfig::arm_support, #20).
+  support_ = new FieldRow(0.0, 100.0, 0, 10.0, tr("%"), this);
+  support_->setToolTip(
+      tr("The share of the arm's weight the device carries (the patient's "
+         "calibration, if any); the patient carries the rest"));
+  impedance.addRow(tr("Arm-weight support"), support_);
   viscous_ = new FieldRow(0.0, 20.0, 2, 0.5, tr("N·m·s/rad"), this);
   constant_ = new FieldRow(0.0, 10.0, 2, 0.25, tr("N·m"), this);
   resist.addRow(tr("Viscous resistance"), viscous_);
@@ -152,8 +158,8 @@ QHBoxLayout* ParametersPanel::buildButtons() {
 }
 
 void ParametersPanel::connectFields() {
-  for (FieldRow* f : {kd_, bd_, viscous_, constant_, q0_, amplitude_, frequency_, final_frequency_,
-                      duration_, cocontraction_, balance_q0_, pa_, pb_}) {
+  for (FieldRow* f : {kd_, bd_, support_, viscous_, constant_, q0_, amplitude_, frequency_,
+                      final_frequency_, duration_, cocontraction_, balance_q0_, pa_, pb_}) {
     connect(f, &FieldRow::edited, this, &ParametersPanel::storeFields);
   }
   connect(repetitions_, &QSpinBox::valueChanged, this, &ParametersPanel::storeFields);
@@ -233,6 +239,7 @@ void ParametersPanel::loadFields(const core::ControllerConfig& c) {
   const auto& t = c.trajectory;
   kd_->setValue(c.stiffness_nm_per_rad);
   bd_->setValue(c.damping_nms_per_rad);
+  support_->setValue(100.0 * c.arm_support);
   viscous_->setValue(c.resist.viscous_nms_per_rad);
   constant_->setValue(c.resist.constant_nm);
   const int motion = motion_box_->findData(static_cast<int>(t.kind));
@@ -262,6 +269,7 @@ core::ControllerConfig ParametersPanel::config() const {
   c.use_arm_load = arm_load_;
   c.stiffness_nm_per_rad = kd_->value();
   c.damping_nms_per_rad = bd_->value();
+  c.arm_support = mode_ == core::ControlMode::kRobotInCharge ? 0.0 : support_->value() / 100.0;
   c.resist.viscous_nms_per_rad = viscous_->value();
   c.resist.constant_nm = constant_->value();
   auto& t = c.trajectory;
@@ -299,6 +307,9 @@ void ParametersPanel::storeFields() {
 void ParametersPanel::updateVisibility() {
   const bool patient = mode_ == core::ControlMode::kPatientInCharge;
   resist_->setVisible(mode_ == core::ControlMode::kAssistResist);
+  // Robot in charge carries the whole arm (a relaxed one) or follows its plan: no support knob.
+  if (auto* form = qobject_cast<QFormLayout*>(impedance_->layout()))
+    form->setRowVisible(support_, mode_ != core::ControlMode::kRobotInCharge);
   trajectory_->setTitle(patient ? tr("Spring centre") : tr("Trajectory"));
   const bool sweep =
       motion_box_->currentData().toInt() == static_cast<int>(core::TrajectoryKind::kSweep);
@@ -348,6 +359,7 @@ FieldRow* ParametersPanel::fieldFor(const QString& sentence) const {
   const bool reps = length_box_->currentIndex() == 0;
   if (field == QLatin1String("stiffness Kd")) return kd_;
   if (field == QLatin1String("damping Bd")) return bd_;
+  if (field == QLatin1String("arm-weight support")) return support_;
   if (field == QLatin1String("resistive viscosity")) return viscous_;
   if (field == QLatin1String("resistive torque")) return constant_;
   if (field == QLatin1String("co-contraction pressure")) return cocontraction_;
@@ -373,8 +385,8 @@ FieldRow* ParametersPanel::fieldFor(const QString& sentence) const {
 void ParametersPanel::revalidate() {
   const core::ControllerConfig c = config();
   balance_label_->setText(balanceText(c));
-  for (FieldRow* f : {kd_, bd_, viscous_, constant_, q0_, amplitude_, frequency_, final_frequency_,
-                      duration_, cocontraction_, balance_q0_, pa_, pb_}) {
+  for (FieldRow* f : {kd_, bd_, support_, viscous_, constant_, q0_, amplitude_, frequency_,
+                      final_frequency_, duration_, cocontraction_, balance_q0_, pa_, pb_}) {
     f->setError({});
   }
   const auto why = checker_ ? checker_(c) : std::nullopt;

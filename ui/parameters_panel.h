@@ -61,6 +61,7 @@ class ParametersPanel : public QWidget {
   // Fields, for tests and tab order.
   [[nodiscard]] FieldRow* stiffnessField() const noexcept { return kd_; }
   [[nodiscard]] FieldRow* dampingField() const noexcept { return bd_; }
+  [[nodiscard]] FieldRow* supportField() const noexcept { return support_; }
   [[nodiscard]] FieldRow* centreField() const noexcept { return q0_; }
   [[nodiscard]] FieldRow* amplitudeField() const noexcept { return amplitude_; }
   [[nodiscard]] FieldRow* frequencyField() const noexcept { return frequency_; }
@@ -103,6 +104,7 @@ class ParametersPanel : public QWidget {
   QGroupBox* trajectory_ = nullptr;
   QGroupBox* pneumatics_ = nullptr;
   FieldRow* kd_ = nullptr;
+  FieldRow* support_ = nullptr;
   FieldRow* bd_ = nullptr;
   FieldRow* viscous_ = nullptr;
   FieldRow* constant_ = nullptr;

@@ -53,6 +53,10 @@ void addRunOptions(QCommandLineParser& p) {
   addPlantTruthOptions(p);
   addOption(p, "kd", "Stiffness Kd [N m/rad].", "V");
   addOption(p, "bd", "Damping Bd [N m s/rad].", "V");
+  addOption(p, "arm-support",
+            "Arm-weight support [%]: the share of the arm's weight the device carries in patient "
+            "in charge and assist (the patient's calibration, if any; default 0).",
+            "PCT");
   addOption(p, "q0", "Centre of the sweep [deg] (235).", "DEG");
   addOption(p, "qm", "Amplitude of the sweep [deg] (55 patient, 40 robot).", "DEG");
   addOption(p, "omega-max", "Final frequency of the sweep [rad/s] (6).", "W");
@@ -98,6 +102,8 @@ void readNumbers(const QCommandLineParser& p, RunRequest& r) {
   };
   number("kd", r.stiffness_nm_per_rad, false);
   number("bd", r.damping_nms_per_rad, false);
+  number("arm-support", r.arm_support, false);
+  if (r.arm_support) *r.arm_support /= 100.0;  // percent on the command line
   number("q0", r.q0_rad, true);
   number("qm", r.qm_rad, true);
   number("omega-max", r.omega_max_rad_s, false);

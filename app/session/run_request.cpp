@@ -78,6 +78,7 @@ core::ControllerConfig controllerConfigFor(const RunRequest& r) {
   core::ControllerConfig c;
   c.trajectory = sweepOf(r);
   c.use_arm_load = core::carriesArmWeight(patientOf(r));
+  c.arm_support = r.arm_support.value_or(0.0);
   switch (r.mode) {
     case RunMode::kPatient:
     case RunMode::kPassive:

@@ -81,6 +81,7 @@ std::optional<std::string> checkControllerConfig(const ControllerConfig& c,
   if (auto e = outside("inertia compensation", c.inertia_compensation, 0.0, 1.0, "")) return e;
   if (auto e = outside("blend time", c.blend_time_s, 0.01, 5.0, "s")) return e;
   if (auto e = outside("approach speed", c.approach_speed_rad_s, 0.05, 2.0, "rad/s")) return e;
+  if (auto e = outside("arm-weight support", 100.0 * c.arm_support, 0.0, 100.0, "%")) return e;
   if (auto e = outside("load adaptation time", c.load_adaptation_s, 0.0, 5.0, "s")) return e;
   if (auto e = outside("load adaptation bound", c.load_adaptation_max_nm, 0.0, 12.0, "N m"))
     return e;

@@ -53,6 +53,13 @@ struct ControllerConfig {
   TrajectorySpec trajectory;          ///< the target motion (robot in charge, assist/resist)
   ResistiveLoad resist;               ///< assist/resist only
   bool use_arm_load = false;  ///< model the exoskeleton + arm (true) or the exoskeleton alone
+  /// Arm-weight support (#20): the share 0..1 of the arm's weight the device carries when the
+  /// patient carries their own arm (use_arm_load false; patient in charge, assist). The arm is the
+  /// exoskeleton_with_arm load (the patient's calibration, if any) less the exoskeleton alone;
+  /// its gravity torque (10) joins the model's, so the pneumatic drive takes it where it can (its
+  /// low-frequency share, or the balance pressures) and the motor the rest. Changed bumplessly.
+  /// With use_arm_load the device carries the whole arm already and this is not used.
+  double arm_support = 0.0;
   double inertia_compensation = 1.0;  ///< share of QJm + QJl compensated in Qf, 0..1
   PneumaticConfig pneumatic;
   double blend_time_s = 0.5;          ///< bumpless transfer of a mode or parameter change

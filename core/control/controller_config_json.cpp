@@ -75,6 +75,7 @@ std::vector<NamedValue> flattenConfig(const ControllerConfig& c) {
       named("controller.resist.constant_nm", number(c.resist.constant_nm)),
       named("controller.resist.velocity_band_rad_s", number(c.resist.velocity_band_rad_s)),
       named("controller.use_arm_load", c.use_arm_load),
+      named("controller.arm_support", number(c.arm_support)),
       named("controller.inertia_compensation", number(c.inertia_compensation)),
       named("controller.pneumatic.mode", pneumaticRecordName(p.mode)),
       named("controller.pneumatic.lowpass_hz", number(p.lowpass_hz)),

@@ -37,6 +37,18 @@ HybridController::HybridController(const JointProfile& joint, double gravity_m_s
 
 void HybridController::refreshLoad() noexcept {
   load_ = config_.use_arm_load ? loads_.exoskeleton_with_arm : loads_.exoskeleton;
+  if (!config_.use_arm_load && config_.arm_support > 0.0) {
+    // Arm-weight support: gravity (10) is linear in M rho, so the supported share of the arm's
+    // moment joins the exoskeleton's; the inertia stays the exoskeleton's (the patient moves
+    // their own arm). M rho = Me rhoe + s (Mwa rhowa - Me rhoe), the mass kept at Me.
+    const LoadParams& e = loads_.exoskeleton;
+    const LoadParams& wa = loads_.exoskeleton_with_arm;
+    if (e.mass_kg > 0.0) {
+      const Eigen::Vector2d moment =
+          e.mass_kg * e.com_m + config_.arm_support * (wa.mass_kg * wa.com_m - e.mass_kg * e.com_m);
+      load_.com_m = moment / e.mass_kg;
+    }
+  }
   lowpass_alpha_ =
       1.0 - std::exp(-2.0 * std::numbers::pi * config_.pneumatic.lowpass_hz * period_s_);
   balance_ = balanceGravity(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_, load_,

@@ -33,6 +33,17 @@ class HybridControllerTest : public ::testing::Test {
     s.drive_state = DriveState::kEnabled;
     return s;
   }
+  /// Runs n cycles at a fixed angle and pressures, the drive delivering the torque it was asked
+  /// for the cycle before (its actual value, as the Qh estimate reads it).
+  JointControllerOutputs runDelivering(HybridController& c, JointSensors s, int n) {
+    JointCommand cmd;
+    JointControllerOutputs out;
+    for (int i = 0; i < n; ++i) {
+      c.update(s, cmd, out);
+      s.motor_torque_actual_nm = cmd.motor_torque_nm;
+    }
+    return out;
+  }
   /// Runs n cycles at a fixed measurement and returns the last outputs.
   JointControllerOutputs run(HybridController& c, const JointSensors& s, int n,
                              JointCommand* last = nullptr) {
@@ -172,6 +183,70 @@ TEST_F(HybridControllerTest, ResistiveLoadOpposesThePatientsMotion) {
   }
   EXPECT_NEAR((a.qe_nm + a.qp_nm) - (b.qe_nm + b.qp_nm), -(2.0 * 0.5 + 1.5 * std::tanh(10.0)),
               0.02);
+}
+
+// #20: arm-weight support. The patient carries their own arm in patient in charge; a support s
+// makes the device carry that share of the arm's gravity torque (10), the exoskeleton's own
+// included, at rest and changed bumplessly.
+TEST_F(HybridControllerTest, ArmWeightSupportCarriesItsShareOfTheArmsWeightWithoutAStep) {
+  ControllerConfig c;
+  c.mode = ControlMode::kPatientInCharge;
+  c.pneumatic.mode = PneumaticMode::kFixed;
+  const double q = degToRad(235.0);
+  const double exo = gravityTorque(j2_.loads.exoskeleton, 9.81, q);
+  const double with_arm = gravityTorque(j2_.loads.exoskeleton_with_arm, 9.81, q);
+  const auto s = at(235.0);
+  for (const double support : {0.0, 0.5, 1.0}) {
+    c.arm_support = support;
+    HybridController h(j2_, 9.81, kT, c);
+    h.start(s);
+    const auto out = runDelivering(h, s, 500);
+    EXPECT_NEAR(out.qe_nm + out.qp_nm, exo + support * (with_arm - exo), 1e-6) << support;
+    // Carried by the model: the supported weight is not the patient's torque.
+    EXPECT_NEAR(out.qh_estimate_nm, 0.0, 1e-6) << support;
+  }
+  c.arm_support = 0.0;
+  HybridController h(j2_, 9.81, kT, c);
+  h.start(s);
+  auto prev = run(h, s, 500);
+  c.arm_support = 0.5;
+  ASSERT_TRUE(h.configure(c));
+  double worst_step = 0.0;
+  JointCommand cmd;
+  JointControllerOutputs out;
+  for (int i = 0; i < 1000; ++i) {
+    h.update(s, cmd, out);
+    worst_step =
+        std::max(worst_step, std::abs((out.qe_nm + out.qp_nm) - (prev.qe_nm + prev.qp_nm)));
+    prev = out;
+  }
+  // Half the arm's 7.8 N m over the 0.5 s blend: no cycle steps more than its 1/500th.
+  EXPECT_LT(worst_step, 0.5 * (with_arm - exo) / 500.0 * 1.05);
+  EXPECT_NEAR(out.qe_nm + out.qp_nm, exo + 0.5 * (with_arm - exo), 1e-6);
+  c.arm_support = 1.5;
+  EXPECT_TRUE(checkControllerConfig(c, j2_));
+}
+
+// #20: the calibration's load adaptation carries what the model lacks, bounded, and the Qh
+// estimate counts it as the model's.
+TEST_F(HybridControllerTest, TheLoadAdaptationCarriesAHeavierArmWithinItsBound) {
+  ControllerConfig c = robotHold(235.0);
+  c.stiffness_nm_per_rad = 50.0;
+  c.damping_nms_per_rad = 5.0;
+  c.load_adaptation_s = 0.1;
+  c.load_adaptation_max_nm = 6.0;
+  HybridController h(j2_, 9.81, kT, c);
+  // The joint held 2 deg below the target: the spring's 1.75 N m push integrates at Ta = 0.1 s.
+  const auto s = at(233.0);
+  h.start(s);
+  // Robot in charge evaluates the feed-forward on the reference (235 deg).
+  const double qg = gravityTorque(j2_.loads.exoskeleton_with_arm, 9.81, degToRad(235.0));
+  const auto out = runDelivering(h, s, 3000);
+  // Bounded at 6 N m above the model's gravity, the push still acting on top of it.
+  EXPECT_NEAR(out.qe_nm + out.qp_nm - out.qd_nm - qg, 6.0, 0.05);
+  // The estimate keeps what the spring pushes against (the joint is held 2 deg off), but not the
+  // adapted 6 N m: counted as the patient's, it would read -5.5 N m.
+  EXPECT_LT(std::abs(out.qh_estimate_nm), 3.0) << out.qh_estimate_nm;
 }
 
 TEST_F(HybridControllerTest, InvalidConfigurationIsRefusedWithTheReason) {
