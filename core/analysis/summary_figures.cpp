@@ -5,9 +5,17 @@
 
 namespace hybridarm::core {
 
+void SummaryFiguresAccumulator::addWork(const SummarySample& s, double dq_rad) noexcept {
+  if (std::isfinite(s.qh_nm)) f_.patient_work_j += std::abs(s.qh_nm * dq_rad);
+  if (s.driven && std::isfinite(s.qp_nm) && std::isfinite(s.qe_nm))
+    f_.device_work_j += std::abs((s.qp_nm + s.qe_nm) * dq_rad);
+}
+
 void SummaryFiguresAccumulator::add(const SummarySample& s) noexcept {
   ++f_.samples;
   if (std::isfinite(s.q_rad)) {
+    if (any_q_) addWork(s, s.q_rad - last_q_rad_);
+    last_q_rad_ = s.q_rad;
     f_.q_min_rad = any_q_ ? std::min(f_.q_min_rad, s.q_rad) : s.q_rad;
     f_.q_max_rad = any_q_ ? std::max(f_.q_max_rad, s.q_rad) : s.q_rad;
     any_q_ = true;
@@ -44,6 +52,8 @@ SummaryFigures SummaryFiguresAccumulator::figures() const noexcept {
   f.rms_qp_nm = rms(sum_qp2_, n_drive_);
   f.rms_qe_nm = rms(sum_qe2_, n_drive_);
   f.pneumatic_share = sum_q2_ > 0.0 ? sum_qp_q_ / sum_q2_ : 0.0;
+  const double work = f.device_work_j + f.patient_work_j;
+  f.device_work_share = work > 0.0 ? f.device_work_j / work : 0.0;
   return f;
 }
 

@@ -37,6 +37,14 @@ struct SummaryFigures {
   /// square the pneumatic drive carries; with the electric share it sums to 1 (either may leave
   /// 0..1 when the drives oppose each other). 0 when nothing was driven.
   double pneumatic_share = 0.0;
+  /// How much of the motion the device drove: W_dev / (W_dev + W_h), with W_dev = sum |Q dq| the
+  /// work of the joint torque Q = Qp + Qe on the driven samples (0 on the others) and W_h =
+  /// sum |Qh dq| the patient's, dq the angle's step from the sample before (docs/control.md).
+  /// 1: the device moved a passive arm; 0: the patient moved a device that did no work. 0 when
+  /// the joint did not move.
+  double device_work_share = 0.0;
+  double device_work_j = 0.0;   ///< W_dev
+  double patient_work_j = 0.0;  ///< W_h
 };
 
 class SummaryFiguresAccumulator {
@@ -45,8 +53,11 @@ class SummaryFiguresAccumulator {
   [[nodiscard]] SummaryFigures figures() const noexcept;
 
  private:
+  void addWork(const SummarySample& s, double dq_rad) noexcept;
+
   SummaryFigures f_;
   bool any_q_ = false;
+  double last_q_rad_ = 0.0;  // the last finite angle, for the works' dq
   std::uint64_t n_qh_ = 0;
   std::uint64_t n_qm_ = 0;
   std::uint64_t n_drive_ = 0;
