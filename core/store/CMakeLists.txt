@@ -31,6 +31,7 @@ add_library(hybridarm_store STATIC
   session_recording.cpp
   recorded_motion.cpp
   session_figures.cpp
+  patient_progress.cpp
 )
 add_library(hybridarm::store ALIAS hybridarm_store)
 target_link_libraries(hybridarm_store

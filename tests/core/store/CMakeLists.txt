@@ -66,3 +66,10 @@ if(TARGET hybridarm-cli)
   target_compile_definitions(core_store_cli_test PRIVATE HYBRIDARM_CLI="$<TARGET_FILE:hybridarm-cli>")
   add_dependencies(core_store_cli_test hybridarm-cli)
 endif()
+
+# #17: a patient's progress, with sessions run on the simulation clock by the session service.
+if(TARGET hybridarm_app_session)
+  hybridarm_add_test(NAME core_store_progress_test LABELS "unit;core"
+    SOURCES patient_progress_test.cpp
+    LIBS hybridarm_store hybridarm_app_session)
+endif()
