@@ -17,6 +17,7 @@ if(HYBRIDARM_BUILD_CLI)
     cli/balance_command.cpp
     cli/run_command.cpp
     cli/sessions_command.cpp
+    cli/progress_command.cpp
     cli/can_command.cpp
     cli/identify_command.cpp
   )

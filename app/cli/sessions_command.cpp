@@ -28,13 +28,10 @@ constexpr const char* kSessionsUsage =
     "                                   [--decimate N] [--pseudonymize] [--db FILE]\n"
     "       hybridarm-cli sessions export ID --hdf5 FILE [--channels A,B,...] [--pseudonymize]\n"
     "                                   [--db FILE]\n"
+    "       hybridarm-cli sessions progress --patient CODE [--csv FILE] [--db FILE]\n"
     "Times are UTC. Default database: ";
 
-QCommandLineOption dbOption() {
-  return {QStringLiteral("db"),
-          QStringLiteral("Session database (default: %1).").arg(defaultDatabasePath(false)),
-          QStringLiteral("FILE")};
-}
+QCommandLineOption dbOption() { return databaseOption(); }
 
 QString databaseOf(const QCommandLineParser& parser) {
   return parser.isSet(QStringLiteral("db")) ? parser.value(QStringLiteral("db"))
@@ -380,6 +377,16 @@ int exportSession(const QStringList& args) {
 
 }  // namespace
 
+QCommandLineOption databaseOption() {
+  return {QStringLiteral("db"),
+          QStringLiteral("Session database (default: %1).").arg(defaultDatabasePath(false)),
+          QStringLiteral("FILE")};
+}
+
+std::unique_ptr<core::SessionReview> openDatabaseReview(const QCommandLineParser& parser) {
+  return openReview(databaseOf(parser));
+}
+
 QString defaultDatabasePath(bool create_directory) {
   const QString dir = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
                       QStringLiteral("/HybridArm/hybridarm");
@@ -401,7 +408,8 @@ int runSessionsCommand(const QStringList& args) {
   if (sub == QLatin1String("list")) return listSessions(rest);
   if (sub == QLatin1String("show")) return showSession(rest);
   if (sub == QLatin1String("export")) return exportSession(rest);
-  throw UsageError("unknown subcommand '" + sub.toStdString() + "' (list, show, export)");
+  if (sub == QLatin1String("progress")) return runProgressCommand(rest);
+  throw UsageError("unknown subcommand '" + sub.toStdString() + "' (list, show, export, progress)");
 }
 
 }  // namespace hybridarm::app

@@ -1,11 +1,19 @@
 #pragma once
-/// `hybridarm-cli sessions list|show|export`: the review side of the session store from the
-/// command line, and the default database path shared with `run --db` and the GUI.
-/// Thread: the caller's (main). Throws UsageError (exit code 2) for a bad command line and
-/// core::StoreError (exit code 1) when the database refuses or lacks what was asked for.
+/// `hybridarm-cli sessions list|show|export|progress`: the review side of the session store from
+/// the command line, and the default database path shared with `run --db` and the GUI. Thread: the
+/// caller's (main). Throws UsageError (exit code 2) for a bad command line and core::StoreError
+/// (exit code 1) when the database refuses or lacks what was asked for.
 
+#include <QCommandLineOption>
+#include <QCommandLineParser>
 #include <QString>
 #include <QStringList>
+
+#include <memory>
+
+namespace hybridarm::core {
+class SessionReview;
+}  // namespace hybridarm::core
 
 namespace hybridarm::app {
 
@@ -18,5 +26,13 @@ int runSessionsCommand(const QStringList& args);
 /// organisation "HybridArm" and application "hybridarm"). With create_directory the directory is
 /// made, mode 0700 (patient data), if it is missing.
 QString defaultDatabasePath(bool create_directory);
+
+/// --db FILE, shared by the `sessions` subcommands.
+QCommandLineOption databaseOption();
+/// The review of the database --db names (or the default one), permission warnings on stderr;
+/// a missing file is a core::StoreError (kNotFound) that says how to name one.
+std::unique_ptr<core::SessionReview> openDatabaseReview(const QCommandLineParser& parser);
+/// `sessions progress --patient CODE [--csv FILE]` (progress_command.cpp).
+int runProgressCommand(const QStringList& args);
 
 }  // namespace hybridarm::app

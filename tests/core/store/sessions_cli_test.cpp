@@ -2,6 +2,8 @@
 // writes through the store.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/store/recorder.h"
 #include "core/store/session_store.h"
 #include "tests/core/store/store_test_support.h"
@@ -185,6 +187,43 @@ TEST_F(SessionsCli, ErrorsHaveTheirExitCodes) {
   EXPECT_EQ(r.exit_code, 2);
   r = runProcess(cli({"show", "abc", "--db", db_.string()}));
   EXPECT_EQ(r.exit_code, 2);
+}
+
+// #17: a patient's progress from the command line: the table, the CSV and the refusals. The rows'
+// figures are checked in patient_progress_test.cpp. 500 samples, q rising 1 mrad a cycle: a range
+// of 0.499 rad = 28.59 deg in 0.5 s.
+TEST_F(SessionsCli, PrintsAPatientsProgressAndWritesItAsCsv) {
+  const auto csv = dir_.file("progress.csv");
+  auto r = runProcess(
+      cli({"progress", "--patient", "P-0042", "--db", db_.string(), "--csv", csv.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* text : {"patient P-0042: 1 session", "ROM", "device", "28.59", "0.5"}) {
+    EXPECT_NE(r.out.find(text), std::string::npos) << text << "\n" << r.out;
+  }
+  EXPECT_NE(r.out.find("wrote 1 sessions to " + csv.string()), std::string::npos) << r.out;
+  const std::string text = test::fileBytes(csv);
+  EXPECT_EQ(text.rfind("session,started (UTC),mode,end,duration [s],", 0), 0U) << text;
+  EXPECT_NE(text.find("\n" + std::to_string(id_) + ","), std::string::npos) << text;
+  EXPECT_NE(text.find(",patient_in_charge,completed,0.500,0.000000,28.590594,28.590594,"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("Example"), std::string::npos) << "no names in the progress CSV";
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2) << text;
+  EXPECT_EQ(fs::status(csv).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+
+  r = runProcess(cli({"progress", "--patient", "P-NOPE", "--db", db_.string()}));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no patient with the code 'P-NOPE'"), std::string::npos) << r.err;
+  r = runProcess(cli({"progress", "--db", db_.string()}));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--patient CODE is required"), std::string::npos) << r.err;
+  r = runProcess(cli({"progress", "--patient", "P-0042", "--db", db_.string(), "extra"}));
+  EXPECT_EQ(r.exit_code, 2);
+  r = runProcess(cli({"progress", "--patient", "P-0042", "--db", db_.string(), "--csv",
+                      (dir_.file("missing") / "p.csv").string()}));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("p.csv"), std::string::npos) << r.err;
 }
 
 TEST_F(SessionsCli, TheDefaultDatabaseIsTheGuisAppDataFile) {
