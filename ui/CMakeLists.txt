@@ -35,6 +35,8 @@ add_library(hybridarm_ui STATIC
   review_summary.cpp
   review_plot.cpp
   review_panel.cpp
+  progress_plots.cpp
+  progress_panel.cpp
   simulated_arm_dialog.cpp
   main_window.cpp
 )

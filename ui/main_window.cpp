@@ -20,6 +20,7 @@
 #include "ui/mode_panel.h"
 #include "ui/paper_figures_panel.h"
 #include "ui/parameters_panel.h"
+#include "ui/progress_panel.h"
 #include "ui/review_panel.h"
 #include "ui/session_bar.h"
 #include "ui/session_controller.h"
@@ -42,9 +43,11 @@ MainWindow::MainWindow(SessionController& controller, FacadeAdapter& adapter,
   tabs_ = new QTabWidget(central);
   therapy_ = new TherapyPage(controller_.joint(), profile.gravity_m_s2, tabs_);
   review_ = new ReviewPanel(database_, tabs_);
+  progress_ = new ProgressPanel(database_, tabs_);
   paper_figures_ = new PaperFiguresPanel(controller_.joint(), profile.gravity_m_s2, tabs_);
   tabs_->addTab(therapy_, tr("&Therapy"));
   tabs_->addTab(review_, tr("&Review"));
+  tabs_->addTab(progress_, tr("Pro&gress"));
   tabs_->addTab(paper_figures_, tr("Paper &figures"));
   auto* layout = new QVBoxLayout(central);
   layout->addWidget(session_bar_);

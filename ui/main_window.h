@@ -1,8 +1,8 @@
 #pragma once
 /// The application's main window. It composes the panels and nothing else: the session bar and
 /// the always-visible therapy controls (Start, Stop, Emergency stop, the fault banner) above
-/// three tabs (Therapy: mode, settings and live plots; Review; Paper figures), the status bar, and
-/// the menus. The panels talk to the session controller through the connections made here.
+/// four tabs (Therapy: mode, settings and live plots; Review; Progress; Paper figures), the status
+/// bar, and the menus. The panels talk to the session controller through the connections made here.
 /// Geometry, the open tab and the session bar's choices persist in QSettings. GUI thread only.
 
 #include <QMainWindow>
@@ -19,6 +19,7 @@ namespace hybridarm::ui {
 
 class FacadeAdapter;
 class PaperFiguresPanel;
+class ProgressPanel;
 class ReviewPanel;
 class SessionBar;
 class SessionController;
@@ -46,6 +47,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] TherapyControls* therapyControls() const noexcept { return controls_; }
   [[nodiscard]] TherapyPage* therapyPage() const noexcept { return therapy_; }
   [[nodiscard]] ReviewPanel* reviewPanel() const noexcept { return review_; }
+  [[nodiscard]] ProgressPanel* progressPanel() const noexcept { return progress_; }
   [[nodiscard]] PaperFiguresPanel* paperFigures() const noexcept { return paper_figures_; }
   [[nodiscard]] SessionStatusBar* sessionStatusBar() const noexcept { return status_; }
   [[nodiscard]] QTabWidget* tabs() const noexcept { return tabs_; }
@@ -82,6 +84,7 @@ class MainWindow : public QMainWindow {
   QTabWidget* tabs_;
   TherapyPage* therapy_;
   ReviewPanel* review_;
+  ProgressPanel* progress_;
   PaperFiguresPanel* paper_figures_;
   SessionStatusBar* status_;
   core::PlantTruth plant_truth_;  // the simulated arm for the next session (#20)

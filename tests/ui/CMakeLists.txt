@@ -55,3 +55,7 @@ add_test(NAME docs_images_test
                  --build ${PROJECT_BINARY_DIR})
 set_tests_properties(docs_images_test PROPERTIES LABELS "ui;docs" FIXTURES_REQUIRED doc_screenshots
                      TIMEOUT 60)
+
+# #17: a patient's progress: the table's rows, the trend's points and the overlay's min/max per
+# bucket against the raw samples; test-artifacts/progress-view.png.
+hybridarm_add_qt_test(NAME ui_progress_test SOURCES progress_test.cpp LIBS hybridarm_gui)
