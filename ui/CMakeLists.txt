@@ -1,11 +1,12 @@
 # hybridarm_figures: the plots both executables draw (QCustomPlot on Qt 6 Widgets): the paper's
-# figures and the plot style. The CLI links this, not the GUI's panels, and creates its
-# QApplication only for the commands that render.
+# figures, the plot style, a stored session's plot (the review's drawing, #17) and its report. The
+# CLI links this, not the GUI's panels, and creates its QApplication only for the commands that
+# render.
 set(CMAKE_AUTOMOC ON)
-add_library(hybridarm_figures STATIC figure_plot.cpp plot_style.cpp)
+add_library(hybridarm_figures STATIC figure_plot.cpp plot_style.cpp session_plot.cpp)
 target_include_directories(hybridarm_figures PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hybridarm_figures
-  PUBLIC hybridarm_core Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6
+  PUBLIC hybridarm_core hybridarm_store Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6
   PRIVATE hybridarm_warnings)
 if(NOT HYBRIDARM_BUILD_UI)
   return()
