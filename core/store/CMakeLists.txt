@@ -32,6 +32,7 @@ add_library(hybridarm_store STATIC
   recorded_motion.cpp
   session_figures.cpp
   patient_progress.cpp
+  session_report.cpp
 )
 add_library(hybridarm::store ALIAS hybridarm_store)
 target_link_libraries(hybridarm_store

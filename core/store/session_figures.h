@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/analysis/summary_figures.h"
 
@@ -27,5 +28,10 @@ struct StoredSessionFigures {
 
 [[nodiscard]] StoredSessionFigures computeSessionFigures(SessionReview& review,
                                                          std::int64_t session_id);
+
+/// The figures as text lines, in the words and decimals `hybridarm-cli run` prints them
+/// ("range reached: 195.00 .. 275.00 deg"): what `sessions show` and the session report print,
+/// so that both read alike (#17). Angles in degrees.
+[[nodiscard]] std::vector<std::string> summaryFigureLines(const StoredSessionFigures& stored);
 
 }  // namespace hybridarm::core
