@@ -18,6 +18,7 @@ if(HYBRIDARM_BUILD_CLI)
     cli/run_command.cpp
     cli/sessions_command.cpp
     cli/progress_command.cpp
+    cli/figure_commands.cpp
     cli/can_command.cpp
     cli/identify_command.cpp
   )

@@ -62,7 +62,7 @@ configure_file(${PROJECT_SOURCE_DIR}/resources/hybridarm.metainfo.xml.in
 # Man pages from the programs' own --help and --version (help2man), gzipped as Debian wants them
 # (-9, no name or time stamp in the header). hybridarm-cli's page has each command's --help too.
 set(_cli_commands reproduce sweep run balance sessions:list sessions:show sessions:export
-                  sessions:progress can:load
+                  sessions:progress sessions:report sessions:plot can:load
                   can:decode identify)
 set(_man_pages)
 foreach(program hybridarm hybridarm-cli)

@@ -11,6 +11,8 @@ packages=(
   python3 python3-numpy python3-zstandard
   # The HDF5 export (core/store/hdf5_export.cpp) and its h5py test.
   libhdf5-dev python3-h5py
+  # pdftotext and pdftoppm read the session report back (sessions report, #17).
+  poppler-utils
   xvfb xauth
   # The Debian package (installer/packaging.cmake, installer/check-package.sh): the icon rendered
   # from its SVG, man pages from --help, and the validators the package is checked with.

@@ -3,7 +3,8 @@
 # CLI links this, not the GUI's panels, and creates its QApplication only for the commands that
 # render.
 set(CMAKE_AUTOMOC ON)
-add_library(hybridarm_figures STATIC figure_plot.cpp plot_style.cpp session_plot.cpp)
+add_library(hybridarm_figures STATIC figure_plot.cpp plot_style.cpp session_plot.cpp
+            session_report.cpp)
 target_include_directories(hybridarm_figures PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hybridarm_figures
   PUBLIC hybridarm_core hybridarm_store Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6
@@ -35,6 +36,7 @@ add_library(hybridarm_ui STATIC
   session_list_model.cpp
   review_summary.cpp
   review_plot.cpp
+  report_dialog.cpp
   review_panel.cpp
   progress_plots.cpp
   progress_panel.cpp

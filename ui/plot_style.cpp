@@ -16,26 +16,6 @@ constexpr std::array<QRgb, 7> kLight{0xff0072b2, 0xffd55e00, 0xff009e73, 0xffcc7
 constexpr std::array<QRgb, 7> kDark{0xff5aa9e6, 0xffff8c42, 0xff3cc79a, 0xffe9a0c9,
                                     0xfff0c05a, 0xff9ad7f5, 0xffb0b0b0};
 
-QPalette lightPalette() {
-  QPalette p;
-  p.setColor(QPalette::Window, QColor(0xf4, 0xf5, 0xf7));
-  p.setColor(QPalette::WindowText, QColor(0x20, 0x24, 0x2a));
-  p.setColor(QPalette::Base, QColor(0xff, 0xff, 0xff));
-  p.setColor(QPalette::AlternateBase, QColor(0xee, 0xf0, 0xf3));
-  p.setColor(QPalette::Text, QColor(0x20, 0x24, 0x2a));
-  p.setColor(QPalette::Button, QColor(0xe8, 0xea, 0xee));
-  p.setColor(QPalette::ButtonText, QColor(0x20, 0x24, 0x2a));
-  p.setColor(QPalette::Highlight, QColor(0x2f, 0x6f, 0xb3));
-  p.setColor(QPalette::HighlightedText, Qt::white);
-  p.setColor(QPalette::ToolTipBase, QColor(0xff, 0xff, 0xf0));
-  p.setColor(QPalette::ToolTipText, QColor(0x20, 0x24, 0x2a));
-  p.setColor(QPalette::PlaceholderText, QColor(0x80, 0x86, 0x8e));
-  p.setColor(QPalette::Disabled, QPalette::Text, QColor(0x9a, 0x9f, 0xa6));
-  p.setColor(QPalette::Disabled, QPalette::ButtonText, QColor(0x9a, 0x9f, 0xa6));
-  p.setColor(QPalette::Disabled, QPalette::WindowText, QColor(0x9a, 0x9f, 0xa6));
-  return p;
-}
-
 QPalette darkPalette() {
   QPalette p;
   p.setColor(QPalette::Window, QColor(0x26, 0x29, 0x2e));
@@ -68,6 +48,26 @@ void styleAxis(QCPAxis* axis, const QColor& text, const QColor& grid, const QCol
 }
 
 }  // namespace
+
+QPalette lightPalette() {
+  QPalette p;
+  p.setColor(QPalette::Window, QColor(0xf4, 0xf5, 0xf7));
+  p.setColor(QPalette::WindowText, QColor(0x20, 0x24, 0x2a));
+  p.setColor(QPalette::Base, QColor(0xff, 0xff, 0xff));
+  p.setColor(QPalette::AlternateBase, QColor(0xee, 0xf0, 0xf3));
+  p.setColor(QPalette::Text, QColor(0x20, 0x24, 0x2a));
+  p.setColor(QPalette::Button, QColor(0xe8, 0xea, 0xee));
+  p.setColor(QPalette::ButtonText, QColor(0x20, 0x24, 0x2a));
+  p.setColor(QPalette::Highlight, QColor(0x2f, 0x6f, 0xb3));
+  p.setColor(QPalette::HighlightedText, Qt::white);
+  p.setColor(QPalette::ToolTipBase, QColor(0xff, 0xff, 0xf0));
+  p.setColor(QPalette::ToolTipText, QColor(0x20, 0x24, 0x2a));
+  p.setColor(QPalette::PlaceholderText, QColor(0x80, 0x86, 0x8e));
+  p.setColor(QPalette::Disabled, QPalette::Text, QColor(0x9a, 0x9f, 0xa6));
+  p.setColor(QPalette::Disabled, QPalette::ButtonText, QColor(0x9a, 0x9f, 0xa6));
+  p.setColor(QPalette::Disabled, QPalette::WindowText, QColor(0x9a, 0x9f, 0xa6));
+  return p;
+}
 
 Theme parseTheme(const QString& text) {
   if (text == QLatin1String("light")) return Theme::kLight;

@@ -20,6 +20,8 @@ enum class Theme { kSystem, kLight, kDark };
 [[nodiscard]] QString themeName(Theme theme);
 /// Fusion with a calm light or dark palette; kSystem leaves the platform's style alone.
 void applyTheme(QApplication& app, Theme theme);
+/// The calm light palette: what printed figures and reports are drawn in.
+[[nodiscard]] QPalette lightPalette();
 /// The palette's window is dark.
 [[nodiscard]] bool isDark(const QPalette& palette);
 

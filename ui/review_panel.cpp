@@ -3,6 +3,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDateEdit>
+#include <QDir>
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QGroupBox>
@@ -19,11 +20,14 @@
 
 #include "core/control/controller_config_json.h"
 #include "core/store/csv_export.h"
+#include "core/store/session_report.h"
 #include "core/store/session_review.h"
 #include "ui/controller_defaults.h"
+#include "ui/report_dialog.h"
 #include "ui/review_plot.h"
 #include "ui/session_database.h"
 #include "ui/session_list_model.h"
+#include "ui/session_report.h"
 
 namespace hybridarm::ui {
 namespace {
@@ -48,6 +52,7 @@ ReviewPanel::ReviewPanel(SessionDatabase& database, QWidget* parent)
       pseudonymize_(new QCheckBox(tr("Pseudonymise"), this)),
       export_csv_(new QPushButton(tr("Export CSV…"), this)),
       save_plot_(new QPushButton(tr("Save plot…"), this)),
+      report_(new QPushButton(tr("Report…"), this)),
       message_(new QLabel(this)),
       plot_(new ReviewPlot(this)) {
   workers_.setMaxThreadCount(1);
@@ -142,6 +147,7 @@ void ReviewPanel::layOut() {
   actions->addWidget(pseudonymize_);
   actions->addWidget(export_csv_);
   actions->addWidget(save_plot_);
+  actions->addWidget(report_);
   actions->addWidget(message_, 1);
   auto* right = new QWidget(this);
   auto* right_layout = new QVBoxLayout(right);
@@ -173,6 +179,7 @@ void ReviewPanel::connectControls() {
   });
   connect(export_csv_, &QPushButton::clicked, this, &ReviewPanel::chooseCsv);
   connect(save_plot_, &QPushButton::clicked, this, &ReviewPanel::choosePlotFile);
+  connect(report_, &QPushButton::clicked, this, &ReviewPanel::chooseReport);
   connect(this, &ReviewPanel::exportFinished, this, [this](bool ok, const QString& text) {
     message_->setText(text);
     message_->setStyleSheet(ok ? QString() : QStringLiteral("color: #d1453b;"));
@@ -286,6 +293,7 @@ void ReviewPanel::onSelection() {
 void ReviewPanel::showSummary(const ReviewSummary& s) {
   export_csv_->setEnabled(s.session_id > 0);
   save_plot_->setEnabled(s.session_id > 0);
+  report_->setEnabled(s.session_id > 0);
   if (s.session_id <= 0) {
     title_->setText(tr("<b>Choose a session</b> in the list to see its summary and plots."));
     for (QLabel* f : figures_) f->clear();
@@ -373,6 +381,58 @@ void ReviewPanel::choosePlotFile() {
   } else {
     Q_EMIT exportFinished(false, error);
   }
+}
+
+bool ReviewPanel::openPatientHasName() const {
+  const int row = model_->rowOf(open_id_);
+  if (row < 0) return false;
+  const std::int64_t patient = model_->sessions()[static_cast<std::size_t>(row)].patient_id;
+  for (const core::Patient& p : database_.patients()) {
+    if (p.id == patient) return !p.info.name.empty();
+  }
+  return false;
+}
+
+void ReviewPanel::writeReport(const QString& path, bool with_name) {
+  if (open_id_ <= 0) return;
+  const std::filesystem::path db = database_.path();
+  const std::int64_t id = open_id_;
+  message_->setText(tr("Writing the report…"));
+  workers_.start([this, db, id, path, with_name] {
+    std::optional<core::SessionReportData> report;
+    QString error;
+    try {
+      core::OpenOptions o;
+      o.quick_check = false;
+      auto review = core::SessionReview::open(db, o);
+      report = core::collectSessionReport(*review, id, core::SessionReportOptions{with_name});
+    } catch (const std::exception& e) {
+      error = QString::fromStdString(e.what());
+    }
+    QMetaObject::invokeMethod(
+        this,
+        [this, report = std::move(report), error, path, with_name]() mutable {
+          QString why = error;
+          QString warning;
+          core::SessionReview* review = database_.review();
+          if (report && review != nullptr &&
+              writeSessionReportPdf(*review, *report, path, &why, &warning)) {
+            Q_EMIT exportFinished(true,
+                                  tr("Report written to %1%2%3")
+                                      .arg(path, with_name ? QString() : tr(" (pseudonymised)"),
+                                           warning.isEmpty() ? QString() : "\n" + warning));
+          } else {
+            Q_EMIT exportFinished(false, tr("Report failed: %1").arg(why));
+          }
+        },
+        Qt::QueuedConnection);
+  });
+}
+
+void ReviewPanel::chooseReport() {
+  ReportDialog dialog(open_id_, openPatientHasName(), QDir::homePath(), this);
+  if (dialog.exec() != QDialog::Accepted) return;
+  writeReport(dialog.path(), dialog.withName());
 }
 
 }  // namespace hybridarm::ui

@@ -2,9 +2,10 @@
 /// Session review for researchers: the stored sessions, filtered by patient, mode, how they ended
 /// and date; the selected one's summary (duration, range of motion, peak and RMS interaction
 /// torque, peak motor torque, pneumatic share, faults), its channels as zoomable plots with events
-/// and parameter changes marked, CSV export (pseudonymised by default) and the plot as PNG or
-/// PDF. The summary and the export run on a worker thread with their own read-only connection,
-/// so the GUI thread (and the e-stop keys) stay responsive. GUI thread only.
+/// and parameter changes marked, CSV export (pseudonymised by default), the plot as PNG or
+/// PDF and the session's report (PDF). The summary and the export run on a worker thread with their
+/// own read-only connection, so the GUI thread (and the e-stop keys) stay responsive. GUI thread
+/// only.
 
 #include <QThreadPool>
 #include <QWidget>
@@ -43,6 +44,12 @@ class ReviewPanel : public QWidget {
   [[nodiscard]] std::int64_t openSessionId() const noexcept { return open_id_; }
   /// Writes "<base>.csv" (samples) and "<base>-events.csv"; asynchronous, exportFinished() follows.
   void exportCsv(const QString& base_path, bool pseudonymize);
+  /// Writes the open session's report (PDF, ui/session_report.h) to `path`, the patient's name
+  /// only with `with_name`: the record is read on the worker, the page drawn on the GUI thread;
+  /// exportFinished() follows (#17). Report… asks for both (ReportDialog).
+  void writeReport(const QString& path, bool with_name);
+  /// The patient of the open session has a name recorded.
+  [[nodiscard]] bool openPatientHasName() const;
 
   [[nodiscard]] SessionListModel* model() const noexcept { return model_; }
   [[nodiscard]] ReviewPlot* reviewPlot() const noexcept { return plot_; }
@@ -66,6 +73,7 @@ class ReviewPanel : public QWidget {
   void showSummary(const ReviewSummary& s);
   void chooseCsv();
   void choosePlotFile();
+  void chooseReport();
 
   SessionDatabase& database_;
   SessionListModel* model_;
@@ -80,6 +88,7 @@ class ReviewPanel : public QWidget {
   QCheckBox* pseudonymize_;
   QPushButton* export_csv_;
   QPushButton* save_plot_;
+  QPushButton* report_;
   QLabel* message_;
   ReviewPlot* plot_;
   std::int64_t open_id_ = 0;

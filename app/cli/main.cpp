@@ -35,9 +35,9 @@ constexpr const char* kUsage =
     "                                    with --db it is recorded in the session database\n"
     "  balance --q0 DEG [--load patient|robot] [--cocontraction KPA]\n"
     "                                    bundle pressures that balance gravity at q0\n"
-    "  sessions list|show|export|progress ...\n"
+    "  sessions list|show|export|progress|report|plot ...\n"
     "                                    the recorded sessions: list, one in detail, CSV export,\n"
-    "                                    a patient's progress\n"
+    "                                    a patient's progress, a session's report (PDF), plots\n"
     "  can load|decode ...               the CAN bus: its load for the profile, a capture decoded\n"
     "  identify --session ID [--db FILE] the arm's weight, inertia and friction from a session\n"
     "\n"
@@ -64,7 +64,9 @@ class RuntimeDirForRendering {
 /// Only the commands that draw figures need a GUI application (offscreen); the others run on a
 /// core application and load no platform plugin.
 bool rendersFigures(int argc, char* argv[]) {
-  return argc >= 2 && std::strcmp(argv[1], "reproduce") == 0;
+  if (argc >= 2 && std::strcmp(argv[1], "reproduce") == 0) return true;
+  return argc >= 3 && std::strcmp(argv[1], "sessions") == 0 &&
+         (std::strcmp(argv[2], "report") == 0 || std::strcmp(argv[2], "plot") == 0);
 }
 
 int dispatch(QStringList args) {

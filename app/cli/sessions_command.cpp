@@ -29,6 +29,9 @@ constexpr const char* kSessionsUsage =
     "       hybridarm-cli sessions export ID --hdf5 FILE [--channels A,B,...] [--pseudonymize]\n"
     "                                   [--db FILE]\n"
     "       hybridarm-cli sessions progress --patient CODE [--csv FILE] [--db FILE]\n"
+    "       hybridarm-cli sessions report ID --pdf FILE [--with-name] [--db FILE]\n"
+    "       hybridarm-cli sessions plot ID --channels A,B,... [--from S] [--to S]\n"
+    "                                   --out FILE.png|FILE.pdf [--db FILE]\n"
     "Times are UTC. Default database: ";
 
 QCommandLineOption dbOption() { return databaseOption(); }
@@ -176,29 +179,15 @@ void printEventsAndChanges(core::SessionReview& review, std::int64_t id) {
   }
 }
 
-// The summary figures (core/store/session_figures.h), in the lines and decimals `run` prints
-// them, so that a session reads the same from its run, from here and in the review (#17).
+// The summary figures (core/store/session_figures.h) in the lines `run` prints them
+// (summaryFigureLines, which the session report prints too), so that a session reads the same
+// from its run, from here, in the review and in its report (#17).
 void printFigures(core::SessionReview& review, std::int64_t id) {
   const core::StoredSessionFigures stored = core::computeSessionFigures(review, id);
-  const core::SummaryFigures& f = stored.figures;
   std::printf("figures (%s; docs/control.md \"Summary figures\")\n",
               stored.joint.empty() ? "no joint" : stored.joint.c_str());
-  std::printf("  duration: %.3f s of session time\n", stored.duration_s);
-  if (f.samples == 0) return;
-  std::printf("  range reached: %.2f .. %.2f deg\n", core::radToDeg(f.q_min_rad),
-              core::radToDeg(f.q_max_rad));
-  std::printf("  interaction torque Qh%s: peak %.3f N m, RMS %.3f N m\n",
-              f.qh_from_truth ? " (simulated)" : " (estimated)", f.peak_qh_nm, f.rms_qh_nm);
-  if (f.driven_samples > 0) {
-    std::printf(
-        "  joint torque RMS: pneumatic Qp %.3f N m, electric Qe %.3f N m; pneumatic share %.1f "
-        "%%\n",
-        f.rms_qp_nm, f.rms_qe_nm, 100.0 * f.pneumatic_share);
-  }
-  std::printf("  motor torque Qm: peak %.4f N m, RMS %.4f N m\n", f.peak_motor_torque_nm,
-              f.rms_motor_torque_nm);
-  std::printf("  faults %d%s%s\n", stored.faults,
-              stored.first_fault.empty() ? "" : ", first: ", stored.first_fault.c_str());
+  for (const std::string& line : core::summaryFigureLines(stored))
+    std::printf("  %s\n", line.c_str());
 }
 
 int showSession(const QStringList& args) {
@@ -409,7 +398,10 @@ int runSessionsCommand(const QStringList& args) {
   if (sub == QLatin1String("show")) return showSession(rest);
   if (sub == QLatin1String("export")) return exportSession(rest);
   if (sub == QLatin1String("progress")) return runProgressCommand(rest);
-  throw UsageError("unknown subcommand '" + sub.toStdString() + "' (list, show, export, progress)");
+  if (sub == QLatin1String("report")) return runReportCommand(rest);
+  if (sub == QLatin1String("plot")) return runPlotCommand(rest);
+  throw UsageError("unknown subcommand '" + sub.toStdString() +
+                   "' (list, show, export, progress, report, plot)");
 }
 
 }  // namespace hybridarm::app

@@ -1,8 +1,8 @@
 #pragma once
-/// `hybridarm-cli sessions list|show|export|progress`: the review side of the session store from
-/// the command line, and the default database path shared with `run --db` and the GUI. Thread: the
-/// caller's (main). Throws UsageError (exit code 2) for a bad command line and core::StoreError
-/// (exit code 1) when the database refuses or lacks what was asked for.
+/// `hybridarm-cli sessions list|show|export|progress|report|plot`: the review side of the session
+/// store from the command line, and the default database path shared with `run --db` and the GUI.
+/// Thread: the caller's (main). Throws UsageError (exit code 2) for a bad command line and
+/// core::StoreError (exit code 1) when the database refuses or lacks what was asked for.
 
 #include <QCommandLineOption>
 #include <QCommandLineParser>
@@ -34,5 +34,9 @@ QCommandLineOption databaseOption();
 std::unique_ptr<core::SessionReview> openDatabaseReview(const QCommandLineParser& parser);
 /// `sessions progress --patient CODE [--csv FILE]` (progress_command.cpp).
 int runProgressCommand(const QStringList& args);
+/// `sessions report ID --pdf FILE [--with-name]` and `sessions plot ID --channels A,B [--from S]
+/// [--to S] --out FILE.png|.pdf` (figure_commands.cpp); they need a QApplication.
+int runReportCommand(const QStringList& args);
+int runPlotCommand(const QStringList& args);
 
 }  // namespace hybridarm::app

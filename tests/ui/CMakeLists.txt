@@ -59,3 +59,18 @@ set_tests_properties(docs_images_test PROPERTIES LABELS "ui;docs" FIXTURES_REQUI
 # #17: a patient's progress: the table's rows, the trend's points and the overlay's min/max per
 # bucket against the raw samples; test-artifacts/progress-view.png.
 hybridarm_add_qt_test(NAME ui_progress_test SOURCES progress_test.cpp LIBS hybridarm_gui)
+
+# #17: the session report and the CLI's plots, read back with poppler's pdftotext and pdftoppm
+# (Debian poppler-utils, installer/setup.sh) and compared with `sessions show` and the raw samples.
+find_program(HYBRIDARM_PDFTOTEXT pdftotext)
+find_program(HYBRIDARM_PDFTOPPM pdftoppm)
+if(NOT HYBRIDARM_PDFTOTEXT OR NOT HYBRIDARM_PDFTOPPM)
+  message(STATUS "ui tests: no pdftotext/pdftoppm (poppler-utils); the report test will be skipped")
+  set(HYBRIDARM_PDFTOTEXT "")
+  set(HYBRIDARM_PDFTOPPM "")
+endif()
+hybridarm_add_qt_test(NAME ui_session_report_test SOURCES session_report_test.cpp
+  LIBS hybridarm_gui hybridarm_test_support)
+target_compile_definitions(ui_session_report_test PRIVATE HYBRIDARM_CLI="$<TARGET_FILE:hybridarm-cli>"
+  HYBRIDARM_PDFTOTEXT="${HYBRIDARM_PDFTOTEXT}" HYBRIDARM_PDFTOPPM="${HYBRIDARM_PDFTOPPM}")
+add_dependencies(ui_session_report_test hybridarm-cli)
