@@ -4,7 +4,7 @@
 # render.
 set(CMAKE_AUTOMOC ON)
 add_library(hybridarm_figures STATIC figure_plot.cpp plot_style.cpp session_plot.cpp
-            session_report.cpp)
+            stored_session_plot.cpp session_report.cpp)
 target_include_directories(hybridarm_figures PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hybridarm_figures
   PUBLIC hybridarm_core hybridarm_store Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6

@@ -14,7 +14,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -109,27 +108,5 @@ struct DisplayUnit {
   double factor = 1.0;
 };
 [[nodiscard]] DisplayUnit displayUnit(const std::string& unit);
-
-/// A stored session's plot as `hybridarm-cli sessions plot` draws it.
-struct SessionPlotRequest {
-  std::int64_t session_id = 0;
-  QStringList channels;          ///< names, as the record has them ("J2.q")
-  std::optional<double> from_s;  ///< session time [s], default: the first sample
-  std::optional<double> to_s;    ///< default: the last sample
-  int width_px = 1600;
-  int height_px = 900;
-};
-
-/// Resizes `plot` and draws the request on it with SessionPlot in the light palette: one bucket
-/// per pixel column of [from, to]. Returns the columns loaded (the loop clock). Throws
-/// core::StoreError: kNotFound for an unknown session or a channel the session lacks (named),
-/// kInvalidArgument for a range that does not overlap the session's samples (with the span).
-core::BucketGrid drawStoredSession(QCustomPlot& plot, core::SessionReview& review,
-                                   const SessionPlotRequest& request);
-
-/// Writes the plot as it is drawn to `path`: PNG (width x height pixels, scale 1, so that each
-/// pixel column is one bucket) or PDF, by the suffix. The file is created 0600. False and
-/// *error for another suffix or a file that cannot be written.
-bool writePlotFile(QCustomPlot& plot, const QString& path, QString* error);
 
 }  // namespace hybridarm::ui

@@ -12,8 +12,8 @@
 #include "app/cli/sessions_command.h"
 #include "app/common/profile_option.h"
 #include "core/store/session_review.h"
-#include "ui/session_plot.h"
 #include "ui/session_report.h"
+#include "ui/stored_session_plot.h"
 
 namespace hybridarm::app {
 namespace {

@@ -29,7 +29,7 @@
 #include "ui/report_dialog.h"
 #include "ui/review_panel.h"
 #include "ui/session_database.h"
-#include "ui/session_plot.h"
+#include "ui/stored_session_plot.h"
 
 namespace hybridarm::ui {
 
