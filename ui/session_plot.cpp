@@ -100,7 +100,7 @@ void SessionPlot::build(const QStringList& channels, const QPalette& palette) {
   }
   auto* margins = new QCPMarginGroup(&plot_);
   std::vector<QCPAxisRect*> rects;
-  plot_.plotLayout()->setColumnSpacing(0);
+  plot_.plotLayout()->setColumnSpacing(8);
   int colour = 0;
   for (std::size_t r = 0; r < groups.size(); ++r) {
     rects.push_back(
@@ -149,7 +149,9 @@ QCPAxisRect* SessionPlot::addUnitPlot(int row, const UnitGroup& group, bool last
   side->addElement(0, 0, legend);
   side->addElement(1, 0, new QCPLayoutElement(&plot_));  // takes the rest of the height
   side->setRowStretchFactor(0, 0.001);
-  side->setMargins(QMargins(8, 12, 0, 0));
+  // The gap to the plot is the layout's column spacing: a grid's own side margins are not in its
+  // minimum size, and the legend was clipped at the right edge by as much.
+  side->setMargins(QMargins(0, 12, 6, 0));
   legend->setLayer(QStringLiteral("legend"));
   legend->setFont(QFont(plot_.font().family(), 9));
   for (const core::SessionChannel* c : group.channels) {
@@ -162,6 +164,9 @@ QCPAxisRect* SessionPlot::addUnitPlot(int row, const UnitGroup& group, bool last
     g->removeFromLegend();
     g->addToLegend(legend);
   }
+  // The column is as wide as its minimum: give the legend its own width and a few pixels for its
+  // border, which its size hint leaves out (the box ran past the image's right edge).
+  side->setMinimumSize(legend->minimumOuterSizeHint().width() + 6, 0);
   return rect;
 }
 

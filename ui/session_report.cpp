@@ -119,7 +119,7 @@ QImage sessionPlotImage(core::SessionReview& review, const core::SessionReportDa
 
 }  // namespace
 
-QString sessionReportHtml(const core::SessionReportData& d) {
+QString sessionReportHtml(const core::SessionReportData& d, double plot_width) {
   QString html = QStringLiteral("<html><body>");
   html += QStringLiteral("<h1>%1</h1>")
               .arg(QObject::tr("HybridArm session %1").arg(d.details.summary.id));
@@ -129,7 +129,8 @@ QString sessionReportHtml(const core::SessionReportData& d) {
           .arg(QObject::tr("Summary figures (%1)")
                    .arg(d.figures.joint.empty() ? QObject::tr("no joint") : text(d.figures.joint)));
   html += listOf(d.figure_lines);
-  html += QStringLiteral("<p><img src=\"plot://session\" width=\"640\"></p>");
+  html += QStringLiteral("<p><img src=\"plot://session\" width=\"%1\"></p>")
+              .arg(static_cast<int>(plot_width));
   html += settingsAndChanges(d);
   html += eventList(d);
   if (d.pseudonymised) {
@@ -152,8 +153,11 @@ bool writeSessionReportPdf(core::SessionReview& review, const core::SessionRepor
       writer.setTitle(QObject::tr("HybridArm session %1").arg(data.details.summary.id));
       writer.setCreator(QStringLiteral("HybridArm"));
       QTextDocument doc;
+      // Laid out on the page's printable area in points, so that the plot fills the text column
+      // exactly (at a guessed width it ran past the right margin, its legends cut off).
+      doc.setPageSize(writer.pageLayout().paintRect(QPageLayout::Point).size());
       doc.addResource(QTextDocument::ImageResource, QUrl(QStringLiteral("plot://session")), image);
-      doc.setHtml(sessionReportHtml(data));
+      doc.setHtml(sessionReportHtml(data, doc.pageSize().width() - 2.0 * doc.documentMargin()));
       doc.print(&writer);
     }
     if (QFileInfo(path).size() == 0) throw std::runtime_error("cannot write " + path.toStdString());

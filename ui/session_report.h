@@ -18,7 +18,9 @@ class SessionReview;
 namespace hybridarm::ui {
 
 /// The report as HTML for QTextDocument; the plot is the image resource "plot://session".
-[[nodiscard]] QString sessionReportHtml(const core::SessionReportData& data);
+/// `plot_width` the width of the text column the plot image fills, in the document's units.
+[[nodiscard]] QString sessionReportHtml(const core::SessionReportData& data,
+                                        double plot_width = 640.0);
 
 /// Writes the report of `data` (collectSessionReport's) to `path`, its plot drawn from `review`
 /// (the GUI's connection: SessionPlot loads one bucket per pixel column, quick for any length).
