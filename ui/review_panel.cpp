@@ -102,11 +102,12 @@ QGroupBox* ReviewPanel::makeSummaryBox() {
   auto* summary_box = new QGroupBox(tr("Summary"), this);
   auto* summary_form = new QFormLayout(summary_box);
   summary_form->addRow(title_);
-  const std::array<QString, 6> names{tr("Duration"),
+  const std::array<QString, 7> names{tr("Duration"),
                                      tr("Range of motion"),
                                      tr("Interaction torque Qh"),
                                      tr("Peak motor torque Qm"),
                                      tr("Pneumatic share"),
+                                     tr("Device's share of the work"),
                                      tr("Faults")};
   for (std::size_t i = 0; i < figures_.size(); ++i) {
     figures_[i] = new QLabel(summary_box);
@@ -312,10 +313,13 @@ void ReviewPanel::showSummary(const ReviewSummary& s) {
       s.driven_samples > 0
           ? tr("%1 % of the joint torque").arg(number(100.0 * s.pneumatic_share, 1))
           : tr("not driven"));
-  figures_[5]->setText(
+  figures_[5]->setText(tr("%1 % (device %2 J, patient %3 J)")
+                           .arg(number(100.0 * s.device_work_share, 1), number(s.device_work_j, 3),
+                                number(s.patient_work_j, 3)));
+  figures_[6]->setText(
       s.faults == 0 ? tr("none")
                     : tr("%1, of which e-stops pressed: %2").arg(s.faults).arg(s.emergency_stops));
-  figures_[5]->setToolTip(QString::fromStdString(s.first_fault));
+  figures_[6]->setToolTip(QString::fromStdString(s.first_fault));
 }
 
 QString ReviewPanel::summaryText() const {

@@ -84,7 +84,7 @@ class ReviewPanel : public QWidget {
   QDateEdit* from_;
   QDateEdit* to_;
   QLabel* title_;
-  std::array<QLabel*, 6> figures_{};
+  std::array<QLabel*, 7> figures_{};
   QCheckBox* pseudonymize_;
   QPushButton* export_csv_;
   QPushButton* save_plot_;

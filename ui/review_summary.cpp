@@ -20,6 +20,9 @@ ReviewSummary computeReviewSummary(core::SessionReview& review, std::int64_t ses
   s.qh_is_truth = f.samples > 0 && f.qh_from_truth;
   s.peak_qm_nm = f.peak_motor_torque_nm;
   s.pneumatic_share = f.pneumatic_share;
+  s.device_work_share = f.device_work_share;
+  s.device_work_j = f.device_work_j;
+  s.patient_work_j = f.patient_work_j;
   s.faults = stored.faults;
   s.emergency_stops = stored.emergency_stops;
   s.first_fault = stored.first_fault;

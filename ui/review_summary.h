@@ -24,9 +24,12 @@ struct ReviewSummary {
   double q_max_deg = 0.0;   ///< highest angle
   double peak_qh_nm = 0.0;  ///< max |Qh|
   double rms_qh_nm = 0.0;
-  bool qh_is_truth = false;      ///< Qh from the simulation's truth, not the estimate
-  double peak_qm_nm = 0.0;       ///< max |Qm| commanded, at the motor axis
-  double pneumatic_share = 0.0;  ///< core::SummaryFigures::pneumatic_share
+  bool qh_is_truth = false;        ///< Qh from the simulation's truth, not the estimate
+  double peak_qm_nm = 0.0;         ///< max |Qm| commanded, at the motor axis
+  double pneumatic_share = 0.0;    ///< core::SummaryFigures::pneumatic_share
+  double device_work_share = 0.0;  ///< core::SummaryFigures::device_work_share
+  double device_work_j = 0.0;
+  double patient_work_j = 0.0;
   int faults = 0;
   int emergency_stops = 0;
   std::string first_fault;  ///< its text, "" when none

@@ -254,7 +254,7 @@ void ReviewTest::theCliRunSessionsShowAndTheReviewPrintTheSameFigures() {
   QVERIFY(panel.openSession(1));
   QVERIFY(ready.wait(20000));
   const QStringList review = panel.summaryText().split(QLatin1Char('\n'));
-  QCOMPARE(review.size(), 6);
+  QCOMPARE(review.size(), 7);
 
   const QString n = QStringLiteral("(-?[0-9]+\\.[0-9]+)");
   struct Figure {
@@ -282,6 +282,13 @@ void ReviewTest::theCliRunSessionsShowAndTheReviewPrintTheSameFigures() {
     QCOMPARE(figuresIn(review[f.line], f.review), from_run);
   }
   QVERIFY2(show_out.contains(QStringLiteral("duration: 7.")), qPrintable(show_out));
+  // The device's share of the work: `sessions show` and the review (run prints none of it).
+  const QStringList share = figuresIn(
+      show_out,
+      QStringLiteral("device's share of the work: %1 % \\(device %1 J, patient %1 J\\)").arg(n));
+  QVERIFY2(!share.isEmpty(), qPrintable(show_out));
+  QCOMPARE(figuresIn(review[5], QStringLiteral("^%1 % \\(device %1 J, patient %1 J\\)").arg(n)),
+           share);
 }
 
 }  // namespace hybridarm::ui
