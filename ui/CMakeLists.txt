@@ -42,6 +42,7 @@ add_library(hybridarm_ui STATIC
   progress_panel.cpp
   simulated_arm_dialog.cpp
   session_limits_dialog.cpp
+  calibration_dialog.cpp
   main_window.cpp
 )
 add_library(hybridarm::ui ALIAS hybridarm_ui)

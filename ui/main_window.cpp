@@ -15,6 +15,7 @@
 #include <QVBoxLayout>
 
 #include "core/version.h"
+#include "ui/calibration_dialog.h"
 #include "ui/facade_adapter.h"
 #include "ui/live_plot_panel.h"
 #include "ui/mode_panel.h"
@@ -129,7 +130,13 @@ void MainWindow::connectPanels() {
 }
 
 void MainWindow::buildMenus() {
-  QMenu* session = menuBar()->addMenu(tr("&Session"));
+  buildSessionMenu(*menuBar()->addMenu(tr("&Session")));
+  buildViewMenu(*menuBar()->addMenu(tr("&View")));
+  buildHelpMenu(*menuBar()->addMenu(tr("&Help")));
+}
+
+void MainWindow::buildSessionMenu(QMenu& session_menu) {
+  QMenu* session = &session_menu;
   QAction* start = session->addAction(tr("&Start"), this, [this] {
     if (controller_.phase() == SessionPhase::kPaused ||
         controller_.phase() == SessionPhase::kYielded) {
@@ -152,14 +159,19 @@ void MainWindow::buildMenus() {
   session->addAction(tr("Simulated &arm…"), this, &MainWindow::chooseSimulatedArm)
       ->setToolTip(tr("The arm and the joint friction the simulation carries, unknown to the "
                       "controller"));
+  session->addAction(tr("&Calibrate arm…"), this, &MainWindow::chooseCalibration)
+      ->setToolTip(tr("Weigh the patient's relaxed arm and the joint's friction by a guarded "
+                      "motion; their sessions use the result"));
   session->addAction(tr("Safety &limits…"), this, &MainWindow::chooseSessionLimits)
       ->setToolTip(tr("The next session's joint-velocity limit and interaction threshold, "
                       "at most the profile's"));
   session->addSeparator();
   QAction* quit = session->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
+}
 
-  QMenu* view = menuBar()->addMenu(tr("&View"));
+void MainWindow::buildViewMenu(QMenu& view_menu) {
+  QMenu* view = &view_menu;
   QMenu* theme = view->addMenu(tr("&Theme"));
   auto* themes = new QActionGroup(this);
   const Theme current = parseTheme(QSettings().value(QStringLiteral("view/theme")).toString());
@@ -174,8 +186,10 @@ void MainWindow::buildMenus() {
   QAction* full = view->addAction(tr("&Full screen"), this,
                                   [this] { setWindowState(windowState() ^ Qt::WindowFullScreen); });
   full->setShortcut(QKeySequence::FullScreen);
+}
 
-  QMenu* help = menuBar()->addMenu(tr("&Help"));
+void MainWindow::buildHelpMenu(QMenu& help_menu) {
+  QMenu* help = &help_menu;
   help->addAction(tr("&About HybridArm"), this, [this] {
     QMessageBox::about(
         this, tr("About HybridArm"),
@@ -197,7 +211,7 @@ void MainWindow::setTheme(Theme theme) {
   applyTheme(*qApp, theme);
 }
 
-std::optional<QString> MainWindow::startFromPanels() {
+SessionSetup MainWindow::setupFromBar() const {
   SessionSetup setup;
   setup.patient_id = session_bar_->patientId();
   setup.patient_code = session_bar_->patientCode();
@@ -206,6 +220,20 @@ std::optional<QString> MainWindow::startFromPanels() {
   setup.device = session_bar_->device();
   // The real exoskeleton carries the patient's own arm: a simulated one is for simulations.
   if (setup.device != core::DeviceKind::kCan) setup.plant_truth = plant_truth_;
+  return setup;
+}
+
+std::optional<QString> MainWindow::startCalibration(const core::CalibrationRange& range) {
+  return controller_.startCalibration(setupFromBar(), range);
+}
+
+void MainWindow::chooseCalibration() {
+  CalibrationDialog dialog(controller_.profile().profile, this);
+  if (dialog.exec() == QDialog::Accepted) (void)startCalibration(dialog.range());
+}
+
+std::optional<QString> MainWindow::startFromPanels() {
+  const SessionSetup setup = setupFromBar();
   core::ControllerConfig config = therapy_->parametersPanel()->config();
   return controller_.start(setup, config);
 }

@@ -10,9 +10,12 @@
 #include <cstdint>
 #include <optional>
 
+#include "core/session/arm_calibration.h"
 #include "core/session/session_request.h"
 #include "ui/plot_style.h"
+#include "ui/session_controller.h"
 
+class QMenu;
 class QTabWidget;
 
 namespace hybridarm::ui {
@@ -59,6 +62,9 @@ class MainWindow : public QMainWindow {
   /// the notice line. Session ▸ Simulated arm… sets it through SimulatedArmDialog.
   void setPlantTruth(const core::PlantTruth& truth);
   [[nodiscard]] const core::PlantTruth& plantTruth() const noexcept { return plant_truth_; }
+  /// Calibrates the arm of the session bar's patient over `range` (#20): the bar's therapist,
+  /// device and the simulated arm, as for a session.
+  std::optional<QString> startCalibration(const core::CalibrationRange& range);
   void restoreSettings();
   void saveSettings() const;
   /// Loads the profile file at `path` and asks (modal, object name "profileConfirmation", buttons
@@ -72,11 +78,17 @@ class MainWindow : public QMainWindow {
  private:
   void connectPanels();
   void buildMenus();
+  void buildSessionMenu(QMenu& session);
+  void buildViewMenu(QMenu& view);
+  void buildHelpMenu(QMenu& help);
   void chooseProfile();
   void setTheme(Theme theme);
   void chooseSimulatedArm();
+  [[nodiscard]] SessionSetup setupFromBar() const;
   /// Session ▸ Safety limits…: the next session's velocity limit and interaction threshold.
   void chooseSessionLimits();
+  /// Session ▸ Calibrate arm…: the range, then startCalibration().
+  void chooseCalibration();
 
   SessionController& controller_;
   FacadeAdapter& adapter_;

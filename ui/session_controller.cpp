@@ -1,10 +1,15 @@
 #include "ui/session_controller.h"
 
+#include <QLocale>
+
+#include <utility>
+
 #include <exception>
 
 #include "core/control/controller_config_json.h"
 #include "core/safety/fault_code.h"
 #include "core/safety/supervisor_status.h"
+#include "core/session/arm_calibration.h"
 #include "core/session/device_safety_rules.h"
 #include "core/session/session_record.h"
 #include "core/store/session_recording.h"
@@ -45,6 +50,28 @@ double sessionVelocityLimit(const core::DeviceProfile& profile,
 }
 
 }  // namespace
+
+QString calibrationText(const core::CalibrationOutcome& o) {
+  const core::IdentifiedLoad& r = o.identified;
+  const QLocale locale;
+  if (!o.calibration_id) {
+    return QObject::tr(
+               "The arm calibration is refused: %1. Nothing was stored; the patient's "
+               "sessions keep their model.")
+        .arg(QString::fromStdString(r.refusal));
+  }
+  return QObject::tr(
+             "Arm calibrated: weight moment %1 ± %2 N·m, inertia %3 kg·m², friction "
+             "%4 N·m·s/rad and %5 N·m (residual %6 %). Stored as calibration %7: the "
+             "patient's sessions use it.")
+      .arg(locale.toString(r.gravity_moment_nm.value, 'f', 2),
+           locale.toString(r.gravity_moment_nm.ci95, 'f', 2),
+           locale.toString(r.inertia_kgm2.value, 'f', 3),
+           locale.toString(r.viscous_nms.value, 'f', 3),
+           locale.toString(r.coulomb_nm.value, 'f', 3),
+           locale.toString(100.0 * r.relative_residual, 'f', 1))
+      .arg(*o.calibration_id);
+}
 
 QString profileHash(const ProfileChoice& profile) {
   return QString::fromStdString(core::profileSha256(profile.json));
@@ -140,10 +167,7 @@ std::optional<QString> SessionController::setSessionLimits(const core::SafetyOve
   return std::nullopt;
 }
 
-std::optional<QString> SessionController::start(const SessionSetup& requested_setup,
-                                                const core::ControllerConfig& requested) {
-  SessionSetup setup = requested_setup;
-  setup.safety = overrides_;  // the limits are the session's, set before it starts
+std::optional<QString> SessionController::refuseStart(const SessionSetup& setup) {
   if (session_) return refuse(tr("A session is already running. Stop it before starting another."));
   if (!database_.available()) {
     return refuse(tr("Sessions cannot be recorded, so none can start: %1").arg(database_.error()));
@@ -151,13 +175,49 @@ std::optional<QString> SessionController::start(const SessionSetup& requested_se
   if (setup.patient_id <= 0) return refuse(tr("Choose or create a patient before starting."));
   if (setup.therapist.trimmed().isEmpty())
     return refuse(tr("Enter the therapist's name before starting."));
+  return std::nullopt;
+}
+
+std::optional<QString> SessionController::start(const SessionSetup& requested_setup,
+                                                const core::ControllerConfig& requested) {
+  SessionSetup setup = requested_setup;
+  setup.safety = overrides_;  // the limits are the session's, set before it starts
+  if (auto why = refuseStart(setup)) return why;
   core::ControllerConfig config = requested;
   config.use_arm_load = core::carriesArmWeight(setup.simulated_patient);
   if (auto why = check(config)) return refuse(tr("These settings cannot be used: %1.").arg(*why));
+  return openSession(setup, sessionRequestFor(setup, config, profile_, database_.store()));
+}
 
+std::optional<QString> SessionController::startCalibration(const SessionSetup& requested_setup,
+                                                           const core::CalibrationRange& range) {
+  SessionSetup setup = requested_setup;
+  setup.safety = overrides_;
+  setup.simulated_patient = core::SimulatedPatientKind::kRelaxedArm;
+  if (auto why = refuseStart(setup)) return why;
+  core::SessionRequest request;
   try {
-    session_ = core::TherapySession::open(
-        sessionRequestFor(setup, config, profile_, database_.store()), plants_);
+    request = core::calibrationSessionRequest(
+        sessionRequestFor(setup, applied_, profile_, database_.store()), range);
+  } catch (const std::invalid_argument& e) {
+    return refuse(tr("The calibration cannot run: %1").arg(QString::fromStdString(e.what())));
+  }
+  // Started by the controller as every GUI session is; the loop ends itself after the motion.
+  request.drive_at_start = false;
+  if (auto why = openSession(setup, std::move(request))) return why;
+  calibrating_ = true;
+  Q_EMIT notice(tr("Calibrating the arm of patient %1: the device moves the relaxed arm, then "
+                   "weighs it.")
+                    .arg(setup.patient_code),
+                false);
+  return std::nullopt;
+}
+
+std::optional<QString> SessionController::openSession(const SessionSetup& setup,
+                                                      core::SessionRequest request) {
+  const core::ControllerConfig config = *request.controller;
+  try {
+    session_ = core::TherapySession::open(std::move(request), plants_);
   } catch (const core::StoreError& e) {
     return refuse(
         tr("The session could not be recorded: %1").arg(QString::fromStdString(e.what())));
@@ -180,6 +240,7 @@ std::optional<QString> SessionController::start(const SessionSetup& requested_se
   faulted_ = false;
   fault_ = core::FaultCode::kNone;
   stopping_ = false;
+  calibrating_ = false;
   want_drive_ = session_->facade().startTherapy();
   note(tr("Session started"), core::Actor::kTherapist);
   setPhase(SessionPhase::kStarting);
@@ -228,12 +289,20 @@ void SessionController::scheduleFinish() {
   QMetaObject::invokeMethod(this, &SessionController::finishStop, Qt::QueuedConnection);
 }
 
-void SessionController::finishStop() {
+void SessionController::finishStop() { endSession(core::EndReason::kStopped); }
+
+void SessionController::endSession(core::EndReason reason) {
   if (!session_) return;
   stop_timeout_.stop();
+  const bool calibration = std::exchange(calibrating_, false);
+  const char* incomplete =
+      faulted_ ? "the supervisor stopped the calibration motion (see the session's events)"
+      : reason == core::EndReason::kCompleted
+          ? ""
+          : "the calibration was stopped before its motion ended";
   // The service stops the loop, records the last events and closes the record; the adapter then
   // takes what the loop and the pump left for the views.
-  session_->finish(core::EndReason::kStopped);
+  session_->finish(reason);
   adapter_.drainNow();
   adapter_.attach(nullptr);
   const std::int64_t id = session_->sessionId();
@@ -247,6 +316,23 @@ void SessionController::finishStop() {
     Q_EMIT notice(tr("Part of the session could not be recorded: %1").arg(error), true);
   Q_EMIT notice(tr("Session ended and saved."), false);
   Q_EMIT statusChanged(status());
+  if (calibration) finishCalibration(id, incomplete);
+}
+
+void SessionController::finishCalibration(std::int64_t session_id, const char* incomplete) {
+  try {
+    const core::CalibrationOutcome outcome =
+        core::finishArmCalibration(*database_.store(), setup_.patient_id, session_id, incomplete);
+    database_.notifyChanged();
+    const QString text = calibrationText(outcome);
+    Q_EMIT notice(text, !outcome.calibration_id.has_value());
+    Q_EMIT calibrationFinished(text, outcome.calibration_id.has_value());
+  } catch (const std::exception& e) {
+    const QString text =
+        tr("The calibration could not be identified: %1").arg(QString::fromStdString(e.what()));
+    Q_EMIT notice(text, true);
+    Q_EMIT calibrationFinished(text, false);
+  }
 }
 
 std::optional<QString> SessionController::apply(const core::ControllerConfig& requested) {
@@ -383,6 +469,9 @@ void SessionController::onStateChanged(core::SupervisorState state, core::FaultC
 }
 
 void SessionController::onStatusTick() {
+  // The calibration's loop ends itself after its motion: the session is complete.
+  if (session_ && calibrating_ && !stopping_ && !session_->facade().loopRunning())
+    endSession(core::EndReason::kCompleted);
   watchYield();
   Q_EMIT statusChanged(status());
 }

@@ -21,6 +21,7 @@
 #include "core/control/controller_config.h"
 #include "core/profile/device_profile.h"
 #include "core/safety/supervisor_status.h"
+#include "core/session/arm_calibration.h"
 #include "core/session/plant_factory.h"
 #include "core/session/therapy_session.h"
 #include "core/store/recorder.h"
@@ -72,6 +73,10 @@ struct SessionSetup {
                                                      const ProfileChoice& profile,
                                                      core::SessionStore* store);
 
+/// A calibration's outcome in the therapist's words: the figures and that they are stored, or
+/// the refusal.
+[[nodiscard]] QString calibrationText(const core::CalibrationOutcome& outcome);
+
 /// What the status bar shows.
 struct SessionStatus {
   SessionPhase phase = SessionPhase::kIdle;
@@ -94,6 +99,13 @@ class SessionController : public QObject {
 
   /// Opens a session; the reason when it cannot start (also sent as notice()).
   std::optional<QString> start(const SessionSetup& setup, const core::ControllerConfig& config);
+  /// Calibrates the setup's patient's arm (#20, core/session/arm_calibration.h): a session of its
+  /// own, recorded, the guarded motion over `range` with a relaxed arm; when its loop ends after
+  /// the motion the load is identified from the record and, if the fit is good, stored for the
+  /// patient (calibrationFinished). Stop ends it early and stores nothing.
+  std::optional<QString> startCalibration(const SessionSetup& setup,
+                                          const core::CalibrationRange& range);
+  [[nodiscard]] bool calibrating() const noexcept { return calibrating_; }
   /// Drives again after a reset, in the same session.
   std::optional<QString> resume();
   /// Ends the session: motor torque ramps to zero first (at most stop_timeout_ms), then the loop
@@ -139,6 +151,8 @@ class SessionController : public QObject {
   void profileChanged(const hybridarm::core::JointProfile& joint);
   void sessionStarted(std::int64_t session_id);
   void sessionEnded(std::int64_t session_id);
+  /// A calibration's result in the therapist's words; `stored`: the patient's sessions use it.
+  void calibrationFinished(const QString& text, bool stored);
   void statusChanged(const hybridarm::ui::SessionStatus& status);
 
  private:
@@ -150,6 +164,11 @@ class SessionController : public QObject {
   void watchYield();
   void scheduleFinish();
   void finishStop();
+  void endSession(core::EndReason reason);
+  /// `incomplete`: why the motion did not run to its end, "" when it did.
+  void finishCalibration(std::int64_t session_id, const char* incomplete);
+  std::optional<QString> refuseStart(const SessionSetup& setup);
+  std::optional<QString> openSession(const SessionSetup& setup, core::SessionRequest request);
   void setPhase(SessionPhase phase);
   void note(const QString& text, core::Actor actor);
   void logSettingsChange(const core::ControllerConfig& config);
@@ -167,7 +186,8 @@ class SessionController : public QObject {
   bool arm_load_ = false;
   bool want_drive_ = false;
   bool stopping_ = false;
-  bool faulted_ = false;  // the session saw a fault that was not reset
+  bool faulted_ = false;      // the session saw a fault that was not reset
+  bool calibrating_ = false;  // the session is an arm calibration (startCalibration)
   core::FaultCode fault_ = core::FaultCode::kNone;
   SessionPhase phase_ = SessionPhase::kIdle;
   QTimer stop_timeout_;

@@ -3,8 +3,6 @@
 // clinician sets, under the supervisor and its interaction reflex; the recorded motion is
 // identified by least squares; an accepted fit is stored for the patient, and the controller of
 // their later sessions models the arm by it. A refused fit stores nothing and says why.
-#include <QFileInfo>
-
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -20,11 +18,7 @@
 #include "app/session/run_request.h"
 #include "core/model/units.h"
 #include "core/session/arm_calibration.h"
-#include "core/session/device_safety_rules.h"
 #include "core/session/therapy_session.h"
-#include "core/store/recorded_motion.h"
-#include "core/store/session_recording.h"
-#include "core/store/session_review.h"
 
 namespace hybridarm::app {
 namespace {
@@ -90,46 +84,26 @@ RunRequest runRequestFrom(const QCommandLineParser& p) {
   return r;
 }
 
-/// The calibration's session: the run request's, with the calibration's motion, recorded for the
-/// patient, and the profile's model (a calibration never builds on an earlier one).
+/// The calibration's session (core::calibrationSessionRequest) on the command line's device,
+/// profile and simulated arm, recorded for the patient.
 core::SessionRequest calibrationSession(const QCommandLineParser& p, const CliRecording& db) {
   const RunRequest run = runRequestFrom(p);
   const LoadedProfile loaded = loadProfileOption(p.value(QStringLiteral("profile")));
-  core::SessionRequest s =
+  core::SessionRequest base =
       sessionRequestFor(run, loaded.profile, loaded.json, loaded.source.toStdString());
-  const core::SafetyLimits limits = core::sessionSafetyLimits(s.profile, s.device, s.safety);
+  base.record = {db.store.get(), db.patient_id, p.value(QStringLiteral("therapist")).toStdString()};
   const core::CalibrationRange range = p.isSet(QStringLiteral("range"))
                                            ? parseRange(p.value(QStringLiteral("range")))
                                            : core::defaultCalibrationRange();
-  core::CalibrationMotion motion;
   try {
-    motion = core::calibrationMotion(range, limits);
+    return core::calibrationSessionRequest(std::move(base), range);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  s.controller->trajectory = motion.trajectory;
-  s.controller->stiffness_nm_per_rad = motion.stiffness_nm_per_rad;
-  s.controller->damping_nms_per_rad = motion.damping_nms_per_rad;
-  s.controller->load_adaptation_s = motion.load_adaptation_s;
-  s.controller->load_adaptation_max_nm = motion.load_adaptation_max_nm;
-  s.duration_s = motion.duration_s;
-  s.start.q_rad = motion.trajectory.q0_rad;
-  s.use_patient_calibration = false;
-  s.record = {db.store.get(), db.patient_id, p.value(QStringLiteral("therapist")).toStdString()};
-  return s;
 }
 
-struct CalibrationResult {
-  std::int64_t session_id = 0;
-  std::optional<std::int64_t> calibration_id;
-  core::IdentifiedLoad identified;
-  nlohmann::json report;
-  core::JointProfile joint{};  ///< the recorded profile's, which the fit is compared with
-  double gravity_m_s2 = 0.0;
-};
-
-/// Runs the motion, identifies the load from its record and stores an accepted result.
-CalibrationResult calibrate(const QCommandLineParser& p, const QString& db_path, CliRecording& db) {
+/// Runs the motion, then identifies the load from its record and stores an accepted result.
+core::CalibrationOutcome calibrate(const QCommandLineParser& p, CliRecording& db) {
   DevicePlantFactory factory;
   std::unique_ptr<core::TherapySession> session;
   try {
@@ -142,32 +116,14 @@ CalibrationResult calibrate(const QCommandLineParser& p, const QString& db_path,
     const StopSignals stop_signals;
     summary = session->run(nullptr, &g_stop_signal);
   }
-  CalibrationResult r;
-  r.session_id = session->sessionId();
+  const std::int64_t id = session->sessionId();
   const bool faulted = session->finalState() == core::SupervisorState::kFault;
   session.reset();  // the record is closed
-  const auto review = core::SessionReview::open(db_path.toStdString());
-  const core::RecordedMotion motion = core::loadRecordedMotion(*review, r.session_id);
-  r.joint = motion.profile.drivenJoint();
-  r.gravity_m_s2 = motion.profile.gravity_m_s2;
-  r.identified = core::identifyLoad(r.joint, r.gravity_m_s2, motion.input());
-  if (summary.cancelled) {
-    r.identified.refusal = "the calibration was stopped before its motion ended";
-  } else if (faulted && r.identified.accepted()) {
-    r.identified.refusal =
-        "the supervisor stopped the calibration motion (see the session's events)";
-  }
-  r.report = core::identifiedLoadJson(r.identified, r.joint, r.gravity_m_s2);
-  if (r.identified.accepted()) {
-    core::ArmCalibration c;
-    c.patient_id = db.patient_id;
-    c.session_id = r.session_id;
-    c.created_unix_ns = core::unixNowNs();
-    c.model = core::armModelOf(r.identified);
-    c.result_json = r.report.dump();
-    r.calibration_id = db.store->saveArmCalibration(c);
-  }
-  return r;
+  const char* incomplete =
+      summary.cancelled ? "the calibration was stopped before its motion ended"
+      : faulted         ? "the supervisor stopped the calibration motion (see the session's events)"
+                        : "";
+  return core::finishArmCalibration(*db.store, db.patient_id, id, incomplete);
 }
 
 }  // namespace
@@ -187,7 +143,7 @@ int runCalibrateCommand(const QStringList& args) {
   const QString db_path = parser.isSet(QStringLiteral("db")) ? parser.value(QStringLiteral("db"))
                                                              : defaultDatabasePath(true);
   CliRecording db = openRecording(db_path, code);
-  const CalibrationResult r = calibrate(parser, db_path, db);
+  const core::CalibrationOutcome r = calibrate(parser, db);
   if (parser.isSet(QStringLiteral("json"))) {
     const nlohmann::json out = {
         {"session_id", r.session_id},

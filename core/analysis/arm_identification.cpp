@@ -84,12 +84,40 @@ bool drivingAround(const IdentificationInput& in, std::size_t k, int h) {
   return in.driving[k - hs] != 0.0 && in.driving[k] != 0.0 && in.driving[k + hs] != 0.0;
 }
 
-/// The rows of the regression: where the device drove, the joint moved, and no end was near.
+/// The record's period and where it is not evenly spaced (samples the loop missed or the
+/// recorder dropped): the derivative windows across such a gap would weigh the samples wrongly,
+/// so their rows are left out. The period is the median step, which gaps do not move.
+struct Spacing {
+  double dt = 0.0;
+  std::vector<std::size_t> gaps_before;  ///< [k]: uneven steps among the first k
+  std::size_t gaps = 0;
+
+  explicit Spacing(std::span<const double> t_s) : gaps_before(t_s.size(), 0) {
+    std::vector<double> steps(t_s.size() - 1);
+    for (std::size_t k = 1; k < t_s.size(); ++k) steps[k - 1] = t_s[k] - t_s[k - 1];
+    std::vector<double> sorted = steps;
+    std::nth_element(sorted.begin(),
+                     sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    dt = sorted[sorted.size() / 2];
+    for (std::size_t k = 1; k < t_s.size(); ++k) {
+      if (!(std::abs(steps[k - 1] - dt) <= 0.25 * dt)) ++gaps;
+      gaps_before[k] = gaps;
+    }
+  }
+  /// The window [k - h, k + h] holds no uneven step.
+  [[nodiscard]] bool even(std::size_t k, std::size_t h) const {
+    return gaps_before[k + h] == gaps_before[k - h];
+  }
+};
+
+/// The rows of the regression: where the device drove, the joint moved, no end was near and the
+/// derivative window is evenly spaced.
 Regression buildRows(const JointProfile& joint, double g, const IdentificationInput& in,
                      const IdentificationOptions& o) {
   const int h = o.derivative_half_window;
   const std::size_t n = in.t_s.size();
-  const double dt = (in.t_s[n - 1] - in.t_s[0]) / static_cast<double>(n - 1);
+  const Spacing spacing(in.t_s);
+  const double dt = spacing.dt;
   const SavitzkyGolay sg(h, dt);
   const auto& geo = joint.params.geometry;
   const auto& d = joint.params.drive_train;
@@ -103,8 +131,8 @@ Regression buildRows(const JointProfile& joint, double g, const IdentificationIn
   const auto stride = static_cast<std::size_t>(std::max(1, o.row_stride));
   for (std::size_t k = hs; k + hs < n; k += stride) {
     const double q = in.q_rad[k];
-    if (!drivingAround(in, k, h) || q < geo.range_min_rad + o.wall_margin_rad ||
-        q > geo.range_max_rad - o.wall_margin_rad)
+    if (!spacing.even(k, hs) || !drivingAround(in, k, h) ||
+        q < geo.range_min_rad + o.wall_margin_rad || q > geo.range_max_rad - o.wall_margin_rad)
       continue;
     const Derivatives dq = sg.at(in.q_rad, k);
     if (std::abs(dq.qd) < o.min_velocity_rad_s) continue;
@@ -132,22 +160,6 @@ std::string format(const char* pattern, double a, double b = 0.0) {
   return text;
 }
 
-/// Where the record is not evenly spaced in time (dropped samples), the derivative window's
-/// weights would be wrong: such a record is refused rather than fitted.
-std::string refusalForGaps(std::span<const double> t_s) {
-  const std::size_t n = t_s.size();
-  const double dt = (t_s[n - 1] - t_s[0]) / static_cast<double>(n - 1);
-  for (std::size_t k = 1; k < n; ++k) {
-    if (!(std::abs(t_s[k] - t_s[k - 1] - dt) <= 0.25 * dt)) {
-      return format(
-          "the record is not evenly spaced in time at %.3f s (samples missing?): "
-          "record the motion again",
-          t_s[k - 1] - t_s[0]);
-    }
-  }
-  return {};
-}
-
 /// Why the rows cannot identify the load, before any fit; empty when they can.
 std::string refusalBeforeFit(const Regression& r, const IdentificationOptions& o) {
   if (r.rows.size() < o.min_rows) {
@@ -173,8 +185,6 @@ IdentifiedLoad identifyLoad(const JointProfile& joint, double gravity_m_s2,
                             const IdentificationInput& in, const IdentificationOptions& options) {
   checkInput(in, options.derivative_half_window);
   IdentifiedLoad out;
-  out.refusal = refusalForGaps(in.t_s);
-  if (!out.accepted()) return out;
   const Regression reg = buildRows(joint, gravity_m_s2, in, options);
   out.rows = reg.rows.size();
   out.range_rad = reg.rows.empty() ? 0.0 : reg.q_max - reg.q_min;

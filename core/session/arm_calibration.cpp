@@ -9,6 +9,11 @@
 #include <string>
 
 #include "core/model/units.h"
+#include "core/session/device_safety_rules.h"
+#include "core/store/recorded_motion.h"
+#include "core/store/session_recording.h"
+#include "core/store/session_review.h"
+#include "core/store/session_store.h"
 
 namespace hybridarm::core {
 namespace {
@@ -96,6 +101,53 @@ CalibrationMotion calibrationMotion(const CalibrationRange& range, const SafetyL
   m.load_adaptation_max_nm =
       std::max(0.0, limits.interaction.stop_nm - limits.interaction.yield_nm);
   return m;
+}
+
+SessionRequest calibrationSessionRequest(SessionRequest base, const CalibrationRange& range) {
+  const SafetyLimits limits = sessionSafetyLimits(base.profile, base.device, base.safety);
+  const CalibrationMotion motion = calibrationMotion(range, limits);
+  ControllerConfig c;
+  c.mode = ControlMode::kRobotInCharge;
+  c.use_arm_load = true;  // the device carries the relaxed arm
+  c.stiffness_nm_per_rad = motion.stiffness_nm_per_rad;
+  c.damping_nms_per_rad = motion.damping_nms_per_rad;
+  c.trajectory = motion.trajectory;
+  c.load_adaptation_s = motion.load_adaptation_s;
+  c.load_adaptation_max_nm = motion.load_adaptation_max_nm;
+  base.controller = c;
+  base.patient = simulatedPatientScenario(SimulatedPatientKind::kRelaxedArm);
+  base.start = {};
+  base.start.q_rad = motion.trajectory.q0_rad;
+  base.duration_s = motion.duration_s;
+  base.drive_at_start = true;
+  base.use_patient_calibration = false;
+  base.arm_calibration.reset();
+  return base;
+}
+
+CalibrationOutcome finishArmCalibration(SessionStore& store, std::int64_t patient_id,
+                                        std::int64_t session_id,
+                                        std::string_view motion_incomplete_reason) {
+  CalibrationOutcome r;
+  r.session_id = session_id;
+  const auto review = SessionReview::open(store.path());
+  const RecordedMotion motion = loadRecordedMotion(*review, session_id);
+  r.joint = motion.profile.drivenJoint();
+  r.gravity_m_s2 = motion.profile.gravity_m_s2;
+  r.identified = identifyLoad(r.joint, r.gravity_m_s2, motion.input());
+  if (!motion_incomplete_reason.empty())
+    r.identified.refusal = std::string(motion_incomplete_reason);
+  r.report = identifiedLoadJson(r.identified, r.joint, r.gravity_m_s2);
+  if (r.identified.accepted()) {
+    ArmCalibration c;
+    c.patient_id = patient_id;
+    c.session_id = session_id;
+    c.created_unix_ns = unixNowNs();
+    c.model = armModelOf(r.identified);
+    c.result_json = r.report.dump();
+    r.calibration_id = store.saveArmCalibration(c);
+  }
+  return r;
 }
 
 ArmModel armModelOf(const IdentifiedLoad& r) {

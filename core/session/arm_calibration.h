@@ -5,9 +5,11 @@
 /// plant's truth is never touched here: a calibration changes what the controller believes.
 /// No Qt; not real-time. Units SI (rad, rad/s, kg m^2, kg m, N m, N m s/rad).
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <optional>
+#include <string_view>
 
 #include "core/analysis/arm_identification.h"
 #include "core/control/trajectory.h"
@@ -51,6 +53,32 @@ struct CalibrationMotion {
 /// limits of `limits.range`), or a velocity limit that is not positive.
 [[nodiscard]] CalibrationMotion calibrationMotion(const CalibrationRange& range,
                                                   const SafetyLimits& limits);
+
+/// The calibration's session (GUI and CLI alike): `base` (device, profile, record, the simulated
+/// plant's truth, the session's safety overrides, clock) with the calibration's motion robot in
+/// charge, a relaxed arm in the simulation, the profile's model (use_patient_calibration off: a
+/// calibration never builds on an earlier one), driven from its first cycle, and the motion's
+/// duration. Throws std::invalid_argument as calibrationMotion() and sessionSafetyLimits() do.
+[[nodiscard]] SessionRequest calibrationSessionRequest(SessionRequest base,
+                                                       const CalibrationRange& range);
+
+/// What a calibration found, and whether it was stored.
+struct CalibrationOutcome {
+  std::int64_t session_id = 0;
+  std::optional<std::int64_t> calibration_id;  ///< set when the fit was accepted and stored
+  IdentifiedLoad identified;
+  nlohmann::json report;  ///< identifiedLoadJson()
+  JointProfile joint{};   ///< the recorded profile's driven joint, the fit's reference
+  double gravity_m_s2 = 0.0;
+};
+
+/// After the calibration's session `session_id` of patient `patient_id` has closed: identifies
+/// the load from its record in `store`'s database and, when the fit is accepted and the motion
+/// ran to its end (`motion_completed`: not stopped, not faulted), stores it for the patient.
+/// Otherwise nothing is stored and identified.refusal says why. Throws StoreError.
+[[nodiscard]] CalibrationOutcome finishArmCalibration(SessionStore& store, std::int64_t patient_id,
+                                                      std::int64_t session_id,
+                                                      std::string_view motion_incomplete_reason);
 
 /// The controller's model from an accepted identification: Jl, M rho, N, Tc. A friction
 /// estimate below zero (noise around a joint without it) is taken as zero.

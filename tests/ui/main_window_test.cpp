@@ -26,6 +26,7 @@
 #include "core/session/session_record.h"
 #include "core/store/session_review.h"
 #include "tests/ui/session_driver.h"
+#include "ui/calibration_dialog.h"
 #include "ui/field_row.h"
 #include "ui/parameters_panel.h"
 #include "ui/session_bar.h"
@@ -84,6 +85,7 @@ class MainWindowTest : public QObject {
   void theSettingsRangesComeFromTheProfile();
   void theSimulatedArmIsTheDialogsAndTheRecordKeepsIt();
   void theSessionsLimitsAreTheDialogsAndTheRecordKeepsThem();
+  void aCalibratedPatientsSessionRunsWithHalfTheArmSupported();
   void closingTheWindowWithNothingRunningAsksNothing();
   void closingTheWindowDuringASessionStopsItAndClosesTheRecord();
   void cleanupTestCase();
@@ -321,6 +323,79 @@ void MainWindowTest::theSessionsLimitsAreTheDialogsAndTheRecordKeepsThem() {
   const auto recorded = nlohmann::json::parse(review->session(id).safety_limits_json);
   QVERIFY(std::abs(recorded["velocity"]["limit_rad_s"].get<double>() - limit_rad_s) < 1e-12);
   QCOMPARE(recorded["interaction"]["yield_nm"].get<double>(), 4.0);
+}
+
+// #20: the GUI calibrates a simulated patient whose arm the profile does not know (30 % heavier,
+// its centre of mass 20 % further out, the friction x 1.5), stores the fit, and the patient's
+// next session runs with 50 % arm-weight support on the calibrated arm.
+void MainWindowTest::aCalibratedPatientsSessionRunsWithHalfTheArmSupported() {
+  MainWindow& w = gui_->window();
+  SessionController& c = gui_->controller();
+  CalibrationDialog dialog(c.profile().profile, &w);
+  QCOMPARE(dialog.lowerBox()->value(), 210.0);
+  QCOMPARE(dialog.upperBox()->value(), 260.0);
+  QVERIFY(dialog.problem().isEmpty());
+  dialog.upperBox()->setValue(220.0);  // 10 deg: too little to tell weight from friction
+  QVERIFY2(dialog.problem().contains(QStringLiteral("spans 10.0 deg")),
+           qPrintable(dialog.problem()));
+  dialog.upperBox()->setValue(260.0);
+  dialog.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+  const QString artifacts = QStringLiteral(HYBRIDARM_TEST_ARTIFACTS);
+  QVERIFY(QDir().mkpath(artifacts));
+  QVERIFY(dialog.grab().save(artifacts + QStringLiteral("/calibration-dialog.png")));
+  dialog.hide();
+
+  core::PlantTruth heavy;
+  heavy.arm_mass_kg = 4.514;
+  heavy.arm_com_m = 0.3592;
+  heavy.friction_scale = 1.5;
+  w.setPlantTruth(heavy);
+  core::PatientInfo info;
+  info.code = "P-CAL";
+  QString error;
+  QVERIFY2(gui_->database().createPatient(info, &error).has_value(), qPrintable(error));
+  SessionBar* bar = w.sessionBar();
+  bar->reloadPatients();
+  bar->selectPatient(QStringLiteral("P-CAL"));
+  bar->setTherapist(QStringLiteral("Therapist"));
+  QSignalSpy finished(&c, &SessionController::calibrationFinished);
+  const auto why = w.startCalibration(dialog.range());
+  QVERIFY2(!why.has_value(), qPrintable(why.value_or(QString())));
+  QVERIFY(c.calibrating());
+  const std::int64_t calibration_session = c.sessionId();
+  QVERIFY(finished.wait(60000));  // the motion's 9 s on the wall clock
+  const QString text = finished.at(0).at(0).toString();
+  QVERIFY2(finished.at(0).at(1).toBool(), qPrintable(text));
+  QVERIFY2(text.contains(QStringLiteral("Stored as calibration")), qPrintable(text));
+  QVERIFY(!c.sessionOpen());
+
+  // The patient's next session: patient in charge, half the (calibrated) arm's weight carried.
+  ParametersPanel* params = w.therapyPage()->parametersPanel();
+  params->setMode(core::ControlMode::kPatientInCharge);
+  params->supportField()->spin()->setValue(50.0);
+  QCOMPARE(params->config().arm_support, 0.5);
+  const auto started = w.startFromPanels();
+  QVERIFY2(!started.has_value(), qPrintable(started.value_or(QString())));
+  const std::int64_t id = c.sessionId();
+  QVERIFY(driver_->driveToRunning());
+  QVERIFY(driver_->runFor(0.5));
+  c.stop();
+  QVERIFY(driver_->waitForPhase(SessionPhase::kIdle));
+  w.setPlantTruth({});
+  params->supportField()->spin()->setValue(0.0);
+
+  auto review = core::SessionReview::open(db_.toStdString());
+  const auto params_json = nlohmann::json::parse(review->session(id).parameters_json);
+  QVERIFY2(params_json["arm_calibration"].is_object(), params_json.dump().c_str());
+  QCOMPARE(params_json["arm_calibration"]["session_id"].get<std::int64_t>(), calibration_session);
+  QCOMPARE(params_json["controller"]["controller.arm_support"].get<double>(), 0.5);
+  // The calibration's own record: the relaxed arm, the profile's model, the motion completed.
+  const auto cal = review->session(calibration_session);
+  QVERIFY(cal.summary.end_reason == core::EndReason::kCompleted);
+  const auto cal_json = nlohmann::json::parse(cal.parameters_json);
+  QVERIFY(cal_json["arm_calibration"].is_null());
+  QVERIFY(cal_json["controller"]["controller.load_adaptation_s"].get<double>() > 0.0);
 }
 
 void MainWindowTest::closingTheWindowWithNothingRunningAsksNothing() {

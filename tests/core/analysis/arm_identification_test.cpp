@@ -116,13 +116,35 @@ TEST(ArmIdentification, NoDrivingNoRows) {
   EXPECT_THAT(r.refusal, ::testing::HasSubstr("too few samples of motion"));
 }
 
-// A recorder that dropped samples leaves a gap the derivative window would not see.
-TEST(ArmIdentification, ARecordWithMissingSamplesIsRefused) {
-  Motion m = motionOf(defaultProfile().drivenJoint(), {}, 0.5, 10.0);
-  for (std::size_t k = 5000; k < m.t.size(); ++k) m.t[k] += 0.05;  // 50 samples' worth lost
+// Samples the loop missed (a late cycle on the wall clock) or the recorder dropped leave gaps in
+// the record. A derivative window across a gap would weigh its samples wrongly: those rows are
+// left out, the rest identify the load as before. The shifted-time record of a gap whose samples
+// are not missing (the angle continuous across it) must not be fitted through it either.
+TEST(ArmIdentification, RowsAcrossMissingSamplesAreLeftOutAndTheRestIdentifyTheLoad) {
+  const TrueLoad truth;
+  const Motion whole = motionOf(defaultProfile().drivenJoint(), truth, 0.5, 10.0);
+  Motion m = whole;
+  for (std::vector<double>* v : {&m.t, &m.q, &m.pa, &m.pb, &m.qm}) {
+    v->erase(v->begin() + 5000, v->begin() + 5050);  // 50 samples lost at 5 s
+    v->erase(v->begin() + 2000, v->begin() + 2001);  // and one at 2 s
+  }
+  const IdentifiedLoad full = identify(whole);
   const IdentifiedLoad r = identify(m);
-  EXPECT_FALSE(r.accepted());
-  EXPECT_THAT(r.refusal, ::testing::HasSubstr("not evenly spaced in time at 4.999 s"));
+  ASSERT_TRUE(r.accepted()) << r.refusal;
+  EXPECT_LT(r.rows, full.rows);
+  // Each gap costs the rows whose 41-sample window holds it (about 4 rows of one per 10).
+  EXPECT_GE(r.rows + 12, full.rows - 5);
+  EXPECT_NEAR(r.inertia_kgm2.value, truth.inertia_kgm2, 0.005 * truth.inertia_kgm2);
+  EXPECT_NEAR(r.mass_com_x_kgm.value, truth.mass_com_x_kgm, 0.002 * truth.mass_com_x_kgm);
+  EXPECT_NEAR(r.coulomb_nm.value, truth.coulomb_nm, 0.01);
+  EXPECT_LT(r.relative_residual, 0.01);
+
+  Motion shifted = whole;
+  for (std::size_t k = 5000; k < shifted.t.size(); ++k) shifted.t[k] += 0.05;
+  const IdentifiedLoad s = identify(shifted);
+  ASSERT_TRUE(s.accepted()) << s.refusal;
+  EXPECT_LT(s.rows, full.rows);
+  EXPECT_NEAR(s.inertia_kgm2.value, truth.inertia_kgm2, 0.005 * truth.inertia_kgm2);
 }
 
 TEST(ArmIdentification, ChannelsOfDifferentLengthsAreAnError) {
