@@ -11,17 +11,14 @@
 
 #include "core/model/units.h"
 #include "core/session/device_safety_rules.h"
+#include "ui/dialog_fields.h"
 
 namespace hybridarm::ui {
 namespace {
 
 QDoubleSpinBox* angleBox(const core::RangeLimits& free_range) {
-  auto* box = new QDoubleSpinBox;
-  box->setRange(core::radToDeg(free_range.soft_min_rad), core::radToDeg(free_range.soft_max_rad));
-  box->setDecimals(1);
-  box->setSingleStep(5.0);
-  box->setSuffix(QStringLiteral(" °"));
-  return box;
+  return numberField(core::radToDeg(free_range.soft_min_rad),
+                     core::radToDeg(free_range.soft_max_rad), 1, 5.0, QStringLiteral(" °"));
 }
 
 }  // namespace

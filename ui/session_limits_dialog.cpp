@@ -8,10 +8,9 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
-#include <cmath>
-
 #include "core/model/units.h"
 #include "core/session/device_safety_rules.h"
+#include "ui/dialog_fields.h"
 
 namespace hybridarm::ui {
 namespace {
@@ -19,22 +18,6 @@ namespace {
 // The lowest yield threshold a session may set (core::sessionSafetyLimits refuses below it).
 constexpr double kMinYieldNm = 0.5;
 constexpr double kMinVelocityDegS = 1.0;
-
-QDoubleSpinBox* spinBox(double lo, double hi, int decimals, double step, const QString& suffix) {
-  auto* box = new QDoubleSpinBox;
-  box->setRange(lo, hi);
-  box->setDecimals(decimals);
-  box->setSingleStep(step);
-  box->setSuffix(suffix);
-  return box;
-}
-
-/// Set only when the field differs from the default at its precision.
-std::optional<double> differing(const QDoubleSpinBox* box, double default_value) {
-  const double unit = std::pow(10.0, -box->decimals());
-  if (std::abs(box->value() - default_value) < 0.5 * unit) return std::nullopt;
-  return box->value();
-}
 
 core::SafetyLimits profileDefaults(const core::DeviceProfile& profile) {
   return core::sessionSafetyLimits(profile, core::DeviceKind::kSimulated, {});
@@ -45,10 +28,11 @@ core::SafetyLimits profileDefaults(const core::DeviceProfile& profile) {
 SessionLimitsDialog::SessionLimitsDialog(const core::DeviceProfile& profile,
                                          const core::SafetyOverrides& current, QWidget* parent)
     : QDialog(parent),
-      velocity_deg_s_(spinBox(kMinVelocityDegS,
-                              core::radToDeg(profile.safety.velocity_limit_max_rad_s), 1, 5.0,
-                              tr(" °/s"))),
-      yield_nm_(spinBox(kMinYieldNm, profile.safety.interaction_yield_nm, 2, 0.25, tr(" N·m"))) {
+      velocity_deg_s_(numberField(kMinVelocityDegS,
+                                  core::radToDeg(profile.safety.velocity_limit_max_rad_s), 1, 5.0,
+                                  tr(" °/s"))),
+      yield_nm_(
+          numberField(kMinYieldNm, profile.safety.interaction_yield_nm, 2, 0.25, tr(" N·m"))) {
   const core::SafetyLimits defaults = profileDefaults(profile);
   default_velocity_deg_s_ = core::radToDeg(defaults.velocity.limit_rad_s);
   default_yield_nm_ = defaults.interaction.yield_nm;
@@ -84,9 +68,9 @@ void SessionLimitsDialog::resetToProfile() {
 
 core::SafetyOverrides SessionLimitsDialog::overrides() const {
   core::SafetyOverrides o;
-  if (const auto v = differing(velocity_deg_s_, default_velocity_deg_s_))
+  if (const auto v = differingFrom(velocity_deg_s_, default_velocity_deg_s_))
     o.velocity_limit_rad_s = core::degToRad(*v);
-  o.interaction_yield_nm = differing(yield_nm_, default_yield_nm_);
+  o.interaction_yield_nm = differingFrom(yield_nm_, default_yield_nm_);
   return o;
 }
 

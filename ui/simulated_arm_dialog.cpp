@@ -7,39 +7,17 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
-#include <cmath>
-
 #include "core/session/plant_truth.h"
+#include "ui/dialog_fields.h"
 
 namespace hybridarm::ui {
-namespace {
-
-QDoubleSpinBox* spinBox(double lo, double hi, int decimals, double step, const QString& suffix) {
-  auto* box = new QDoubleSpinBox;
-  box->setRange(lo, hi);  // the bounds core::plantTruthProfile() checks
-  box->setDecimals(decimals);
-  box->setSingleStep(step);
-  box->setSuffix(suffix);
-  return box;
-}
-
-/// The value a field shows, set in the truth only when it differs from the profile's at the
-/// field's precision.
-std::optional<double> differing(const QDoubleSpinBox* box, double profile_value) {
-  const double unit = std::pow(10.0, -box->decimals());
-  if (std::abs(box->value() - profile_value) < 0.5 * unit) return std::nullopt;
-  return box->value();
-}
-
-}  // namespace
-
 SimulatedArmDialog::SimulatedArmDialog(const core::JointProfile& joint,
                                        const core::PlantTruth& current, QWidget* parent)
     : QDialog(parent),
       profile_arm_(core::armOf(joint)),
-      mass_kg_(spinBox(0.1, 50.0, 3, 0.1, tr(" kg"))),
-      com_m_(spinBox(0.01, 1.0, 3, 0.01, tr(" m"))),
-      friction_scale_(spinBox(0.0, 10.0, 2, 0.1, tr(" ×"))) {
+      mass_kg_(numberField(0.1, 50.0, 3, 0.1, tr(" kg"))),
+      com_m_(numberField(0.01, 1.0, 3, 0.01, tr(" m"))),
+      friction_scale_(numberField(0.0, 10.0, 2, 0.1, tr(" ×"))) {
   setWindowTitle(tr("Simulated arm"));
   auto* intro = new QLabel(
       tr("The simulation carries this arm and this joint friction. The controller keeps the "
@@ -73,9 +51,9 @@ void SimulatedArmDialog::resetToProfile() {
 
 core::PlantTruth SimulatedArmDialog::truth() const {
   core::PlantTruth t;
-  t.arm_mass_kg = differing(mass_kg_, profile_arm_.mass_kg);
-  t.arm_com_m = differing(com_m_, profile_arm_.com_m.norm());
-  t.friction_scale = differing(friction_scale_, 1.0);
+  t.arm_mass_kg = differingFrom(mass_kg_, profile_arm_.mass_kg);
+  t.arm_com_m = differingFrom(com_m_, profile_arm_.com_m.norm());
+  t.friction_scale = differingFrom(friction_scale_, 1.0);
   return t;
 }
 

@@ -18,24 +18,6 @@
 namespace hybridarm::app {
 namespace {
 
-/// The session ID, the one positional argument; false when --help was given.
-bool parseSessionId(QCommandLineParser& parser, const QStringList& args, std::int64_t& id) {
-  parser.addPositionalArgument(QStringLiteral("ID"),
-                               QStringLiteral("The session's number, as `sessions list` shows."));
-  if (!parser.parse(args)) throw UsageError(parser.errorText().toStdString());
-  if (parser.isSet(QStringLiteral("help"))) {
-    std::fputs(qPrintable(commandHelpText(parser, args)), stdout);
-    return false;
-  }
-  const QStringList positional = parser.positionalArguments();
-  if (positional.size() != 1) throw UsageError("expected one session ID, as `sessions list` shows");
-  bool ok = false;
-  id = positional.front().toLongLong(&ok);
-  if (!ok || id <= 0)
-    throw UsageError("'" + positional.front().toStdString() + "' is not a session ID");
-  return true;
-}
-
 std::optional<double> seconds(const QCommandLineParser& parser, const QString& name) {
   if (!parser.isSet(name)) return std::nullopt;
   const double v = numberValue(parser, name);
@@ -84,7 +66,7 @@ int runPlotCommand(const QStringList& args) {
   parser.addOption(
       {QStringLiteral("out"), QStringLiteral("FILE.png or FILE.pdf."), QStringLiteral("FILE")});
   std::int64_t id = 0;
-  if (!parseSessionId(parser, args, id)) return kExitOk;
+  if (!parseSessionIdArgument(parser, args, id)) return kExitOk;
   ui::SessionPlotRequest request;
   request.session_id = id;
   request.channels = channelList(parser);
@@ -121,7 +103,7 @@ int runReportCommand(const QStringList& args) {
                     QStringLiteral("Print the patient's name too (where one is recorded); "
                                    "without it the report is pseudonymised.")});
   std::int64_t id = 0;
-  if (!parseSessionId(parser, args, id)) return kExitOk;
+  if (!parseSessionIdArgument(parser, args, id)) return kExitOk;
   const QString pdf = parser.value(QStringLiteral("pdf"));
   checkOutput(pdf, "pdf", {QStringLiteral(".pdf")});
   const auto review = openDatabaseReview(parser);

@@ -1,5 +1,3 @@
-#include <QFileInfo>
-
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -12,10 +10,8 @@
 #include "core/analysis/arm_identification.h"
 #include "core/model/units.h"
 #include "core/session/arm_calibration.h"
-#include "core/store/file_permissions.h"
 #include "core/store/recorded_motion.h"
 #include "core/store/session_review.h"
-#include "core/store/store_error.h"
 
 namespace hybridarm::app {
 
@@ -46,21 +42,14 @@ int runIdentifyCommand(const QStringList& args) {
       "squares from a recorded session in which the device moved a relaxed arm (docs/control.md "
       "\"Identifying the arm\"). Refuses a fit that explains too little, with the reason."));
   parser.addHelpOption();
-  parser.addOption({QStringLiteral("db"), QStringLiteral("Session database."),
-                    QStringLiteral("FILE"), defaultDatabasePath(false)});
+  parser.addOption(databaseOption());
   parser.addOption(
       {QStringLiteral("session"), QStringLiteral("The session's number."), QStringLiteral("ID")});
   parser.addOption({QStringLiteral("json"), QStringLiteral("Print the result as JSON.")});
   if (!parseOrHelp(parser, args)) return kExitOk;
   const int id = requireInteger(parser, QStringLiteral("session"));
   if (id <= 0) throw UsageError("--session must be a session's number, as `sessions list` shows");
-  const QString path = parser.value(QStringLiteral("db"));
-  if (!QFileInfo::exists(path))
-    throw core::StoreError(core::StoreErrorKind::kNotFound,
-                           "no session database at " + path.toStdString());
-  const auto review = core::SessionReview::open(path.toStdString());
-  for (const std::string& w : core::databasePermissionWarnings(path.toStdString()))
-    std::fprintf(stderr, "hybridarm-cli: %s\n", w.c_str());
+  const auto review = openDatabaseReview(parser);
   const core::RecordedMotion motion = core::loadRecordedMotion(*review, id);
   const core::JointProfile& joint = motion.profile.drivenJoint();
   const double g = motion.profile.gravity_m_s2;

@@ -56,24 +56,6 @@ std::unique_ptr<core::SessionReview> openReview(const QString& path) {
   return review;
 }
 
-/// Parses a subcommand that takes the session ID as its one positional argument.
-bool parseWithId(QCommandLineParser& parser, const QStringList& args, std::int64_t& id) {
-  parser.addPositionalArgument(QStringLiteral("ID"),
-                               QStringLiteral("The session's number, as `sessions list` shows."));
-  if (!parser.parse(args)) throw UsageError(parser.errorText().toStdString());
-  if (parser.isSet(QStringLiteral("help"))) {
-    std::fputs(qPrintable(commandHelpText(parser, args)), stdout);
-    return false;
-  }
-  const QStringList positional = parser.positionalArguments();
-  if (positional.size() != 1) throw UsageError("expected one session ID, as `sessions list` shows");
-  bool ok = false;
-  id = positional.front().toLongLong(&ok);
-  if (!ok || id <= 0)
-    throw UsageError("'" + positional.front().toStdString() + "' is not a session ID");
-  return true;
-}
-
 std::string utc(std::int64_t unix_ns) {
   return QDateTime::fromMSecsSinceEpoch(unix_ns / 1'000'000, QTimeZone::utc())
       .toString(QStringLiteral("yyyy-MM-dd HH:mm:ss"))
@@ -197,7 +179,7 @@ int showSession(const QStringList& args) {
   parser.addHelpOption();
   parser.addOption(dbOption());
   std::int64_t id = 0;
-  if (!parseWithId(parser, args, id)) return kExitOk;
+  if (!parseSessionIdArgument(parser, args, id)) return kExitOk;
   const auto review = openReview(databaseOf(parser));
   const core::SessionDetails d = review->session(id);
   const core::SessionSummary& s = d.summary;
@@ -340,7 +322,7 @@ int exportSession(const QStringList& args) {
       "docs/storage.md."));
   addExportOptions(parser);
   std::int64_t id = 0;
-  if (!parseWithId(parser, args, id)) return kExitOk;
+  if (!parseSessionIdArgument(parser, args, id)) return kExitOk;
   const bool csv = parser.isSet(QStringLiteral("csv"));
   const bool hdf5 = parser.isSet(QStringLiteral("hdf5"));
   if (!csv && !hdf5) throw UsageError("--csv FILE or --hdf5 FILE is required");
@@ -374,6 +356,23 @@ QCommandLineOption databaseOption() {
 
 std::unique_ptr<core::SessionReview> openDatabaseReview(const QCommandLineParser& parser) {
   return openReview(databaseOf(parser));
+}
+
+bool parseSessionIdArgument(QCommandLineParser& parser, const QStringList& args, std::int64_t& id) {
+  parser.addPositionalArgument(QStringLiteral("ID"),
+                               QStringLiteral("The session's number, as `sessions list` shows."));
+  if (!parser.parse(args)) throw UsageError(parser.errorText().toStdString());
+  if (parser.isSet(QStringLiteral("help"))) {
+    std::fputs(qPrintable(commandHelpText(parser, args)), stdout);
+    return false;
+  }
+  const QStringList positional = parser.positionalArguments();
+  if (positional.size() != 1) throw UsageError("expected one session ID, as `sessions list` shows");
+  bool ok = false;
+  id = positional.front().toLongLong(&ok);
+  if (!ok || id <= 0)
+    throw UsageError("'" + positional.front().toStdString() + "' is not a session ID");
+  return true;
 }
 
 QString defaultDatabasePath(bool create_directory) {

@@ -9,6 +9,7 @@
 #include <QString>
 #include <QStringList>
 
+#include <cstdint>
 #include <memory>
 
 namespace hybridarm::core {
@@ -32,6 +33,9 @@ QCommandLineOption databaseOption();
 /// The review of the database --db names (or the default one), permission warnings on stderr;
 /// a missing file is a core::StoreError (kNotFound) that says how to name one.
 std::unique_ptr<core::SessionReview> openDatabaseReview(const QCommandLineParser& parser);
+/// Parses a subcommand that takes the session ID as its one positional argument; false when
+/// --help was given (the help printed). Throws UsageError for no, several or a bad ID.
+bool parseSessionIdArgument(QCommandLineParser& parser, const QStringList& args, std::int64_t& id);
 /// `sessions progress --patient CODE [--csv FILE]` (progress_command.cpp).
 int runProgressCommand(const QStringList& args);
 /// `sessions report ID --pdf FILE [--with-name]` and `sessions plot ID --channels A,B [--from S]
