@@ -3,8 +3,14 @@
 /// a spin box with its range, precision and unit, and a value that counts only where it differs
 /// from a default at the field's precision. GUI thread only.
 
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QPushButton>
 #include <QString>
+#include <QVBoxLayout>
 
 #include <cmath>
 #include <optional>
@@ -27,6 +33,24 @@ namespace hybridarm::ui {
   const double unit = std::pow(10.0, -box->decimals());
   if (std::abs(box->value() - default_value) < 0.5 * unit) return std::nullopt;
   return box->value();
+}
+
+/// The dialogs' layout: the explanation, the fields, and OK, Cancel and a button that puts the
+/// fields back to their defaults (`reset`, labelled `reset_label`).
+template <typename Reset>
+void layOutSettingsDialog(QDialog& dialog, const QString& intro_text, QFormLayout* form,
+                          const QString& reset_label, Reset reset) {
+  auto* intro = new QLabel(intro_text);
+  intro->setWordWrap(true);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  QPushButton* reset_button = buttons->addButton(reset_label, QDialogButtonBox::ResetRole);
+  QObject::connect(reset_button, &QPushButton::clicked, &dialog, reset);
+  QObject::connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  QObject::connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  auto* layout = new QVBoxLayout(&dialog);
+  layout->addWidget(intro);
+  layout->addLayout(form);
+  layout->addWidget(buttons);
 }
 
 }  // namespace hybridarm::ui

@@ -37,24 +37,16 @@ SessionLimitsDialog::SessionLimitsDialog(const core::DeviceProfile& profile,
   default_velocity_deg_s_ = core::radToDeg(defaults.velocity.limit_rad_s);
   default_yield_nm_ = defaults.interaction.yield_nm;
   setWindowTitle(tr("Safety limits of the next session"));
-  auto* intro = new QLabel(
-      tr("Above the velocity limit the device brakes the joint, and at one and a half times it "
-         "the supervisor stops the session. Above the interaction threshold the device gives way "
-         "to the patient. Both may be lowered for this patient, never raised above the "
-         "profile's. Recorded with the session."));
-  intro->setWordWrap(true);
   auto* form = new QFormLayout;
   form->addRow(tr("Joint-velocity limit"), velocity_deg_s_);
   form->addRow(tr("Interaction threshold"), yield_nm_);
-  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
-  QPushButton* reset = buttons->addButton(tr("The profile's limits"), QDialogButtonBox::ResetRole);
-  connect(reset, &QPushButton::clicked, this, &SessionLimitsDialog::resetToProfile);
-  connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
-  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
-  auto* layout = new QVBoxLayout(this);
-  layout->addWidget(intro);
-  layout->addLayout(form);
-  layout->addWidget(buttons);
+  layOutSettingsDialog(
+      *this,
+      tr("Above the velocity limit the device brakes the joint, and at one and a half times it "
+         "the supervisor stops the session. Above the interaction threshold the device gives way "
+         "to the patient. Both may be lowered for this patient, never raised above the "
+         "profile's. Recorded with the session."),
+      form, tr("The profile's limits"), [this] { resetToProfile(); });
   resetToProfile();
   if (current.velocity_limit_rad_s)
     velocity_deg_s_->setValue(core::radToDeg(*current.velocity_limit_rad_s));

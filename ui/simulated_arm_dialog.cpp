@@ -19,24 +19,16 @@ SimulatedArmDialog::SimulatedArmDialog(const core::JointProfile& joint,
       com_m_(numberField(0.01, 1.0, 3, 0.01, tr(" m"))),
       friction_scale_(numberField(0.0, 10.0, 2, 0.1, tr(" ×"))) {
   setWindowTitle(tr("Simulated arm"));
-  auto* intro = new QLabel(
-      tr("The simulation carries this arm and this joint friction. The controller keeps the "
-         "profile's numbers, as it would with a real patient whose arm it has not measured. "
-         "Recorded with each session."));
-  intro->setWordWrap(true);
   auto* form = new QFormLayout;
   form->addRow(tr("Mass of the arm"), mass_kg_);
   form->addRow(tr("Its centre of mass from the joint"), com_m_);
   form->addRow(tr("Joint friction, times the profile's"), friction_scale_);
-  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
-  QPushButton* reset = buttons->addButton(tr("The profile's arm"), QDialogButtonBox::ResetRole);
-  connect(reset, &QPushButton::clicked, this, &SimulatedArmDialog::resetToProfile);
-  connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
-  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
-  auto* layout = new QVBoxLayout(this);
-  layout->addWidget(intro);
-  layout->addLayout(form);
-  layout->addWidget(buttons);
+  layOutSettingsDialog(
+      *this,
+      tr("The simulation carries this arm and this joint friction. The controller keeps the "
+         "profile's numbers, as it would with a real patient whose arm it has not measured. "
+         "Recorded with each session."),
+      form, tr("The profile's arm"), [this] { resetToProfile(); });
   resetToProfile();
   if (current.arm_mass_kg) mass_kg_->setValue(*current.arm_mass_kg);
   if (current.arm_com_m) com_m_->setValue(*current.arm_com_m);
