@@ -106,6 +106,32 @@ TEST_F(CalibrateCommand, ThePatientsNextSessionsModelTheArmByIt) {
   EXPECT_LT(with, 0.75 * without) << "with " << with << " N m, without " << without << " N m";
 }
 
+// #20 part 5, robot in charge across the joint's free range (190..280 deg), the paper's sweep to
+// 6 rad/s with qm 15 deg kept inside it. With the profile's arm: RMS 0.014 deg, peak <= 0.08 deg,
+// Qm within the motor's continuous 0.434 N m everywhere. With the heavier arm after its
+// calibration: RMS 0.012 deg, peak 0.11 deg where the bundles can balance it at the start (at
+// 250 deg and above it needs more than their 600 kPa: docs/control.md). The 0.51 deg once
+// measured at q0 200 deg came from a sweep that ran into the lower soft wall (185 < 190 deg).
+TEST_F(CalibrateCommand, RobotInChargeTracksAcrossTheFreeRange) {
+  for (const char* q0 : {"206", "235", "264"}) {
+    const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "7",
+                               "--velocity-limit", "6.5", "--q0", q0, "--qm", "15", "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_LE(j["rms_tracking_error_deg"].get<double>(), 0.1) << q0;
+    EXPECT_GT(j["rms_tracking_error_deg"].get<double>(), 0.0) << q0 << ": tracked at all";
+    EXPECT_LE(j["peak_tracking_error_deg"].get<double>(), 0.5) << q0;
+    EXPECT_LE(j["peak_motor_torque_nm"].get<double>(), 0.434) << q0;
+  }
+  ASSERT_EQ(calibrate(kHeavierArm).exit_code, 0);
+  for (const char* q0 : {"206", "235"}) {
+    const auto j = run({"--mode", "robot", "--velocity-limit", "6.5", "--q0", q0, "--qm", "15"});
+    EXPECT_LE(j["rms_tracking_error_deg"].get<double>(), 0.1) << q0;
+    EXPECT_GT(j["rms_tracking_error_deg"].get<double>(), 0.0) << q0 << ": tracked at all";
+    EXPECT_LE(j["peak_tracking_error_deg"].get<double>(), 0.5) << q0;
+  }
+}
+
 TEST_F(CalibrateCommand, ARangeTooSmallOrOutsideTheFreeRangeIsRefusedAndNothingStored) {
   auto r = calibrate({"--range", "230..240"});
   EXPECT_EQ(r.exit_code, 2);
