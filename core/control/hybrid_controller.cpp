@@ -37,6 +37,8 @@ HybridController::HybridController(const JointProfile& joint, double gravity_m_s
 
 void HybridController::refreshLoad() noexcept {
   load_ = config_.use_arm_load ? loads_.exoskeleton_with_arm : loads_.exoskeleton;
+  // A calibrated relaxed arm's own viscosity is the device's load only when it carries the arm.
+  load_viscous_nms_ = config_.use_arm_load ? loads_.arm_viscous_nms : 0.0;
   if (!config_.use_arm_load && config_.arm_support > 0.0) {
     // Arm-weight support: gravity (10) is linear in M rho, so the supported share of the arm's
     // moment joins the exoskeleton's; the inertia stays the exoskeleton's (the patient moves
@@ -129,7 +131,7 @@ double HybridController::feedForward(const JointKinematics& k, double c) const n
   const double inertia = motorInertiaTorque(dt, dt.gearRatio(), c, k.qdd_rad_s2) +  // (12)
                          loadInertiaTorque(load_, k.qdd_rad_s2);                    // (13)
   const double friction =
-      dt.viscous_friction_nms * k.qd_rad_s +
+      (dt.viscous_friction_nms + load_viscous_nms_) * k.qd_rad_s +
       dt.coulomb_friction_nm * std::tanh(k.qd_rad_s / kFrictionBandRadS);  // (11)
   return config_.inertia_compensation * inertia + friction +
          gravityTorque(load_, gravity_m_s2_, k.q_rad);  // (10)
@@ -268,7 +270,8 @@ void HybridController::reportModel(const JointSensors& measured, const JointKine
   const double c_actual = efficiencyFunction(
       powerFlowDirection(measured.motor_torque_actual_nm, k_est.qd_rad_s), dt.gearhead_efficiency);
   const EvaluationConditions cond{n, c_drive, gravity_m_s2_, mounting_, 0.0, 0.0};
-  const double qr_model = resistanceTorque(joint_, load_, cond, k_est).total_nm;
+  const double qr_model =
+      resistanceTorque(joint_, load_, cond, k_est).total_nm + load_viscous_nms_ * k_est.qd_rad_s;
   outputs.qr_nm = qr_model;
   // The load adaptation is the model's part of the torque (a heavier arm), not the patient's.
   outputs.qh_estimate_nm =

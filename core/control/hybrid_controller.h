@@ -117,6 +117,7 @@ class HybridController {
   double setpoint_a_kpa_ = 0.0;
   double setpoint_b_kpa_ = 0.0;
   PressurePair balance_;
+  double load_viscous_nms_ = 0.0;  // JointLoads::arm_viscous_nms when the arm is carried
   double last_qe_nm_ = 0.0;
 };
 

@@ -33,6 +33,11 @@ class ProfileError : public std::runtime_error {
 struct JointLoads {
   LoadParams exoskeleton;           ///< 4.1 patient in charge: the exoskeleton alone
   LoadParams exoskeleton_with_arm;  ///< 4.2 robot in charge: exoskeleton + arm of a 70 kg person
+  /// The relaxed arm's own viscous torque coefficient [N m s/rad] inside a calibration's N (#20,
+  /// core/session/arm_calibration.h): the controller adds it to the joint's N (11) only when it
+  /// carries the arm (robot in charge); in patient in charge the arm's viscosity is the
+  /// patient's. 0 for the profile's own model, whose N is the joint's alone. Not in the file.
+  double arm_viscous_nms = 0.0;
 };
 
 /// What the device is rated to do to the patient through a driven joint (#16 "limits without

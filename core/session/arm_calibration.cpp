@@ -24,6 +24,10 @@ constexpr double kVelocityShareOfLimit = 0.8;
 constexpr double kOmegaStartRadS = 1.0;
 constexpr double kOmegaEndMaxRadS = 6.0;  // the paper's sweep
 constexpr double kMaxAccelerationRadS2 = 5.0;
+// The relaxed arm's own viscosity inside a calibration's N: a nominal relaxed adult shoulder and
+// elbow (the simulated relaxed arm's, device/sim/human_model.h). An assumption, parted from the
+// fit so that patient in charge compensates the joint's friction only (docs/control.md).
+constexpr double kRelaxedArmViscousNms = 0.1;
 // A soft impedance with the load adaptation: an arm heavier than the profile's sags at first, and
 // the spring catches it before its push reaches the reflex's threshold while the adaptation takes
 // the weight over (measured with an arm 56 % heavier in M g l: no yield; with Kd 300 N m/rad
@@ -163,7 +167,10 @@ DeviceProfile calibratedProfile(const DeviceProfile& profile, const ArmModel& ar
     throw std::invalid_argument("the profile's exoskeleton_with_arm load has no mass");
   load.inertia_kgm2 = arm.inertia_kgm2;
   load.com_m = Eigen::Vector2d(arm.mass_com_x_kgm, arm.mass_com_y_kgm) / load.mass_kg;
-  joint.params.drive_train.viscous_friction_nms = arm.viscous_friction_nms;
+  // N = the joint's + the relaxed arm's: the controller adds the arm's only when it carries it.
+  joint.loads.arm_viscous_nms = std::min(arm.viscous_friction_nms, kRelaxedArmViscousNms);
+  joint.params.drive_train.viscous_friction_nms =
+      arm.viscous_friction_nms - joint.loads.arm_viscous_nms;
   joint.params.drive_train.coulomb_friction_nm = arm.coulomb_friction_nm;
   return p;
 }

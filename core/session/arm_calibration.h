@@ -86,7 +86,10 @@ struct CalibrationOutcome {
 
 /// `profile` with its driven joint's exoskeleton_with_arm load (4.2) and friction (11) replaced
 /// by `arm`'s: the mass stays the profile's, the centre of mass is M rho / M. The exoskeleton
-/// alone (4.1) stays the profile's: the calibration cannot part it from the arm.
+/// alone (4.1) stays the profile's: the calibration cannot part it from the arm. The fitted N
+/// holds the relaxed arm's own viscosity: a nominal 0.1 N m s/rad of it (at most N) becomes
+/// JointLoads::arm_viscous_nms, which the controller adds only while it carries the arm, and the
+/// rest is the joint's.
 [[nodiscard]] DeviceProfile calibratedProfile(const DeviceProfile& profile, const ArmModel& arm);
 
 /// The profile the session's controller models the joint by: the request's, calibrated by its

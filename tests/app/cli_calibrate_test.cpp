@@ -103,7 +103,10 @@ TEST_F(CalibrateCommand, ThePatientsNextSessionsModelTheArmByIt) {
   slow_without.emplace_back("--without-calibration");
   const double with = run(slow)["peak_qh_free_nm"].get<double>();
   const double without = run(slow_without)["peak_qh_free_nm"].get<double>();
-  EXPECT_LT(with, 0.75 * without) << "with " << with << " N m, without " << without << " N m";
+  // 0.553 N m without, 0.344 N m with (the Coulomb friction at the reversals, not yet
+  // anticipated: docs/control.md).
+  EXPECT_LT(with, 0.7 * without) << "with " << with << " N m, without " << without << " N m";
+  EXPECT_LT(with, 0.4);
 }
 
 // #20 part 5, robot in charge across the joint's free range (190..280 deg), the paper's sweep to

@@ -96,7 +96,10 @@ TEST(ArmCalibration, TheControllersProfileTakesTheFittedLoadAndFriction) {
   EXPECT_NEAR(wa.mass_kg * wa.com_m.x(), 1.81, 1e-12);
   EXPECT_NEAR(wa.mass_kg * wa.com_m.y(), 0.05, 1e-12);
   EXPECT_EQ(wa.inertia_kgm2, 1.06);
-  EXPECT_EQ(after.params.drive_train.viscous_friction_nms, 0.48);
+  // N holds the relaxed arm's own 0.1 N m s/rad, the controller's only while it carries the arm.
+  EXPECT_NEAR(after.params.drive_train.viscous_friction_nms, 0.38, 1e-12);
+  EXPECT_EQ(after.loads.arm_viscous_nms, 0.1);
+  EXPECT_EQ(before.loads.arm_viscous_nms, 0.0);
   EXPECT_EQ(after.params.drive_train.coulomb_friction_nm, 0.0);
   // The exoskeleton alone (4.1) is the device's own: the fit cannot part it from the arm.
   EXPECT_EQ(after.loads.exoskeleton.inertia_kgm2, before.loads.exoskeleton.inertia_kgm2);
