@@ -119,7 +119,8 @@ TEST(ArmCalibration, TheControllersProfileTakesTheFittedLoadAndFriction) {
 }
 
 TEST(ArmCalibration, TheLoadAdaptationIsTheCalibrationsOnly) {
-  const core::JointProfile& joint = core::defaultProfile().drivenJoint();
+  const core::DeviceProfile profile = core::defaultProfile();
+  const core::JointProfile& joint = profile.drivenJoint();
   core::ControllerConfig c;
   c.mode = core::ControlMode::kPatientInCharge;
   c.load_adaptation_s = 0.1;
