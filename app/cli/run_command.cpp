@@ -26,7 +26,8 @@
 namespace hybridarm::app {
 namespace {
 
-void addRunOptions(QCommandLineParser& p) {
+/// The plant, the session's length and the simulated patient and arm.
+void addPlantOptions(QCommandLineParser& p) {
   addOption(
       p, "plant",
       "Exoskeleton: sim (default), can-emulated (the CANopen path to emulated nodes backed by "
@@ -51,6 +52,10 @@ void addRunOptions(QCommandLineParser& p) {
             "NM");
   addOption(p, "spasm-duration", "The spasm's duration [s] (spasm: 1).", "S");
   addPlantTruthOptions(p);
+}
+
+/// Kd, Bd, the support, the sweep, the pneumatics, the limits and the friction observer.
+void addControllerOptions(QCommandLineParser& p) {
   addOption(p, "kd", "Stiffness Kd [N m/rad].", "V");
   addOption(p, "bd", "Damping Bd [N m s/rad].", "V");
   addOption(p, "arm-support",
@@ -72,6 +77,16 @@ void addRunOptions(QCommandLineParser& p) {
             "The interaction reflex's yield threshold for this patient [N m] (default: the "
             "profile's, 6; it may be lowered, never raised).",
             "NM");
+  addOption(p, "friction-observer",
+            "on or off (default): where the patient leads, the model's velocity comes from the "
+            "motor's encoder through the gear and the Coulomb friction's sign is smoothed over "
+            "a narrower band (docs/control.md, \"The friction observer\").",
+            "ON|OFF");
+}
+
+void addRunOptions(QCommandLineParser& p) {
+  addPlantOptions(p);
+  addControllerOptions(p);
   addOption(p, "json", "Print the summary as JSON.");
   addOption(p, "can-log", "With a CAN plant: record the bus traffic in this candump log.", "FILE");
   addOption(p, "db", "Record the session in this database (created if missing).", "FILE");
@@ -147,6 +162,12 @@ RunRequest requestFrom(const QCommandLineParser& p) {
     r.pneumatics = choice<PneumaticsKind>(p, "pneumatics", parsePneumaticsKind,
                                           "lowfreq, balance, fixed, off");
   }
+  if (p.isSet(QStringLiteral("friction-observer"))) {
+    const QString v = p.value(QStringLiteral("friction-observer"));
+    if (v != QLatin1String("on") && v != QLatin1String("off"))
+      throw UsageError("--friction-observer: '" + v.toStdString() + "' is not on or off");
+    r.observe_friction = v == QLatin1String("on");
+  }
   readNumbers(p, r);
   readPlantTruth(p, r.plant_truth);
   if (r.plant_truth.any() && r.plant == PlantKind::kCan) {
@@ -206,6 +227,7 @@ nlohmann::json outcomeJson(const RunOutcome& o) {
       {"q_min_deg", deg(f.q_min_rad)},
       {"q_max_deg", deg(f.q_max_rad)},
       {"arm_calibration", core::armCalibrationJson(o.session.request().arm_calibration)},
+      {"friction_observer", o.request.observe_friction.value_or(false)},
       {"faults", events.faults},
       {"final_state", finalStateName(o.session)},
       {"safety_rule", o.session.safetyRule().name},
@@ -244,6 +266,8 @@ void printLoopAndRange(const RunOutcome& o) {
   } else {
     std::printf("arm model: the profile's\n");
   }
+  if (o.request.observe_friction.value_or(false))
+    std::printf("friction observer: on (the velocity from the motor's encoder)\n");
 }
 
 void printTorques(const RunOutcome& o) {

@@ -79,6 +79,7 @@ core::ControllerConfig controllerConfigFor(const RunRequest& r) {
   c.trajectory = sweepOf(r);
   c.use_arm_load = core::carriesArmWeight(patientOf(r));
   c.arm_support = r.arm_support.value_or(0.0);
+  c.observe_friction = r.observe_friction.value_or(false);
   switch (r.mode) {
     case RunMode::kPatient:
     case RunMode::kPassive:

@@ -46,6 +46,7 @@ struct RunRequest {
   std::optional<double> stiffness_nm_per_rad;
   std::optional<double> damping_nms_per_rad;
   std::optional<double> arm_support;      ///< 0..1 of the arm's weight (patient in charge, assist)
+  std::optional<bool> observe_friction;   ///< ControllerConfig::observe_friction (default: off)
   std::optional<double> q0_rad;           ///< default 235 deg
   std::optional<double> qm_rad;           ///< default 40 deg (robot), 55 deg (others)
   std::optional<double> omega_max_rad_s;  ///< default 6 rad/s

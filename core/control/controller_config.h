@@ -61,6 +61,13 @@ struct ControllerConfig {
   /// With use_arm_load the device carries the whole arm already and this is not used.
   double arm_support = 0.0;
   double inertia_compensation = 1.0;  ///< share of QJm + QJl compensated in Qf, 0..1
+  /// The friction observer (#20, docs/control.md "The friction observer"): where the patient
+  /// leads (patient in charge, assist, a yield), the velocity and acceleration of the model come
+  /// from a second estimator on the motor's encoder through the gear (0x6064, 2.5 times finer at
+  /// the joint than the joint's own), and sign(q') of (11) is smoothed over the narrower band
+  /// ControllerTuning::observed_friction_band_rad_s. Needs the drive's position (falls back to the
+  /// joint encoder without it). Off: the paper's controller on the joint encoder alone.
+  bool observe_friction = false;
   PneumaticConfig pneumatic;
   double blend_time_s = 0.5;          ///< bumpless transfer of a mode or parameter change
   double approach_speed_rad_s = 0.5;  ///< peak speed of the move to a trajectory's start
@@ -77,6 +84,11 @@ struct ControllerTuning {
   EstimatorParams estimator;
   PressureLoopParams pressure_loop;
   double enable_ramp_s = 0.2;  ///< torque ramp-in after an enable
+  /// sign(q') of (11) smoothed as tanh(q' / band) [rad/s]: on the joint encoder's estimate, whose
+  /// noise at rest would toggle a printed sign every cycle, and on the friction observer's (finer,
+  /// so narrower; never below the joint's own creep band of sliding, docs/control.md).
+  double friction_band_rad_s = 0.02;
+  double observed_friction_band_rad_s = 0.007;
 };
 
 inline constexpr double kPatientInChargeMaxStiffness = 5.0;  ///< N m/rad: "a low stiffness"

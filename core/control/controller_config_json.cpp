@@ -77,6 +77,7 @@ std::vector<NamedValue> flattenConfig(const ControllerConfig& c) {
       named("controller.use_arm_load", c.use_arm_load),
       named("controller.arm_support", number(c.arm_support)),
       named("controller.inertia_compensation", number(c.inertia_compensation)),
+      named("controller.observe_friction", c.observe_friction),
       named("controller.pneumatic.mode", pneumaticRecordName(p.mode)),
       named("controller.pneumatic.lowpass_hz", number(p.lowpass_hz)),
       named("controller.pneumatic.cocontraction_kpa", number(p.cocontraction_kpa)),

@@ -8,9 +8,6 @@
 namespace hybridarm::core {
 namespace {
 
-// The controller's friction model smooths sign(q') of (11) over this band: with an estimated
-// velocity that dithers around zero, the printed sign() would toggle +/- Tc every cycle.
-constexpr double kFrictionBandRadS = 0.02;
 constexpr double kApproachMinDurationS = 0.3;
 constexpr double kApproachThresholdRad = 1e-4;
 
@@ -28,10 +25,13 @@ HybridController::HybridController(const JointProfile& joint, double gravity_m_s
       motor_limit_nm_(std::min(joint.params.drive_train.motor_peak_torque_nm,
                                joint.params.drive_train.gearheadLimitedMotorTorqueNm())),
       estimator_(tuning.estimator, period_s),
+      motor_estimator_(tuning.estimator, period_s),
       loop_a_(tuning.pressure_loop, period_s),
       loop_b_(tuning.pressure_loop, period_s) {
   if (auto error = checkControllerConfig(config, joint)) throw std::invalid_argument(*error);
   if (!(tuning.enable_ramp_s > 0.0)) throw std::invalid_argument("enable_ramp_s must be positive");
+  if (!(tuning.friction_band_rad_s > 0.0) || !(tuning.observed_friction_band_rad_s > 0.0))
+    throw std::invalid_argument("the friction bands must be positive");
   refreshLoad();
 }
 
@@ -68,8 +68,31 @@ bool HybridController::configure(const ControllerConfig& config) noexcept {
   return true;
 }
 
+void HybridController::observeMotor(const JointSensors& measured) noexcept {
+  // The motor's encoder counts from the drive's power-up: it is read relative to the joint angle
+  // at the start, and a drive that stops reporting its position leaves the observer to the joint
+  // encoder until the next start.
+  if (!measured.motor_position_valid) {
+    motor_observed_ = false;
+    return;
+  }
+  if (motor_observed_)
+    motor_estimator_.update(measured.motor_position_rad / joint_.drive_train.gearRatio() +
+                            motor_offset_rad_);
+}
+
+JointKinematics HybridController::patientKinematics(const JointEstimate& est) const noexcept {
+  if (!config_.observe_friction || !motor_observed_)
+    return {est.q_rad, est.qd_rad_s, est.qdd_rad_s2};
+  const JointEstimate& m = motor_estimator_.estimate();
+  return {est.q_rad, m.qd_rad_s, m.qdd_rad_s2};
+}
+
 void HybridController::start(const JointSensors& measured) noexcept {
   estimator_.reset(measured.q_rad);
+  motor_estimator_.reset(measured.q_rad);
+  motor_observed_ = measured.motor_position_valid;
+  motor_offset_rad_ = measured.q_rad - measured.motor_position_rad / joint_.drive_train.gearRatio();
   loop_a_.reset();
   loop_b_.reset();
   setpoint_a_kpa_ = measured.pa_kpa;
@@ -126,13 +149,14 @@ HybridController::Reference HybridController::reference() noexcept {
   return {s.q_rad, s.qd_rad_s, s.qdd_rad_s2, s.finished};
 }
 
-double HybridController::feedForward(const JointKinematics& k, double c) const noexcept {
+double HybridController::feedForward(const JointKinematics& k, double c,
+                                     double friction_band_rad_s) const noexcept {
   const auto& dt = joint_.drive_train;
   const double inertia = motorInertiaTorque(dt, dt.gearRatio(), c, k.qdd_rad_s2) +  // (12)
                          loadInertiaTorque(load_, k.qdd_rad_s2);                    // (13)
   const double friction =
       (dt.viscous_friction_nms + load_viscous_nms_) * k.qd_rad_s +
-      dt.coulomb_friction_nm * std::tanh(k.qd_rad_s / kFrictionBandRadS);  // (11)
+      dt.coulomb_friction_nm * std::tanh(k.qd_rad_s / friction_band_rad_s);  // (11)
   return config_.inertia_compensation * inertia + friction +
          gravityTorque(load_, gravity_m_s2_, k.q_rad);  // (10)
 }
@@ -199,7 +223,33 @@ double HybridController::blended(double q_new) noexcept {
 
 void HybridController::coast() noexcept {
   estimator_.coast();
+  motor_estimator_.coast();
   trajectory_t_s_ += period_s_;
+}
+
+HybridController::FeedForwardPoint HybridController::feedForwardPoint(
+    const JointKinematics& k_est, const Reference& ref) const noexcept {
+  // Feed-forward Qf = Qr (9): on the reference when the robot leads the motion, on the estimate
+  // when the patient does (transparency must follow the patient, not a plan).
+  // Yielded to the patient (#16): the weight and the friction on the estimate, not its inertia:
+  // compensating the estimated acceleration would add to a spasm's push instead of giving way
+  // to it (22 N m along an 8 N m spasm, measured).
+  if (yielding_) return {{k_est.q_rad, k_est.qd_rad_s, 0.0}, patientFrictionBand()};
+  if (config_.mode == ControlMode::kRobotInCharge)
+    return {{ref.q_rad, ref.qd_rad_s, ref.qdd_rad_s2}, tuning_.friction_band_rad_s};
+  return {k_est, patientFrictionBand()};
+}
+
+double HybridController::patientFrictionBand() const noexcept {
+  return config_.observe_friction && motor_observed_ ? tuning_.observed_friction_band_rad_s
+                                                     : tuning_.friction_band_rad_s;
+}
+
+ControllerPhase HybridController::phaseAt(const Reference& ref) const noexcept {
+  if (yielding_) return ControllerPhase::kYielded;
+  if (ramp_ < 1.0 || approaching_) return ControllerPhase::kEngaging;
+  if (ref.finished) return ControllerPhase::kFinished;
+  return ControllerPhase::kFollowing;
 }
 
 void HybridController::update(const JointSensors& measured, JointCommand& command,
@@ -207,28 +257,23 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
   const auto& dt = joint_.drive_train;
   const double n = dt.gearRatio();
   const JointEstimate& est = estimator_.update(measured.q_rad);
+  observeMotor(measured);
   const bool tracks = tracking();
   const Reference ref =
       tracks ? reference() : Reference{est.q_rad, est.qd_rad_s, est.qdd_rad_s2, false};
   trajectory_t_s_ += period_s_;
 
-  // Feed-forward Qf = Qr (9): on the reference when the robot leads the motion, on the estimate
-  // when the patient does (transparency must follow the patient, not a plan).
-  // Yielded to the patient (#16): the weight and the friction on the estimate, not its inertia:
-  // compensating the estimated acceleration would add to a spasm's push instead of giving way
-  // to it (22 N m along an 8 N m spasm, measured).
-  const JointKinematics k_est{est.q_rad, est.qd_rad_s, est.qdd_rad_s2};
-  const JointKinematics k_ff = yielding_ ? JointKinematics{est.q_rad, est.qd_rad_s, 0.0}
-                               : config_.mode == ControlMode::kRobotInCharge
-                                   ? JointKinematics{ref.q_rad, ref.qd_rad_s, ref.qdd_rad_s2}
-                                   : k_est;
+  // With the friction observer the estimate's velocity and acceleration are the motor encoder's.
+  const JointKinematics k_est = patientKinematics(est);
+  const FeedForwardPoint ff = feedForwardPoint(k_est, ref);
   const double c_drive =
-      efficiencyFunction(powerFlowDirection(last_qe_nm_, est.qd_rad_s), dt.gearhead_efficiency);
+      efficiencyFunction(powerFlowDirection(last_qe_nm_, k_est.qd_rad_s), dt.gearhead_efficiency);
   // (4) Q = Qd + Qf - Qh: the device has no interaction torque sensor, so the Qh term is zero,
   // as in both of the paper's simulated modes (docs/control.md).
   const double qd = impedanceTorque(est, ref, tracks);
   adaptLoad(tracks);
-  const double q_cmd = blended(qd + adapted_nm_ + feedForward(k_ff, c_drive));
+  const double q_cmd =
+      blended(qd + adapted_nm_ + feedForward(ff.k, c_drive, ff.friction_band_rad_s));
 
   updatePneumatics(measured, q_cmd, command);
   const double qp = pneumaticTorque(joint_.pneumatics, joint_.geometry.pulley_radius_m, mounting_,
@@ -238,7 +283,8 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
   // together still give the Qp the joint had while disabled, so enabling is bumpless.
   ramp_ = std::min(1.0, ramp_ + period_s_ / tuning_.enable_ramp_s);
   const double qe = ramp_ * (q_cmd - qp);
-  const double c = efficiencyFunction(powerFlowDirection(qe, est.qd_rad_s), dt.gearhead_efficiency);
+  const double c =
+      efficiencyFunction(powerFlowDirection(qe, k_est.qd_rad_s), dt.gearhead_efficiency);
   const double qm =
       std::clamp(motorTorqueFromJoint(qe, c, n), -motor_limit_nm_, motor_limit_nm_);  // (16)
   last_qe_nm_ = qe;
@@ -251,14 +297,7 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
   outputs.qe_nm = qe;
   outputs.qm_nm = qm;
   reportModel(measured, k_est, c_drive, qp, outputs);
-  ControllerPhase phase = ControllerPhase::kFollowing;
-  if (yielding_)
-    phase = ControllerPhase::kYielded;
-  else if (ramp_ < 1.0 || approaching_)
-    phase = ControllerPhase::kEngaging;
-  else if (ref.finished)
-    phase = ControllerPhase::kFinished;
-  outputs.phase = static_cast<std::uint32_t>(phase);
+  outputs.phase = static_cast<std::uint32_t>(phaseAt(ref));
 }
 
 void HybridController::reportModel(const JointSensors& measured, const JointKinematics& k_est,

@@ -71,7 +71,21 @@ class HybridController {
   };
   void restartTrajectory(double from_q_rad) noexcept;
   Reference reference() noexcept;
-  double feedForward(const JointKinematics& k, double c) const noexcept;
+  /// Qf = Qr (9) on `k`, sign(q') of (11) smoothed over `friction_band_rad_s`.
+  double feedForward(const JointKinematics& k, double c, double friction_band_rad_s) const noexcept;
+  /// The estimate where the patient leads: the joint encoder's angle, and with the friction
+  /// observer the motor encoder's velocity and acceleration.
+  [[nodiscard]] JointKinematics patientKinematics(const JointEstimate& est) const noexcept;
+  void observeMotor(const JointSensors& measured) noexcept;
+  /// Where the feed-forward is evaluated, and the band of sign(q') there.
+  struct FeedForwardPoint {
+    JointKinematics k;
+    double friction_band_rad_s;
+  };
+  [[nodiscard]] FeedForwardPoint feedForwardPoint(const JointKinematics& k_est,
+                                                  const Reference& ref) const noexcept;
+  [[nodiscard]] double patientFrictionBand() const noexcept;
+  [[nodiscard]] ControllerPhase phaseAt(const Reference& ref) const noexcept;
   /// Qd of (4) with the damping Bd, and assist/resist's load [N m at the joint].
   void adaptLoad(bool tracks) noexcept;
   [[nodiscard]] double impedanceTorque(const JointEstimate& est, const Reference& ref,
@@ -99,6 +113,9 @@ class HybridController {
   double motor_limit_nm_;
 
   JointStateEstimator estimator_;
+  JointStateEstimator motor_estimator_;  // the friction observer's: the motor's encoder / n
+  double motor_offset_rad_ = 0.0;        // joint angle less motor position / n, at the start
+  bool motor_observed_ = false;          // motor_estimator_ has followed the drive's position
   PressureController loop_a_;
   PressureController loop_b_;
 

@@ -249,6 +249,58 @@ TEST_F(HybridControllerTest, TheLoadAdaptationCarriesAHeavierArmWithinItsBound) 
   EXPECT_LT(std::abs(out.qh_estimate_nm), 3.0) << out.qh_estimate_nm;
 }
 
+// #20 part 4, the friction observer: where the patient leads, the model's velocity comes from the
+// motor's encoder through the gear, and the Coulomb sign band narrows to 0.007 rad/s. Here the
+// joint creeps at 0.05 rad/s below the joint encoder's step (it reads one angle throughout) while
+// the motor's encoder sees it: only the observer compensates that motion's friction (11).
+TEST_F(HybridControllerTest, TheFrictionObserverReadsACreepingMotionFromTheMotorsEncoder) {
+  ControllerConfig c;
+  c.mode = ControlMode::kPatientInCharge;
+  c.pneumatic.mode = PneumaticMode::kFixed;
+  c.inertia_compensation = 0.0;
+  const double n = j2_.params.drive_train.gearRatio();
+  const double v = 0.05;  // rad/s at the joint
+  const auto torqueAfter = [&](bool observe, bool motor_valid) {
+    c.observe_friction = observe;
+    HybridController h(j2_, 9.81, kT, c);
+    JointSensors s = at(235.0);
+    s.motor_position_valid = motor_valid;
+    s.motor_position_rad = 1000.0;  // counted from the drive's power-up, not from q = 0
+    h.start(s);
+    JointCommand cmd;
+    JointControllerOutputs out;
+    for (int i = 1; i <= 500; ++i) {
+      s.motor_position_rad = 1000.0 + n * v * kT * i;
+      h.update(s, cmd, out);
+    }
+    return out;
+  };
+  const auto joint_only = torqueAfter(false, true);
+  const auto observed = torqueAfter(true, true);
+  const auto without_position = torqueAfter(true, false);
+  const auto& dt = j2_.params.drive_train;
+  // Q = Qf: N v + Tc tanh(v / 0.007) more than the joint encoder's standstill gives.
+  EXPECT_NEAR((observed.qe_nm + observed.qp_nm) - (joint_only.qe_nm + joint_only.qp_nm),
+              dt.viscous_friction_nms * v + dt.coulomb_friction_nm * std::tanh(v / 0.007), 1e-3);
+  // The Qh estimate subtracts the same model, sign(q') of (11) unsmoothed.
+  EXPECT_NEAR(observed.qr_nm - joint_only.qr_nm,
+              dt.viscous_friction_nms * v + dt.coulomb_friction_nm, 1e-3);
+  // A drive that does not report its position leaves the joint encoder's estimate in force.
+  EXPECT_DOUBLE_EQ(without_position.qe_nm + without_position.qp_nm,
+                   joint_only.qe_nm + joint_only.qp_nm);
+  // Robot in charge leads on its reference: the observer changes nothing there.
+  ControllerConfig robot = robotHold(235.0);
+  JointSensors s = at(235.0);
+  s.motor_position_valid = true;
+  const auto robotTorque = [&](bool observe) {
+    robot.observe_friction = observe;
+    HybridController h(j2_, 9.81, kT, robot);
+    h.start(s);
+    return runDelivering(h, s, 300).qm_nm;
+  };
+  EXPECT_DOUBLE_EQ(robotTorque(true), robotTorque(false));
+}
+
 TEST_F(HybridControllerTest, InvalidConfigurationIsRefusedWithTheReason) {
   ControllerConfig cfg = robotHold(235.0);
   cfg.mode = ControlMode::kPatientInCharge;
