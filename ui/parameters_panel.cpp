@@ -1,5 +1,6 @@
 #include "ui/parameters_panel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -88,6 +89,12 @@ void ParametersPanel::buildImpedanceFields(QFormLayout& impedance, QFormLayout& 
       tr("The share of the arm's weight the device carries (the patient's "
          "calibration, if any); the patient carries the rest"));
   impedance.addRow(tr("Arm-weight support"), support_);
+  // ControllerConfig::observe_friction (#20): where the patient leads, off by default.
+  observer_ = new QCheckBox(tr("Velocity from the motor's encoder"), this);
+  observer_->setToolTip(
+      tr("Friction observer: the motor's finer encoder gives the velocity, so the joint's "
+         "friction is compensated sooner when the patient starts or turns"));
+  impedance.addRow(tr("Friction observer"), observer_);
   viscous_ = new FieldRow(0.0, 20.0, 2, 0.5, tr("N·m·s/rad"), this);
   constant_ = new FieldRow(0.0, 10.0, 2, 0.25, tr("N·m"), this);
   resist.addRow(tr("Viscous resistance"), viscous_);
@@ -163,6 +170,7 @@ void ParametersPanel::connectFields() {
     connect(f, &FieldRow::edited, this, &ParametersPanel::storeFields);
   }
   connect(repetitions_, &QSpinBox::valueChanged, this, &ParametersPanel::storeFields);
+  connect(observer_, &QCheckBox::toggled, this, &ParametersPanel::storeFields);
   for (QComboBox* box : {motion_box_, length_box_, pneumatic_box_}) {
     connect(box, &QComboBox::currentIndexChanged, this, [this] {
       updateVisibility();
@@ -240,6 +248,7 @@ void ParametersPanel::loadFields(const core::ControllerConfig& c) {
   kd_->setValue(c.stiffness_nm_per_rad);
   bd_->setValue(c.damping_nms_per_rad);
   support_->setValue(100.0 * c.arm_support);
+  observer_->setChecked(c.observe_friction);
   viscous_->setValue(c.resist.viscous_nms_per_rad);
   constant_->setValue(c.resist.constant_nm);
   const int motion = motion_box_->findData(static_cast<int>(t.kind));
@@ -269,7 +278,9 @@ core::ControllerConfig ParametersPanel::config() const {
   c.use_arm_load = arm_load_;
   c.stiffness_nm_per_rad = kd_->value();
   c.damping_nms_per_rad = bd_->value();
-  c.arm_support = mode_ == core::ControlMode::kRobotInCharge ? 0.0 : support_->value() / 100.0;
+  const bool robot_leads = mode_ == core::ControlMode::kRobotInCharge;
+  c.arm_support = robot_leads ? 0.0 : support_->value() / 100.0;
+  c.observe_friction = !robot_leads && observer_->isChecked();
   c.resist.viscous_nms_per_rad = viscous_->value();
   c.resist.constant_nm = constant_->value();
   auto& t = c.trajectory;
@@ -308,8 +319,10 @@ void ParametersPanel::updateVisibility() {
   const bool patient = mode_ == core::ControlMode::kPatientInCharge;
   resist_->setVisible(mode_ == core::ControlMode::kAssistResist);
   // Robot in charge carries the whole arm (a relaxed one) or follows its plan: no support knob.
-  if (auto* form = qobject_cast<QFormLayout*>(impedance_->layout()))
+  if (auto* form = qobject_cast<QFormLayout*>(impedance_->layout())) {
     form->setRowVisible(support_, mode_ != core::ControlMode::kRobotInCharge);
+    form->setRowVisible(observer_, mode_ != core::ControlMode::kRobotInCharge);
+  }
   trajectory_->setTitle(patient ? tr("Spring centre") : tr("Trajectory"));
   const bool sweep =
       motion_box_->currentData().toInt() == static_cast<int>(core::TrajectoryKind::kSweep);

@@ -18,6 +18,7 @@
 #include "core/control/controller_config.h"
 #include "core/profile/device_profile.h"
 
+class QCheckBox;
 class QComboBox;
 class QGroupBox;
 class QLabel;
@@ -62,6 +63,7 @@ class ParametersPanel : public QWidget {
   [[nodiscard]] FieldRow* stiffnessField() const noexcept { return kd_; }
   [[nodiscard]] FieldRow* dampingField() const noexcept { return bd_; }
   [[nodiscard]] FieldRow* supportField() const noexcept { return support_; }
+  [[nodiscard]] QCheckBox* frictionObserverBox() const noexcept { return observer_; }
   [[nodiscard]] FieldRow* centreField() const noexcept { return q0_; }
   [[nodiscard]] FieldRow* amplitudeField() const noexcept { return amplitude_; }
   [[nodiscard]] FieldRow* frequencyField() const noexcept { return frequency_; }
@@ -105,6 +107,7 @@ class ParametersPanel : public QWidget {
   QGroupBox* pneumatics_ = nullptr;
   FieldRow* kd_ = nullptr;
   FieldRow* support_ = nullptr;
+  QCheckBox* observer_ = nullptr;
   FieldRow* bd_ = nullptr;
   FieldRow* viscous_ = nullptr;
   FieldRow* constant_ = nullptr;

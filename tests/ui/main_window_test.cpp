@@ -4,6 +4,7 @@
 // ratings (and the core's refusal beyond them), and closing the window: nothing asked when no
 // session runs; during a session, the stop ramp, the safe frame and the record closed as stopped.
 #include <QApplication>
+#include <QCheckBox>
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QFile>
@@ -375,6 +376,7 @@ void MainWindowTest::aCalibratedPatientsSessionRunsWithHalfTheArmSupported() {
   params->setMode(core::ControlMode::kPatientInCharge);
   params->supportField()->spin()->setValue(50.0);
   QCOMPARE(params->config().arm_support, 0.5);
+  params->frictionObserverBox()->setChecked(true);  // the friction observer too (#20 part 4)
   const auto started = w.startFromPanels();
   QVERIFY2(!started.has_value(), qPrintable(started.value_or(QString())));
   const std::int64_t id = c.sessionId();
@@ -384,12 +386,14 @@ void MainWindowTest::aCalibratedPatientsSessionRunsWithHalfTheArmSupported() {
   QVERIFY(driver_->waitForPhase(SessionPhase::kIdle));
   w.setPlantTruth({});
   params->supportField()->spin()->setValue(0.0);
+  params->frictionObserverBox()->setChecked(false);
 
   auto review = core::SessionReview::open(db_.toStdString());
   const auto params_json = nlohmann::json::parse(review->session(id).parameters_json);
   QVERIFY2(params_json["arm_calibration"].is_object(), params_json.dump().c_str());
   QCOMPARE(params_json["arm_calibration"]["session_id"].get<std::int64_t>(), calibration_session);
   QCOMPARE(params_json["controller"]["controller.arm_support"].get<double>(), 0.5);
+  QVERIFY(params_json["controller"]["controller.observe_friction"].get<bool>());
   // The calibration's own record: the relaxed arm, the profile's model, the motion completed.
   const auto cal = review->session(calibration_session);
   QVERIFY(cal.summary.end_reason == core::EndReason::kCompleted);

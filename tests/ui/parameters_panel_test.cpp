@@ -1,6 +1,8 @@
 // The settings panel refuses what the controller would refuse, with the controller's sentence
 // beside the field, and shows only the settings of the selected mode (issue #6).
+#include <QCheckBox>
 #include <QComboBox>
+#include <QDir>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QPushButton>
@@ -29,6 +31,7 @@ class ParametersPanelTest : public QObject {
   void balanceGravityShowsThePressuresItComputes();
   void applyEmitsTheSettingsAndThenShowsThemInForce();
   void theMotionStartsAndEndsAtRest();
+  void theFrictionObserverIsASettingWhereThePatientLeads();
 
  private:
   core::DeviceProfile profile_ = core::defaultProfile();
@@ -138,6 +141,31 @@ void ParametersPanelTest::theMotionStartsAndEndsAtRest() {
   QCOMPARE(end.q_rad, t.q0_rad);
   // Just before the end the motion has all but stopped (it would be qm w = 0.82 rad/s).
   QVERIFY(std::abs(core::evaluateTrajectory(t, core::trajectoryEndS(t) - 0.01).qd_rad_s) < 1e-3);
+}
+
+// #20: the friction observer (ControllerConfig::observe_friction) is offered where the patient
+// leads, off by default, and applied like any setting; robot in charge leads on its plan.
+void ParametersPanelTest::theFrictionObserverIsASettingWhereThePatientLeads() {
+  ParametersPanel panel(joint(), profile_.gravity_m_s2);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  panel.setMode(core::ControlMode::kPatientInCharge);
+  QVERIFY(panel.frictionObserverBox()->isVisible());
+  QVERIFY(!panel.config().observe_friction);
+  QVERIFY(!panel.pending());
+  panel.frictionObserverBox()->setChecked(true);
+  QVERIFY(panel.config().observe_friction);
+  QVERIFY(panel.pending());
+  QSignalSpy applied(&panel, &ParametersPanel::applyRequested);
+  panel.applyButton()->click();
+  QCOMPARE(applied.count(), 1);
+  QVERIFY(applied.at(0).at(0).value<core::ControllerConfig>().observe_friction);
+  const QString artifacts = QStringLiteral(HYBRIDARM_TEST_ARTIFACTS);
+  QVERIFY(QDir().mkpath(artifacts));
+  QVERIFY(panel.grab().save(artifacts + QStringLiteral("/parameters-patient-in-charge.png")));
+  panel.setMode(core::ControlMode::kRobotInCharge);
+  QVERIFY(!panel.frictionObserverBox()->isVisible());
+  QVERIFY(!panel.config().observe_friction);
 }
 
 }  // namespace hybridarm::ui

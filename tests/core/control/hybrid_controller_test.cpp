@@ -260,7 +260,7 @@ TEST_F(HybridControllerTest, TheFrictionObserverReadsACreepingMotionFromTheMotor
   c.inertia_compensation = 0.0;
   const double n = j2_.params.drive_train.gearRatio();
   const double v = 0.05;  // rad/s at the joint
-  const auto torqueAfter = [&](bool observe, bool motor_valid) {
+  const auto torque_after = [&](bool observe, bool motor_valid) {
     c.observe_friction = observe;
     HybridController h(j2_, 9.81, kT, c);
     JointSensors s = at(235.0);
@@ -275,9 +275,9 @@ TEST_F(HybridControllerTest, TheFrictionObserverReadsACreepingMotionFromTheMotor
     }
     return out;
   };
-  const auto joint_only = torqueAfter(false, true);
-  const auto observed = torqueAfter(true, true);
-  const auto without_position = torqueAfter(true, false);
+  const auto joint_only = torque_after(false, true);
+  const auto observed = torque_after(true, true);
+  const auto without_position = torque_after(true, false);
   const auto& dt = j2_.params.drive_train;
   // Q = Qf: N v + Tc tanh(v / 0.007) more than the joint encoder's standstill gives.
   EXPECT_NEAR((observed.qe_nm + observed.qp_nm) - (joint_only.qe_nm + joint_only.qp_nm),
@@ -292,13 +292,13 @@ TEST_F(HybridControllerTest, TheFrictionObserverReadsACreepingMotionFromTheMotor
   ControllerConfig robot = robotHold(235.0);
   JointSensors s = at(235.0);
   s.motor_position_valid = true;
-  const auto robotTorque = [&](bool observe) {
+  const auto robot_torque = [&](bool observe) {
     robot.observe_friction = observe;
     HybridController h(j2_, 9.81, kT, robot);
     h.start(s);
     return runDelivering(h, s, 300).qm_nm;
   };
-  EXPECT_DOUBLE_EQ(robotTorque(true), robotTorque(false));
+  EXPECT_DOUBLE_EQ(robot_torque(true), robot_torque(false));
 }
 
 TEST_F(HybridControllerTest, InvalidConfigurationIsRefusedWithTheReason) {
