@@ -221,6 +221,7 @@ nlohmann::json outcomeJson(const RunOutcome& o) {
       {"rms_tracking_error_deg", deg(f.rms_tracking_error_rad)},
       {"peak_tracking_error_deg", deg(f.peak_tracking_error_rad)},
       {"peak_motor_torque_nm", f.peak_motor_torque_nm},
+      {"rms_motor_torque_nm", f.rms_motor_torque_nm},
       {"rms_qp_nm", f.rms_qp_nm},
       {"rms_qe_nm", f.rms_qe_nm},
       {"pneumatic_share", f.pneumatic_share},

@@ -106,6 +106,9 @@ void HybridController::start(const JointSensors& measured) noexcept {
   offset_step_nm_ = 0.0;
   rebase_pending_ = false;
   ramp_ = 0.0;
+  catch_offset_rad_ = 0.0;
+  releasing_ = false;
+  released_ = false;
   adapted_nm_ = 0.0;
   last_q_nm_ = 0.0;
   last_qe_nm_ = 0.0;
@@ -227,6 +230,35 @@ void HybridController::coast() noexcept {
   trajectory_t_s_ += period_s_;
 }
 
+HybridController::Reference HybridController::caught(const Reference& planned,
+                                                     const JointEstimate& est) noexcept {
+  // While the torque ramps in after an enable, a tracking controller takes the arm where it is:
+  // the reference's angle is the estimate's (gravity and damping, no push of Kd toward a target).
+  // An arm heavier than the bundles can balance sags until the drive holds it; pushed back toward
+  // the angle it started from, Kd's torque crossed the reflex's yield threshold within 80 ms (#20,
+  // docs/control.md). Once the ramp is done the sag is given back by a minimum-jerk move, on top of
+  // the plan, whose clock runs on as before.
+  if (ramp_ < 1.0) {
+    catch_offset_rad_ = est.q_rad - planned.q_rad;
+    return {est.q_rad, planned.qd_rad_s, planned.qdd_rad_s2, planned.finished};
+  }
+  if (!releasing_) return planned;
+  const TrajectorySample s = evaluateTrajectory(release_, release_t_s_);
+  release_t_s_ += period_s_;
+  if (s.finished) releasing_ = false;
+  return {planned.q_rad + s.q_rad, planned.qd_rad_s + s.qd_rad_s, planned.qdd_rad_s2 + s.qdd_rad_s2,
+          planned.finished};
+}
+
+void HybridController::release() noexcept {
+  released_ = true;
+  releasing_ = std::abs(catch_offset_rad_) > kApproachThresholdRad;
+  release_t_s_ = 0.0;
+  if (releasing_)
+    release_ = minimumJerkMove(catch_offset_rad_, 0.0, config_.approach_speed_rad_s,
+                               kApproachMinDurationS);
+}
+
 HybridController::FeedForwardPoint HybridController::feedForwardPoint(
     const JointKinematics& k_est, const Reference& ref) const noexcept {
   // Feed-forward Qf = Qr (9): on the reference when the robot leads the motion, on the estimate
@@ -260,7 +292,7 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
   observeMotor(measured);
   const bool tracks = tracking();
   const Reference ref =
-      tracks ? reference() : Reference{est.q_rad, est.qd_rad_s, est.qdd_rad_s2, false};
+      tracks ? caught(reference(), est) : Reference{est.q_rad, est.qd_rad_s, est.qdd_rad_s2, false};
   trajectory_t_s_ += period_s_;
 
   // With the friction observer the estimate's velocity and acceleration are the motor encoder's.
@@ -282,6 +314,7 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
   // (5) Qe = Q - Qp. The enable ramp scales the motor's share only: at the first cycle the drives
   // together still give the Qp the joint had while disabled, so enabling is bumpless.
   ramp_ = std::min(1.0, ramp_ + period_s_ / tuning_.enable_ramp_s);
+  if (tracks && ramp_ >= 1.0 && !released_) release();
   const double qe = ramp_ * (q_cmd - qp);
   const double c =
       efficiencyFunction(powerFlowDirection(qe, k_est.qd_rad_s), dt.gearhead_efficiency);

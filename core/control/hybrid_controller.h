@@ -71,6 +71,9 @@ class HybridController {
   };
   void restartTrajectory(double from_q_rad) noexcept;
   Reference reference() noexcept;
+  /// The plan as the enable ramp catches the arm, and gives its sag back after it.
+  Reference caught(const Reference& planned, const JointEstimate& est) noexcept;
+  void release() noexcept;
   /// Qf = Qr (9) on `k`, sign(q') of (11) smoothed over `friction_band_rad_s`.
   double feedForward(const JointKinematics& k, double c, double friction_band_rad_s) const noexcept;
   /// The estimate where the patient leads: the joint encoder's angle, and with the friction
@@ -121,6 +124,11 @@ class HybridController {
 
   TrajectorySpec approach_;
   bool approaching_ = false;
+  double catch_offset_rad_ = 0.0;  // the estimate less the plan while the ramp catches the arm
+  TrajectorySpec release_;         // the offset's minimum-jerk return to the plan
+  double release_t_s_ = 0.0;
+  bool releasing_ = false;
+  bool released_ = false;
   double trajectory_t_s_ = 0.0;
 
   bool rebase_pending_ = false;

@@ -136,11 +136,12 @@ TEST_F(CalibrateCommand, TheFrictionObserverLowersThePeakInteractionTorqueAfterC
 }
 
 // #20 part 5, robot in charge across the joint's free range (190..280 deg), the paper's sweep to
-// 6 rad/s with qm 15 deg kept inside it. With the profile's arm: RMS 0.014 deg, peak <= 0.08 deg,
+// 6 rad/s with qm 15 deg kept inside it. With the profile's arm: RMS 0.013 deg, peak 0.03 deg,
 // Qm within the motor's continuous 0.434 N m everywhere. With the heavier arm after its
-// calibration: RMS 0.012 deg, peak 0.11 deg where the bundles can balance it at the start (at
-// 250 deg and above it needs more than their 600 kPa: docs/control.md). The 0.51 deg once
-// measured at q0 200 deg came from a sweep that ran into the lower soft wall (185 < 190 deg).
+// calibration: RMS <= 0.04 deg, peak <= 0.41 deg from 206 to 264 deg; from 250 deg up it needs
+// more than the bundles' 600 kPa and sags at the start, which the enable ramp catches
+// (docs/control.md). The 0.51 deg once measured at q0 200 deg came from a sweep that ran into the
+// lower soft wall (185 < 190 deg).
 TEST_F(CalibrateCommand, RobotInChargeTracksAcrossTheFreeRange) {
   for (const char* q0 : {"206", "235", "264"}) {
     const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "7",
@@ -153,11 +154,18 @@ TEST_F(CalibrateCommand, RobotInChargeTracksAcrossTheFreeRange) {
     EXPECT_LE(j["peak_motor_torque_nm"].get<double>(), 0.434) << q0;
   }
   ASSERT_EQ(calibrate(kHeavierArm).exit_code, 0);
-  for (const char* q0 : {"206", "235"}) {
+  for (const char* q0 : {"206", "235", "250", "264"}) {
     const auto j = run({"--mode", "robot", "--velocity-limit", "6.5", "--q0", q0, "--qm", "15"});
     EXPECT_LE(j["rms_tracking_error_deg"].get<double>(), 0.1) << q0;
     EXPECT_GT(j["rms_tracking_error_deg"].get<double>(), 0.0) << q0 << ": tracked at all";
     EXPECT_LE(j["peak_tracking_error_deg"].get<double>(), 0.5) << q0;
+    EXPECT_EQ(j["faults"].get<int>(), 0) << q0;
+    // The motor within its peak everywhere and its continuous rating in RMS. Its peak passes
+    // the continuous 0.434 N m in the sweep's last second (8.4 rad/s^2 of the heavier arm's
+    // inertia, faster than the muscles follow), and from 250 deg up where 600 kPa cannot carry
+    // the arm's weight (docs/control.md).
+    EXPECT_LE(j["peak_motor_torque_nm"].get<double>(), 0.787) << q0;
+    EXPECT_LE(j["rms_motor_torque_nm"].get<double>(), 0.434) << q0;
   }
 }
 

@@ -301,6 +301,32 @@ TEST_F(HybridControllerTest, TheFrictionObserverReadsACreepingMotionFromTheMotor
   EXPECT_DOUBLE_EQ(robot_torque(true), robot_torque(false));
 }
 
+// #20 part 5: an arm the bundles cannot balance sags while the torque ramps in after an enable.
+// The controller takes it where it is (no push of Kd toward the start, which the reflex would
+// yield to), then gives the sag back to the plan by a minimum-jerk move, the plan's clock
+// unchanged.
+TEST_F(HybridControllerTest, TheEnableRampCatchesASaggingArmAndThenGivesTheSagBack) {
+  HybridController h(j2_, 9.81, kT, robotHold(235.0));
+  JointSensors s = at(235.0);
+  h.start(s);
+  JointCommand cmd;
+  JointControllerOutputs out;
+  const double sag_rad_s = degToRad(10.0);  // 2 deg over the 0.2 s ramp
+  double worst_push = 0.0;
+  for (int i = 1; i <= 200; ++i) {
+    s.q_rad = degToRad(235.0) - sag_rad_s * kT * i;
+    h.update(s, cmd, out);
+    worst_push = std::max(worst_push, std::abs(out.qd_nm));
+  }
+  // Only the damping acts against the sag: Bd q' = 8 x 0.175 = 1.4 N m, not Kd's 200 x 0.035.
+  EXPECT_LT(worst_push, 8.0 * sag_rad_s * 1.2);
+  EXPECT_NEAR(out.target_q_rad, s.q_rad, 1e-3);
+  // Held there, the arm is brought back to the plan's 235 deg within the release's move.
+  const auto back = run(h, s, 1500);
+  EXPECT_NEAR(radToDeg(back.target_q_rad), 235.0, 1e-9);
+  EXPECT_NE(back.phase, static_cast<std::uint32_t>(ControllerPhase::kEngaging));
+}
+
 TEST_F(HybridControllerTest, InvalidConfigurationIsRefusedWithTheReason) {
   ControllerConfig cfg = robotHold(235.0);
   cfg.mode = ControlMode::kPatientInCharge;
