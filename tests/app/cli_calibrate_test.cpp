@@ -104,7 +104,7 @@ TEST_F(CalibrateCommand, ThePatientsNextSessionsModelTheArmByIt) {
   slow_without.emplace_back("--without-calibration");
   const double with = run(slow)["peak_qh_free_nm"].get<double>();
   const double without = run(slow_without)["peak_qh_free_nm"].get<double>();
-  // 0.553 N m without, 0.344 N m with (the Coulomb friction at the reversals, not yet
+  // 0.553 N m without, 0.366 N m with (the Coulomb friction at the reversals, not yet
   // anticipated: docs/control.md).
   EXPECT_LT(with, 0.7 * without) << "with " << with << " N m, without " << without << " N m";
   EXPECT_LT(with, 0.4);
@@ -113,8 +113,8 @@ TEST_F(CalibrateCommand, ThePatientsNextSessionsModelTheArmByIt) {
 // #20 part 4, transparency that survives a wrong model: the heavier arm (30 % heavier, its centre
 // of mass 20 % further out, friction x 1.5) in patient in charge, the paper's sweep to 6 rad/s at
 // qm 44 deg and the slow case (qm 25 deg, 1.6 rad/s), without calibration, after it, and after it
-// with the friction observer (docs/control.md). Measured: fast 0.718 / 0.350 / 0.196 N m, slow
-// 0.553 / 0.344 / 0.145 N m. The 0.15 N m target is met in the slow case only.
+// with the friction observer (docs/control.md). Measured: fast 0.718 / 0.346 / 0.199 N m, slow
+// 0.553 / 0.366 / 0.140 N m. The 0.15 N m target is met in the slow case only.
 TEST_F(CalibrateCommand, TheFrictionObserverLowersThePeakInteractionTorqueAfterCalibration) {
   ASSERT_EQ(calibrate(kHeavierArm).exit_code, 0);
   const auto peak = [&](const char* qm, const char* omega, std::vector<std::string> extra) {
@@ -138,7 +138,7 @@ TEST_F(CalibrateCommand, TheFrictionObserverLowersThePeakInteractionTorqueAfterC
 // #20 part 5, robot in charge across the joint's free range (190..280 deg), the paper's sweep to
 // 6 rad/s with qm 15 deg kept inside it. With the profile's arm: RMS 0.013 deg, peak 0.03 deg,
 // Qm within the motor's continuous 0.434 N m everywhere. With the heavier arm after its
-// calibration: RMS <= 0.04 deg, peak <= 0.41 deg from 206 to 264 deg; from 250 deg up it needs
+// calibration: RMS <= 0.04 deg, peak <= 0.42 deg from 206 to 264 deg; from 250 deg up it needs
 // more than the bundles' 600 kPa and sags at the start, which the enable ramp catches
 // (docs/control.md). The 0.51 deg once measured at q0 200 deg came from a sweep that ran into the
 // lower soft wall (185 < 190 deg).
