@@ -1,10 +1,13 @@
 #include "ui/session_controller.h"
 
 #include <QLocale>
+#include <QMetaObject>
 
 #include <utility>
 
 #include <exception>
+#include <filesystem>
+#include <string>
 
 #include "core/control/controller_config_json.h"
 #include "core/safety/fault_code.h"
@@ -114,6 +117,7 @@ SessionController::SessionController(core::PlantFactory& plants, SessionDatabase
 }
 
 SessionController::~SessionController() {
+  workers_.waitForDone();
   if (session_) {
     adapter_.attach(nullptr);
     session_->finish(core::EndReason::kStopped);
@@ -320,19 +324,44 @@ void SessionController::endSession(core::EndReason reason) {
 }
 
 void SessionController::finishCalibration(std::int64_t session_id, const char* incomplete) {
+  const std::filesystem::path path = database_.path();
+  const std::int64_t patient_id = setup_.patient_id;
+  const std::string reason = incomplete;
+  workers_.start([this, path, session_id, patient_id, reason] {
+    try {
+      core::CalibrationOutcome outcome = core::fitArmCalibration(path, session_id, reason);
+      QMetaObject::invokeMethod(
+          this,
+          [this, patient_id, o = std::move(outcome)]() mutable {
+            storeCalibration(patient_id, std::move(o));
+          },
+          Qt::QueuedConnection);
+    } catch (const std::exception& e) {
+      const QString why = QString::fromStdString(e.what());
+      QMetaObject::invokeMethod(
+          this, [this, why] { calibrationFailed(why); }, Qt::QueuedConnection);
+    }
+  });
+}
+
+void SessionController::storeCalibration(std::int64_t patient_id,
+                                         core::CalibrationOutcome outcome) {
   try {
-    const core::CalibrationOutcome outcome =
-        core::finishArmCalibration(*database_.store(), setup_.patient_id, session_id, incomplete);
-    database_.notifyChanged();
-    const QString text = calibrationText(outcome);
-    Q_EMIT notice(text, !outcome.calibration_id.has_value());
-    Q_EMIT calibrationFinished(text, outcome.calibration_id.has_value());
+    core::storeArmCalibration(*database_.store(), patient_id, outcome);
   } catch (const std::exception& e) {
-    const QString text =
-        tr("The calibration could not be identified: %1").arg(QString::fromStdString(e.what()));
-    Q_EMIT notice(text, true);
-    Q_EMIT calibrationFinished(text, false);
+    calibrationFailed(QString::fromStdString(e.what()));
+    return;
   }
+  database_.notifyChanged();
+  const QString text = calibrationText(outcome);
+  Q_EMIT notice(text, !outcome.calibration_id.has_value());
+  Q_EMIT calibrationFinished(text, outcome.calibration_id.has_value());
+}
+
+void SessionController::calibrationFailed(const QString& why) {
+  const QString text = tr("The calibration could not be identified: %1").arg(why);
+  Q_EMIT notice(text, true);
+  Q_EMIT calibrationFinished(text, false);
 }
 
 std::optional<QString> SessionController::apply(const core::ControllerConfig& requested) {

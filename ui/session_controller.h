@@ -11,6 +11,7 @@
 
 #include <QObject>
 #include <QString>
+#include <QThreadPool>
 #include <QTimer>
 
 #include <cstdint>
@@ -165,8 +166,12 @@ class SessionController : public QObject {
   void scheduleFinish();
   void finishStop();
   void endSession(core::EndReason reason);
-  /// `incomplete`: why the motion did not run to its end, "" when it did.
+  /// `incomplete`: why the motion did not run to its end, "" when it did. The record is read and
+  /// fitted on a worker (its own connection, as the review's); the result is stored and told on
+  /// the GUI thread.
   void finishCalibration(std::int64_t session_id, const char* incomplete);
+  void storeCalibration(std::int64_t patient_id, core::CalibrationOutcome outcome);
+  void calibrationFailed(const QString& why);
   std::optional<QString> refuseStart(const SessionSetup& setup);
   std::optional<QString> openSession(const SessionSetup& setup, core::SessionRequest request);
   void setPhase(SessionPhase phase);
@@ -191,6 +196,7 @@ class SessionController : public QObject {
   core::FaultCode fault_ = core::FaultCode::kNone;
   SessionPhase phase_ = SessionPhase::kIdle;
   QTimer stop_timeout_;
+  QThreadPool workers_;  // last: waited for before the members it reports to go away
 };
 
 }  // namespace hybridarm::ui

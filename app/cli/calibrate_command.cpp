@@ -64,23 +64,8 @@ RunRequest runRequestFrom(const QCommandLineParser& p) {
   RunRequest r;
   r.mode = RunMode::kRobot;
   r.patient = PatientKind::kRelaxedArm;
-  const std::string plant = p.value(QStringLiteral("plant")).toStdString();
-  const auto kind = core::parseDeviceKind(plant);
-  if (!kind) throw UsageError("--plant: '" + plant + "' is not one of sim, can-emulated, can");
-  r.plant = *kind;
-  r.realtime = p.isSet(QStringLiteral("realtime")) || r.plant == PlantKind::kCan;
-  bool ok = false;
-  r.seed = p.value(QStringLiteral("seed")).toULongLong(&ok);
-  if (!ok) throw UsageError("--seed must be a non-negative integer");
-  if (p.isSet(QStringLiteral("velocity-limit")))
-    r.velocity_limit_rad_s = numberValue(p, QStringLiteral("velocity-limit"));
-  if (p.isSet(QStringLiteral("interaction-limit")))
-    r.interaction_yield_nm = numberValue(p, QStringLiteral("interaction-limit"));
-  readPlantTruth(p, r.plant_truth);
-  if (r.plant_truth.any() && r.plant == PlantKind::kCan)
-    throw UsageError(
-        "the simulated arm's options are for simulated devices: --plant can has the "
-        "patient's own arm");
+  readDeviceOptions(p, r);
+  r.realtime = r.realtime || r.plant == PlantKind::kCan;  // the real device runs on the wall clock
   return r;
 }
 

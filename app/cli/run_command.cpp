@@ -125,8 +125,6 @@ void readNumbers(const QCommandLineParser& p, RunRequest& r) {
   number("pa", r.pa_kpa, false);
   number("pb", r.pb_kpa, false);
   number("cocontraction", r.cocontraction_kpa, false);
-  number("velocity-limit", r.velocity_limit_rad_s, false);
-  number("interaction-limit", r.interaction_yield_nm, false);
   number("patient-lag", r.patient_lag_s, false);
   number("patient-weakness", r.patient_weakness, false);
   number("spasm-at", r.spasm_start_s, false);
@@ -137,7 +135,7 @@ void readNumbers(const QCommandLineParser& p, RunRequest& r) {
 RunRequest requestFrom(const QCommandLineParser& p) {
   RunRequest r;
   r.mode = choice<RunMode>(p, "mode", parseRunMode, "passive, patient, robot, assist");
-  r.plant = choice<PlantKind>(p, "plant", core::parseDeviceKind, "sim, can-emulated, can");
+  readDeviceOptions(p, r);
   if (p.isSet(QStringLiteral("can-log"))) {
     if (r.plant == PlantKind::kSimulated)
       throw UsageError("--can-log needs --plant can-emulated or can");
@@ -147,11 +145,6 @@ RunRequest requestFrom(const QCommandLineParser& p) {
   r.duration_s = requireNumber(p, QStringLiteral("duration"));
   if (!(r.duration_s > 0.0) || r.duration_s > 24.0 * 3600.0)
     throw UsageError("--duration must lie in (0, 86400] s");
-  const QString seed = p.value(QStringLiteral("seed"));
-  bool ok = false;
-  r.seed = seed.toULongLong(&ok);
-  if (!ok) throw UsageError("--seed: '" + seed.toStdString() + "' is not a non-negative integer");
-  r.realtime = p.isSet(QStringLiteral("realtime"));
   r.use_patient_calibration = !p.isSet(QStringLiteral("without-calibration"));
   if (p.isSet(QStringLiteral("patient"))) {
     r.patient =
@@ -169,13 +162,6 @@ RunRequest requestFrom(const QCommandLineParser& p) {
     r.observe_friction = v == QLatin1String("on");
   }
   readNumbers(p, r);
-  readPlantTruth(p, r.plant_truth);
-  if (r.plant_truth.any() && r.plant == PlantKind::kCan) {
-    throw UsageError(
-        "--arm-mass-kg, --arm-com-m, --arm-inertia and the friction options set the "
-        "simulated plant's truth: the real exoskeleton (--plant can) has the "
-        "patient's own");
-  }
   return r;
 }
 

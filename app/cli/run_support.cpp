@@ -88,4 +88,27 @@ CliRecording openRecording(const QString& db, const QString& patient_code) {
   return r;
 }
 
+void readDeviceOptions(const QCommandLineParser& p, RunRequest& r) {
+  const std::string plant = p.value(QStringLiteral("plant")).toStdString();
+  const auto kind = core::parseDeviceKind(plant);
+  if (!kind) throw UsageError("--plant: '" + plant + "' is not one of sim, can-emulated, can");
+  r.plant = *kind;
+  r.realtime = p.isSet(QStringLiteral("realtime"));
+  const QString seed = p.value(QStringLiteral("seed"));
+  bool ok = false;
+  r.seed = seed.toULongLong(&ok);
+  if (!ok) throw UsageError("--seed: '" + seed.toStdString() + "' is not a non-negative integer");
+  if (p.isSet(QStringLiteral("velocity-limit")))
+    r.velocity_limit_rad_s = numberValue(p, QStringLiteral("velocity-limit"));
+  if (p.isSet(QStringLiteral("interaction-limit")))
+    r.interaction_yield_nm = numberValue(p, QStringLiteral("interaction-limit"));
+  readPlantTruth(p, r.plant_truth);
+  if (r.plant_truth.any() && r.plant == PlantKind::kCan) {
+    throw UsageError(
+        "--arm-mass-kg, --arm-com-m, --arm-inertia and the friction options set the "
+        "simulated plant's truth: the real exoskeleton (--plant can) has the "
+        "patient's own");
+  }
+}
+
 }  // namespace hybridarm::app

@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "app/session/run_request.h"
 #include "core/session/session_request.h"
 #include "core/store/session_store.h"
 
@@ -45,6 +46,11 @@ void addOption(QCommandLineParser& p, const char* name, const char* help,
 /// --viscous-friction.
 void addPlantTruthOptions(QCommandLineParser& p);
 void readPlantTruth(const QCommandLineParser& p, core::PlantTruth& t);
+
+/// What `run` and `calibrate` read alike: --plant, --realtime, --seed, the session's limits
+/// (--velocity-limit, --interaction-limit) and the simulated plant's truth, which the real
+/// exoskeleton refuses. Throws UsageError with the option's name.
+void readDeviceOptions(const QCommandLineParser& p, RunRequest& r);
 
 /// The database side of a recorded run: opens (or creates) the store, closes sessions a crash
 /// left open, finds or creates the patient.

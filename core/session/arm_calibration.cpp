@@ -129,12 +129,11 @@ SessionRequest calibrationSessionRequest(SessionRequest base, const CalibrationR
   return base;
 }
 
-CalibrationOutcome finishArmCalibration(SessionStore& store, std::int64_t patient_id,
-                                        std::int64_t session_id,
-                                        std::string_view motion_incomplete_reason) {
+CalibrationOutcome fitArmCalibration(const std::filesystem::path& db_path, std::int64_t session_id,
+                                     std::string_view motion_incomplete_reason) {
   CalibrationOutcome r;
   r.session_id = session_id;
-  const auto review = SessionReview::open(store.path());
+  const auto review = SessionReview::open(db_path);
   const RecordedMotion motion = loadRecordedMotion(*review, session_id);
   r.joint = motion.profile.drivenJoint();
   r.gravity_m_s2 = motion.profile.gravity_m_s2;
@@ -142,15 +141,26 @@ CalibrationOutcome finishArmCalibration(SessionStore& store, std::int64_t patien
   if (!motion_incomplete_reason.empty())
     r.identified.refusal = std::string(motion_incomplete_reason);
   r.report = identifiedLoadJson(r.identified, r.joint, r.gravity_m_s2);
-  if (r.identified.accepted()) {
-    ArmCalibration c;
-    c.patient_id = patient_id;
-    c.session_id = session_id;
-    c.created_unix_ns = unixNowNs();
-    c.model = armModelOf(r.identified);
-    c.result_json = r.report.dump();
-    r.calibration_id = store.saveArmCalibration(c);
-  }
+  return r;
+}
+
+void storeArmCalibration(SessionStore& store, std::int64_t patient_id,
+                         CalibrationOutcome& outcome) {
+  if (!outcome.identified.accepted()) return;
+  ArmCalibration c;
+  c.patient_id = patient_id;
+  c.session_id = outcome.session_id;
+  c.created_unix_ns = unixNowNs();
+  c.model = armModelOf(outcome.identified);
+  c.result_json = outcome.report.dump();
+  outcome.calibration_id = store.saveArmCalibration(c);
+}
+
+CalibrationOutcome finishArmCalibration(SessionStore& store, std::int64_t patient_id,
+                                        std::int64_t session_id,
+                                        std::string_view motion_incomplete_reason) {
+  CalibrationOutcome r = fitArmCalibration(store.path(), session_id, motion_incomplete_reason);
+  storeArmCalibration(store, patient_id, r);
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string_view>
 
@@ -71,6 +72,16 @@ struct CalibrationOutcome {
   JointProfile joint{};   ///< the recorded profile's driven joint, the fit's reference
   double gravity_m_s2 = 0.0;
 };
+
+/// The fit of the closed calibration session `session_id`, read through a connection of its own
+/// to the database at `db_path`: safe on a worker thread while the store is in use elsewhere.
+/// A `motion_incomplete_reason` refuses the fit with it. Throws StoreError.
+[[nodiscard]] CalibrationOutcome fitArmCalibration(const std::filesystem::path& db_path,
+                                                   std::int64_t session_id,
+                                                   std::string_view motion_incomplete_reason);
+/// Stores an accepted fit for patient `patient_id` and sets outcome.calibration_id; a refused
+/// one stores nothing. Throws StoreError.
+void storeArmCalibration(SessionStore& store, std::int64_t patient_id, CalibrationOutcome& outcome);
 
 /// After the calibration's session `session_id` of patient `patient_id` has closed: identifies
 /// the load from its record in `store`'s database and, when the fit is accepted and the motion
