@@ -74,6 +74,18 @@ bool applicationWouldQuit() {
   return std::none_of(windows.begin(), windows.end(), [](QWidget* w) { return w->isVisible(); });
 }
 
+/// Shows `w`, saves its picture as test-artifacts/NAME (for a look at what the user sees), hides
+/// it.
+bool showAndSave(QWidget& w, const char* name) {
+  w.show();
+  if (!QTest::qWaitForWindowExposed(&w)) return false;
+  const QString artifacts = QStringLiteral(HYBRIDARM_TEST_ARTIFACTS);
+  const bool saved = QDir().mkpath(artifacts) &&
+                     w.grab().save(artifacts + QLatin1Char('/') + QString::fromLatin1(name));
+  w.hide();
+  return saved;
+}
+
 }  // namespace
 
 class MainWindowTest : public QObject {
@@ -246,12 +258,7 @@ void MainWindowTest::theSimulatedArmIsTheDialogsAndTheRecordKeepsIt() {
   QVERIFY(!dialog.truth().any());
   dialog.massBox()->setValue(4.5);
   dialog.frictionBox()->setValue(1.5);
-  dialog.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&dialog));
-  const QString artifacts = QStringLiteral(HYBRIDARM_TEST_ARTIFACTS);
-  QVERIFY(QDir().mkpath(artifacts));
-  QVERIFY(dialog.grab().save(artifacts + QStringLiteral("/simulated-arm-dialog.png")));
-  dialog.hide();
+  QVERIFY(showAndSave(dialog, "simulated-arm-dialog.png"));
   const core::PlantTruth truth = dialog.truth();
   QVERIFY(truth.arm_mass_kg && *truth.arm_mass_kg == 4.5);
   QVERIFY(!truth.arm_com_m);
@@ -292,12 +299,7 @@ void MainWindowTest::theSessionsLimitsAreTheDialogsAndTheRecordKeepsThem() {
   QVERIFY(!dialog.overrides().velocity_limit_rad_s && !dialog.overrides().interaction_yield_nm);
   dialog.velocityBox()->setValue(150.0);
   dialog.interactionBox()->setValue(4.0);
-  dialog.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&dialog));
-  const QString artifacts = QStringLiteral(HYBRIDARM_TEST_ARTIFACTS);
-  QVERIFY(QDir().mkpath(artifacts));
-  QVERIFY(dialog.grab().save(artifacts + QStringLiteral("/session-limits-dialog.png")));
-  dialog.hide();
+  QVERIFY(showAndSave(dialog, "session-limits-dialog.png"));
   const core::SafetyOverrides limits = dialog.overrides();
   QVERIFY(!c.setSessionLimits(limits).has_value());
   const double limit_rad_s = 150.0 * 3.14159265358979323846 / 180.0;
@@ -340,12 +342,7 @@ void MainWindowTest::aCalibratedPatientsSessionRunsWithHalfTheArmSupported() {
   QVERIFY2(dialog.problem().contains(QStringLiteral("spans 10.0 deg")),
            qPrintable(dialog.problem()));
   dialog.upperBox()->setValue(260.0);
-  dialog.show();
-  QVERIFY(QTest::qWaitForWindowExposed(&dialog));
-  const QString artifacts = QStringLiteral(HYBRIDARM_TEST_ARTIFACTS);
-  QVERIFY(QDir().mkpath(artifacts));
-  QVERIFY(dialog.grab().save(artifacts + QStringLiteral("/calibration-dialog.png")));
-  dialog.hide();
+  QVERIFY(showAndSave(dialog, "calibration-dialog.png"));
 
   core::PlantTruth heavy;
   heavy.arm_mass_kg = 4.514;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/model/units.h"
@@ -43,6 +44,20 @@ class HybridControllerTest : public ::testing::Test {
       s.motor_torque_actual_nm = cmd.motor_torque_nm;
     }
     return out;
+  }
+  /// Runs n cycles at a fixed measurement: the largest change of Q = Qp + Qe from one cycle to the
+  /// next, starting from `prev`, which is left at the last cycle's outputs.
+  static double worstTorqueStep(HybridController& c, const JointSensors& s,
+                                JointControllerOutputs& prev, int n) {
+    double worst = 0.0;
+    JointCommand cmd;
+    JointControllerOutputs out;
+    for (int i = 0; i < n; ++i) {
+      c.update(s, cmd, out);
+      worst = std::max(worst, std::abs((out.qe_nm + out.qp_nm) - (prev.qe_nm + prev.qp_nm)));
+      prev = out;
+    }
+    return worst;
   }
   /// Runs n cycles at a fixed measurement and returns the last outputs.
   JointControllerOutputs run(HybridController& c, const JointSensors& s, int n,
@@ -108,15 +123,8 @@ TEST_F(HybridControllerTest, ParameterChangeBlendsWithoutATorqueStep) {
   ControllerConfig soft = robotHold(245.0);
   soft.stiffness_nm_per_rad = 20.0;
   ASSERT_TRUE(c.configure(soft));
-  double worst_step = 0.0;
-  JointCommand cmd;
-  JointControllerOutputs out;
-  for (int i = 0; i < 1000; ++i) {
-    c.update(s, cmd, out);
-    worst_step =
-        std::max(worst_step, std::abs((out.qe_nm + out.qp_nm) - (prev.qe_nm + prev.qp_nm)));
-    prev = out;
-  }
+  const double worst_step = worstTorqueStep(c, s, prev, 1000);
+  const JointControllerOutputs& out = prev;
   EXPECT_LT(worst_step, 180.0 * degToRad(10.0) / 500.0 * 1.05);
   // After the blend the new stiffness is fully in force: Q = Qg(245 deg) + 20 * 10 deg, the
   // feed-forward being evaluated on the reference in robot-in-charge mode.
@@ -211,15 +219,8 @@ TEST_F(HybridControllerTest, ArmWeightSupportCarriesItsShareOfTheArmsWeightWitho
   auto prev = run(h, s, 500);
   c.arm_support = 0.5;
   ASSERT_TRUE(h.configure(c));
-  double worst_step = 0.0;
-  JointCommand cmd;
-  JointControllerOutputs out;
-  for (int i = 0; i < 1000; ++i) {
-    h.update(s, cmd, out);
-    worst_step =
-        std::max(worst_step, std::abs((out.qe_nm + out.qp_nm) - (prev.qe_nm + prev.qp_nm)));
-    prev = out;
-  }
+  const double worst_step = worstTorqueStep(h, s, prev, 1000);
+  const JointControllerOutputs& out = prev;
   // Half the arm's 7.8 N m over the 0.5 s blend: no cycle steps more than its 1/500th.
   EXPECT_LT(worst_step, 0.5 * (with_arm - exo) / 500.0 * 1.05);
   EXPECT_NEAR(out.qe_nm + out.qp_nm, exo + 0.5 * (with_arm - exo), 1e-6);
