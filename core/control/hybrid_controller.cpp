@@ -134,6 +134,9 @@ bool HybridController::tracking() const noexcept {
 
 void HybridController::restartTrajectory(double from_q_rad) noexcept {
   trajectory_t_s_ = 0.0;
+  // A plan that starts where the joint is has no sag to give back (a resume, a new motion).
+  catch_offset_rad_ = 0.0;
+  releasing_ = false;
   const double start = evaluateTrajectory(config_.trajectory, 0.0).q_rad;
   approaching_ = std::abs(start - from_q_rad) > kApproachThresholdRad;
   if (approaching_)

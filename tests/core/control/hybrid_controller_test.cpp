@@ -326,6 +326,26 @@ TEST_F(HybridControllerTest, TheEnableRampCatchesASaggingArmAndThenGivesTheSagBa
   const auto back = run(h, s, 1500);
   EXPECT_NEAR(radToDeg(back.target_q_rad), 235.0, 1e-9);
   EXPECT_NE(back.phase, static_cast<std::uint32_t>(ControllerPhase::kEngaging));
+
+  // Yielded while the ramp caught the arm, and resumed later 3 deg lower: the plan restarts where
+  // the joint is, with no stale sag added on top of it.
+  HybridController y(j2_, 9.81, kT, robotHold(235.0));
+  JointSensors low = at(235.0);
+  y.start(low);
+  for (int i = 1; i <= 100; ++i) {
+    low.q_rad = degToRad(235.0) - sag_rad_s * kT * i;
+    y.update(low, cmd, out);
+  }
+  y.yieldToPatient();
+  low = at(232.0);
+  run(y, low, 500);
+  y.resume(low.q_rad);
+  double lowest_target_deg = 360.0;
+  for (int i = 0; i < 300; ++i) {  // the approach from 232 deg back up to the plan's 235 deg
+    y.update(low, cmd, out);
+    lowest_target_deg = std::min(lowest_target_deg, radToDeg(out.target_q_rad));
+  }
+  EXPECT_NEAR(lowest_target_deg, 232.0, 0.01);
 }
 
 TEST_F(HybridControllerTest, InvalidConfigurationIsRefusedWithTheReason) {
