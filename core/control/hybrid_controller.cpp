@@ -82,8 +82,7 @@ void HybridController::observeMotor(const JointSensors& measured) noexcept {
 }
 
 JointKinematics HybridController::patientKinematics(const JointEstimate& est) const noexcept {
-  if (!config_.observe_friction || !motor_observed_)
-    return {est.q_rad, est.qd_rad_s, est.qdd_rad_s2};
+  if (!observing()) return {est.q_rad, est.qd_rad_s, est.qdd_rad_s2};
   const JointEstimate& m = motor_estimator_.estimate();
   return {est.q_rad, m.qd_rad_s, m.qdd_rad_s2};
 }
@@ -108,7 +107,6 @@ void HybridController::start(const JointSensors& measured) noexcept {
   ramp_ = 0.0;
   catch_offset_rad_ = 0.0;
   releasing_ = false;
-  released_ = false;
   adapted_nm_ = 0.0;
   last_q_nm_ = 0.0;
   last_qe_nm_ = 0.0;
@@ -254,7 +252,6 @@ HybridController::Reference HybridController::caught(const Reference& planned,
 }
 
 void HybridController::release() noexcept {
-  released_ = true;
   releasing_ = std::abs(catch_offset_rad_) > kApproachThresholdRad;
   release_t_s_ = 0.0;
   if (releasing_)
@@ -276,8 +273,7 @@ HybridController::FeedForwardPoint HybridController::feedForwardPoint(
 }
 
 double HybridController::patientFrictionBand() const noexcept {
-  return config_.observe_friction && motor_observed_ ? tuning_.observed_friction_band_rad_s
-                                                     : tuning_.friction_band_rad_s;
+  return observing() ? tuning_.observed_friction_band_rad_s : tuning_.friction_band_rad_s;
 }
 
 ControllerPhase HybridController::phaseAt(const Reference& ref) const noexcept {
@@ -316,8 +312,9 @@ void HybridController::update(const JointSensors& measured, JointCommand& comman
                         .torque_nm;  // (1)-(3) on the measurements
   // (5) Qe = Q - Qp. The enable ramp scales the motor's share only: at the first cycle the drives
   // together still give the Qp the joint had while disabled, so enabling is bumpless.
+  const bool ramping = ramp_ < 1.0;
   ramp_ = std::min(1.0, ramp_ + period_s_ / tuning_.enable_ramp_s);
-  if (tracks && ramp_ >= 1.0 && !released_) release();
+  if (tracks && ramping && ramp_ >= 1.0) release();  // the cycle the ramp completes
   const double qe = ramp_ * (q_cmd - qp);
   const double c =
       efficiencyFunction(powerFlowDirection(qe, k_est.qd_rad_s), dt.gearhead_efficiency);

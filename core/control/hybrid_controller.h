@@ -80,6 +80,10 @@ class HybridController {
   /// observer the motor encoder's velocity and acceleration.
   [[nodiscard]] JointKinematics patientKinematics(const JointEstimate& est) const noexcept;
   void observeMotor(const JointSensors& measured) noexcept;
+  /// The friction observer is on and follows the drive's position.
+  [[nodiscard]] bool observing() const noexcept {
+    return config_.observe_friction && motor_observed_;
+  }
   /// Where the feed-forward is evaluated, and the band of sign(q') there.
   struct FeedForwardPoint {
     JointKinematics k;
@@ -128,7 +132,6 @@ class HybridController {
   TrajectorySpec release_;         // the offset's minimum-jerk return to the plan
   double release_t_s_ = 0.0;
   bool releasing_ = false;
-  bool released_ = false;
   double trajectory_t_s_ = 0.0;
 
   bool rebase_pending_ = false;
