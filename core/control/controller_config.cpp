@@ -87,6 +87,11 @@ std::optional<std::string> checkControllerConfig(const ControllerConfig& c,
     return e;
   if (c.load_adaptation_s > 0.0 && c.mode != ControlMode::kRobotInCharge)
     return std::string("the load adaptation is the calibration's, robot in charge only");
+  if (c.observe_friction && c.mode == ControlMode::kRobotInCharge) {
+    return std::string(
+        "the friction observer is for where the patient leads (patient in charge, assist); robot "
+        "in charge leads on its reference");
+  }
   if (auto e = outside("resistive viscosity", c.resist.viscous_nms_per_rad, 0.0, 20.0, "N m s/rad"))
     return e;
   if (auto e = outside("resistive torque", c.resist.constant_nm, 0.0, 10.0, "N m")) return e;

@@ -188,6 +188,13 @@ TEST(RunCommand, BadArgumentsAreUsageErrors) {
       runProcess({HYBRIDARM_CLI, "run", "--mode", "patient", "--kd", "50", "--duration", "1"});
   EXPECT_EQ(kd.exit_code, 2);
   EXPECT_NE(kd.err.find("stiffness Kd = 50"), std::string::npos) << kd.err;
+  // The GUI offers the friction observer only where the patient leads; the CLI refuses it alike.
+  const auto observer = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--qm", "10",
+                                    "--duration", "1", "--friction-observer", "on"});
+  EXPECT_EQ(observer.exit_code, 2);
+  EXPECT_NE(observer.err.find("the friction observer is for where the patient leads"),
+            std::string::npos)
+      << observer.err;
 }
 
 // #20: the simulated arm and friction are the plant's own, refused by name when out of range and

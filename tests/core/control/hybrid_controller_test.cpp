@@ -289,17 +289,14 @@ TEST_F(HybridControllerTest, TheFrictionObserverReadsACreepingMotionFromTheMotor
   // A drive that does not report its position leaves the joint encoder's estimate in force.
   EXPECT_DOUBLE_EQ(without_position.qe_nm + without_position.qp_nm,
                    joint_only.qe_nm + joint_only.qp_nm);
-  // Robot in charge leads on its reference: the observer changes nothing there.
+  // Robot in charge leads on its reference: the observer is refused there, for the GUI and the
+  // CLI alike (checkControllerConfig, which both run).
   ControllerConfig robot = robotHold(235.0);
-  JointSensors s = at(235.0);
-  s.motor_position_valid = true;
-  const auto robot_torque = [&](bool observe) {
-    robot.observe_friction = observe;
-    HybridController h(j2_, 9.81, kT, robot);
-    h.start(s);
-    return runDelivering(h, s, 300).qm_nm;
-  };
-  EXPECT_DOUBLE_EQ(robot_torque(true), robot_torque(false));
+  robot.observe_friction = true;
+  const auto why = checkControllerConfig(robot, j2_);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("friction observer"), std::string::npos) << *why;
+  EXPECT_THROW(HybridController(j2_, 9.81, kT, robot), std::invalid_argument);
 }
 
 // #20 part 5: an arm the bundles cannot balance sags while the torque ramps in after an enable.
