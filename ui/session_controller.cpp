@@ -173,6 +173,11 @@ std::optional<QString> SessionController::setSessionLimits(const core::SafetyOve
 
 std::optional<QString> SessionController::refuseStart(const SessionSetup& setup) {
   if (session_) return refuse(tr("A session is already running. Stop it before starting another."));
+  if (fitting_) {
+    return refuse(
+        tr("The arm calibration is still being fitted. Start when its result is shown, "
+           "so that the session uses it."));
+  }
   if (!database_.available()) {
     return refuse(tr("Sessions cannot be recorded, so none can start: %1").arg(database_.error()));
   }
@@ -299,6 +304,7 @@ void SessionController::endSession(core::EndReason reason) {
   if (!session_) return;
   stop_timeout_.stop();
   const bool calibration = std::exchange(calibrating_, false);
+  fitting_ = calibration;  // from here until its result is told: no start on the old arm model
   const char* incomplete =
       faulted_ ? "the supervisor stopped the calibration motion (see the session's events)"
       : reason == core::EndReason::kCompleted
@@ -337,9 +343,10 @@ void SessionController::finishCalibration(std::int64_t session_id, const char* i
           },
           Qt::QueuedConnection);
     } catch (const std::exception& e) {
-      const QString why = QString::fromStdString(e.what());
+      const QString text =
+          tr("The calibration could not be identified: %1").arg(QString::fromStdString(e.what()));
       QMetaObject::invokeMethod(
-          this, [this, why] { calibrationFailed(why); }, Qt::QueuedConnection);
+          this, [this, text] { calibrationFailed(text); }, Qt::QueuedConnection);
     }
   });
 }
@@ -349,17 +356,19 @@ void SessionController::storeCalibration(std::int64_t patient_id,
   try {
     core::storeArmCalibration(*database_.store(), patient_id, outcome);
   } catch (const std::exception& e) {
-    calibrationFailed(QString::fromStdString(e.what()));
+    calibrationFailed(tr("The calibration's result could not be stored: %1")
+                          .arg(QString::fromStdString(e.what())));
     return;
   }
+  fitting_ = false;
   database_.notifyChanged();
   const QString text = calibrationText(outcome);
   Q_EMIT notice(text, !outcome.calibration_id.has_value());
   Q_EMIT calibrationFinished(text, outcome.calibration_id.has_value());
 }
 
-void SessionController::calibrationFailed(const QString& why) {
-  const QString text = tr("The calibration could not be identified: %1").arg(why);
+void SessionController::calibrationFailed(const QString& text) {
+  fitting_ = false;
   Q_EMIT notice(text, true);
   Q_EMIT calibrationFinished(text, false);
 }

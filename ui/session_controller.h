@@ -107,6 +107,9 @@ class SessionController : public QObject {
   std::optional<QString> startCalibration(const SessionSetup& setup,
                                           const core::CalibrationRange& range);
   [[nodiscard]] bool calibrating() const noexcept { return calibrating_; }
+  /// A calibration's motion has ended and its fit is not yet stored (about a second): no session
+  /// starts meanwhile, or it would run on the patient's previous arm model.
+  [[nodiscard]] bool fittingCalibration() const noexcept { return fitting_; }
   /// Drives again after a reset, in the same session.
   std::optional<QString> resume();
   /// Ends the session: motor torque ramps to zero first (at most stop_timeout_ms), then the loop
@@ -171,7 +174,8 @@ class SessionController : public QObject {
   /// the GUI thread.
   void finishCalibration(std::int64_t session_id, const char* incomplete);
   void storeCalibration(std::int64_t patient_id, core::CalibrationOutcome outcome);
-  void calibrationFailed(const QString& why);
+  /// Tells that the calibration stored nothing: `text` says why, in the therapist's words.
+  void calibrationFailed(const QString& text);
   std::optional<QString> refuseStart(const SessionSetup& setup);
   std::optional<QString> openSession(const SessionSetup& setup, core::SessionRequest request);
   void setPhase(SessionPhase phase);
@@ -193,6 +197,7 @@ class SessionController : public QObject {
   bool stopping_ = false;
   bool faulted_ = false;      // the session saw a fault that was not reset
   bool calibrating_ = false;  // the session is an arm calibration (startCalibration)
+  bool fitting_ = false;  // its motion has ended and its fit is not yet told (fittingCalibration)
   core::FaultCode fault_ = core::FaultCode::kNone;
   SessionPhase phase_ = SessionPhase::kIdle;
   QTimer stop_timeout_;

@@ -358,6 +358,14 @@ void MainWindowTest::aCalibratedPatientsSessionRunsWithHalfTheArmSupported() {
   bar->selectPatient(QStringLiteral("P-CAL"));
   bar->setTherapist(QStringLiteral("Therapist"));
   QSignalSpy finished(&c, &SessionController::calibrationFinished);
+  // A start the moment the motion ends (the fit is still running) is refused, so that no session
+  // runs on the arm model the calibration is about to replace.
+  std::optional<QString> early_start;
+  bool fitting_when_ended = false;
+  const auto ended = connect(&c, &SessionController::sessionEnded, this, [&] {
+    fitting_when_ended = c.fittingCalibration();
+    early_start = w.startFromPanels();
+  });
   const auto why = w.startCalibration(dialog.range());
   QVERIFY2(!why.has_value(), qPrintable(why.value_or(QString())));
   QVERIFY(c.calibrating());
@@ -367,6 +375,11 @@ void MainWindowTest::aCalibratedPatientsSessionRunsWithHalfTheArmSupported() {
   QVERIFY2(finished.at(0).at(1).toBool(), qPrintable(text));
   QVERIFY2(text.contains(QStringLiteral("Stored as calibration")), qPrintable(text));
   QVERIFY(!c.sessionOpen());
+  disconnect(ended);
+  QVERIFY(fitting_when_ended);
+  QVERIFY(early_start.has_value());
+  QVERIFY2(early_start->contains(QStringLiteral("still being fitted")), qPrintable(*early_start));
+  QVERIFY(!c.fittingCalibration());
 
   // The patient's next session: patient in charge, half the (calibrated) arm's weight carried.
   ParametersPanel* params = w.therapyPage()->parametersPanel();
