@@ -14,28 +14,30 @@ struct Envelope {
   double a, da, dda;
 };
 
-/// The fade-in envelope a(t) = qm smoothstep(t / T).
+/// s(x) = 10x^3 - 15x^4 + 6x^5 and its first two derivatives in x: from 0 at x = 0 to 1 at x = 1,
+/// both derivatives zero at both ends (the minimum-jerk profile).
+Envelope smootherStep(double x) {
+  const double x2 = x * x;
+  return {x2 * x * (10.0 - 15.0 * x + 6.0 * x2), 30.0 * x2 * (1.0 - x) * (1.0 - x),
+          60.0 * x * (1.0 - x) * (1.0 - 2.0 * x)};
+}
+
+/// The fade-in envelope a(t) = qm s(t / T): it joins the plain motion with a' = a'' = 0.
 Envelope envelope(const TrajectorySpec& s, double t) {
   if (s.fade_in_s <= 0.0 || t >= s.fade_in_s) return {s.qm_rad, 0.0, 0.0};
   const double big_t = s.fade_in_s;
-  const double x = t / big_t;
-  return {s.qm_rad * x * x * (3.0 - 2.0 * x), s.qm_rad * 6.0 * x * (1.0 - x) / big_t,
-          s.qm_rad * 6.0 * (1.0 - 2.0 * x) / (big_t * big_t)};
+  const Envelope e = smootherStep(t / big_t);
+  return {s.qm_rad * e.a, s.qm_rad * e.da / big_t, s.qm_rad * e.dda / (big_t * big_t)};
 }
 
 /// The fade-out envelope after the motion's end, tau = t - duration in [0, fade_out_s):
-/// a = a_end (1 - (10x^3 - 15x^4 + 6x^5)), x = tau / T, a_end the amplitude at the end (qm once
-/// faded in). It leaves the plain motion with a' = a'' = 0 and reaches 0 the same way, at
-/// whatever phase the motion ends.
+/// a = a_end (1 - s(tau / T)), a_end the amplitude at the end (qm once faded in). It leaves the
+/// plain motion with a' = a'' = 0 and reaches 0 the same way, at whatever phase the motion ends.
 Envelope fadeOut(const TrajectorySpec& s, double tau) {
   const double a_end = envelope(s, s.duration_s).a;
   const double big_t = s.fade_out_s;
-  const double x = tau / big_t;
-  const double x2 = x * x;
-  const double x3 = x2 * x;
-  return {a_end * (1.0 - x3 * (10.0 - 15.0 * x + 6.0 * x2)),
-          -a_end * 30.0 * x2 * (1.0 - x) * (1.0 - x) / big_t,
-          -a_end * 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / (big_t * big_t)};
+  const Envelope e = smootherStep(tau / big_t);
+  return {a_end * (1.0 - e.a), -a_end * e.da / big_t, -a_end * e.dda / (big_t * big_t)};
 }
 
 /// q0 + a sin(phi) with phi' = w, phi'' = dw and the envelope e: product rule, exact.
@@ -80,13 +82,9 @@ TrajectorySample sweep(const TrajectorySpec& s, double t) {
 TrajectorySample minimumJerk(const TrajectorySpec& s, double t) {
   if (t >= s.duration_s) return holdAt(s.q_to_rad);
   const double big_t = s.duration_s;
-  const double x = std::max(0.0, t) / big_t;
   const double dq = s.q_to_rad - s.q_from_rad;
-  const double x2 = x * x;
-  const double x3 = x2 * x;
-  return {s.q_from_rad + dq * (10.0 * x3 - 15.0 * x3 * x + 6.0 * x3 * x2),
-          dq * (30.0 * x2 - 60.0 * x3 + 30.0 * x3 * x) / big_t,
-          dq * (60.0 * x - 180.0 * x2 + 120.0 * x3) / (big_t * big_t), false};
+  const Envelope e = smootherStep(std::max(0.0, t) / big_t);
+  return {s.q_from_rad + dq * e.a, dq * e.da / big_t, dq * e.dda / (big_t * big_t), false};
 }
 
 }  // namespace

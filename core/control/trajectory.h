@@ -23,8 +23,10 @@ struct TrajectorySpec {
   double duration_s = 5.0;         ///< harmonic/sweep length, min-jerk move time
   double q_from_rad = 0.0;         ///< hold position, min-jerk start
   double q_to_rad = 0.0;           ///< min-jerk end
-  /// Harmonic/sweep: the amplitude rises from 0 to qm over this time with a smoothstep
-  /// 3s^2 - 2s^3, so the motion starts at rest instead of with q' = qm w0 (0: no fade, as (6)).
+  /// Harmonic/sweep: the amplitude rises from 0 to qm over this time with 10s^3 - 15s^4 + 6s^5,
+  /// whose first two derivatives vanish at both ends, so the motion starts at rest instead of
+  /// with q' = qm w0 and joins the plain motion with a continuous acceleration (0: no fade, as
+  /// (6)).
   double fade_in_s = 0.0;
   /// Harmonic/sweep: after duration_s the motion goes on at its final frequency while the
   /// amplitude falls from qm to 0 over this time (1 - (10s^3 - 15s^4 + 6s^5), whose first two

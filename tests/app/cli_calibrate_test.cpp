@@ -113,8 +113,8 @@ TEST_F(CalibrateCommand, ThePatientsNextSessionsModelTheArmByIt) {
 // #20 part 4, transparency that survives a wrong model: the heavier arm (30 % heavier, its centre
 // of mass 20 % further out, friction x 1.5) in patient in charge, the paper's sweep to 6 rad/s at
 // qm 44 deg and the slow case (qm 25 deg, 1.6 rad/s), without calibration, after it, and after it
-// with the friction observer (docs/control.md). Measured: fast 0.718 / 0.346 / 0.199 N m, slow
-// 0.553 / 0.366 / 0.140 N m. The 0.15 N m target is met in the slow case only.
+// with the friction observer (docs/control.md). Measured: fast 0.718 / 0.357 / 0.148 N m, slow
+// 0.553 / 0.424 / 0.089 N m: the 0.15 N m target is met in both.
 TEST_F(CalibrateCommand, TheFrictionObserverLowersThePeakInteractionTorqueAfterCalibration) {
   ASSERT_EQ(calibrate(kHeavierArm).exit_code, 0);
   const auto peak = [&](const char* qm, const char* omega, std::vector<std::string> extra) {
@@ -125,13 +125,13 @@ TEST_F(CalibrateCommand, TheFrictionObserverLowersThePeakInteractionTorqueAfterC
     EXPECT_EQ(j["faults"].get<int>(), 0) << j.dump(2);
     return j["peak_qh_free_nm"].get<double>();
   };
-  for (const auto& [qm, omega, target] : {std::tuple{"44", "6", 0.22}, {"25", "3.6364", 0.15}}) {
+  for (const auto& [qm, omega] : {std::tuple{"44", "6"}, {"25", "3.6364"}}) {
     const double without = peak(qm, omega, {"--without-calibration"});
     const double calibrated = peak(qm, omega, {});
     const double observed = peak(qm, omega, {"--friction-observer", "on"});
     EXPECT_LT(calibrated, 0.7 * without) << qm << " deg: " << calibrated << " / " << without;
     EXPECT_LT(observed, 0.7 * calibrated) << qm << " deg: " << observed << " / " << calibrated;
-    EXPECT_LE(observed, target) << qm << " deg";
+    EXPECT_LE(observed, 0.15) << qm << " deg";
   }
 }
 

@@ -53,6 +53,15 @@ TEST(Trajectory, FadedSweepStartsAtRestWithExactDerivatives) {
   EXPECT_DOUBLE_EQ(start.qd_rad_s, 0.0);
   EXPECT_DOUBLE_EQ(start.qdd_rad_s2, 0.0);
   expectConsistentDerivatives(s, 5.0);
+  // Where the fade ends, position, velocity and acceleration are continuous (#20). The
+  // smoothstep 3s^2 - 2s^3 once used here left a step of 6 qm sin(phi) / T^2 in the
+  // acceleration, 4.2 rad/s^2 in this sweep and 4.6 in the paper's qm = 44 deg one: a jolt that a
+  // human's motion does not have, and the largest interaction torque of a transparent session.
+  const auto a = evaluateTrajectory(s, 1.0 - 1e-9);
+  const auto b = evaluateTrajectory(s, 1.0);
+  EXPECT_NEAR(a.q_rad, b.q_rad, 1e-8);
+  EXPECT_NEAR(a.qd_rad_s, b.qd_rad_s, 1e-7);
+  EXPECT_NEAR(a.qdd_rad_s2, b.qdd_rad_s2, 1e-6);
   // After the fade the motion is the plain sweep.
   TrajectorySpec plain = s;
   plain.fade_in_s = 0.0;
