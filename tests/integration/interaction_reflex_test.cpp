@@ -84,7 +84,7 @@ TEST(InteractionReflex, RobotInChargeYieldsToAnActivePatient) {
   EXPECT_EQ(r.yield_nm, 6.0);  // the profile's default
   EXPECT_GT(r.first_yield_s, 0.0) << "no yield";
   EXPECT_TRUE(r.figures.qh_from_truth);
-  EXPECT_LE(r.figures.peak_qh_nm, 10.0);  // 6.26: the whole run stays inside the range
+  EXPECT_LE(r.figures.peak_qh_nm, 10.0);  // 6.20: the whole run stays inside the range
   EXPECT_EQ(r.events.faults, 0u) << r.events.first_fault;
 }
 
@@ -95,7 +95,7 @@ TEST(InteractionReflex, AssistYieldsToAPatientWhoMovesOtherwise) {
   const ReflexRun r = run(sweep(RunMode::kAssist, PatientKind::kActive));
   print("assist, active patient", r);
   EXPECT_GT(r.first_yield_s, 0.0) << "no yield";
-  EXPECT_LE(r.peak_qh_in_range_nm, 10.0);  // 6.05
+  EXPECT_LE(r.peak_qh_in_range_nm, 10.0);  // 6.07
   EXPECT_EQ(r.events.faults, 0u) << r.events.first_fault;
 }
 
@@ -142,7 +142,7 @@ TEST(InteractionReflex, ARelaxedArmIsNeverYieldedTo) {
   const ReflexRun robot = run(sweep(RunMode::kRobot, PatientKind::kRelaxedArm, 7.0));
   print("robot in charge, relaxed arm", robot);
   EXPECT_LT(robot.first_yield_s, 0.0);
-  EXPECT_LT(core::radToDeg(robot.figures.rms_tracking_error_rad), 0.05);  // 0.036
+  EXPECT_LT(core::radToDeg(robot.figures.rms_tracking_error_rad), 0.05);  // 0.035
   const ReflexRun patient = run(sweep(RunMode::kPatient, PatientKind::kActive, 7.0));
   print("patient in charge, active patient", patient);
   EXPECT_LT(patient.first_yield_s, 0.0);

@@ -98,9 +98,9 @@ TEST(PatientInCharge, HybridControlCutsTheInteractionTorque) {
 
 // The same sweep with an amplitude of 44 deg, which stays 1 deg clear of both soft limits
 // (190 and 280 deg): no wall acts, and the figure is the controller's transparency alone, beside
-// the paper's 55 deg run above (which the target is about). Measured 2026-12-14, the whole run:
-// passive peak 2.275 N m, RMS 1.203 N m; hybrid peak 0.260 N m (8.8x), RMS 0.034 N m (35x); over
-// the sweep alone the same peaks, RMS 41x.
+// the paper's 55 deg run above (which the target is about). Measured 2026-12-24 (the C2 fade-in),
+// the whole run: passive peak 2.222 N m, RMS 1.204 N m; hybrid peak 0.239 N m (9.3x), RMS
+// 0.034 N m (35x).
 TEST(PatientInCharge, InsideTheSoftLimitsTheHybridControlCutsThePeakMoreThanFiveTimes) {
   RunRequest request = paperSweep(RunMode::kPassive);
   request.qm_rad = core::degToRad(44.0);
@@ -120,7 +120,7 @@ TEST(PatientInCharge, InsideTheSoftLimitsTheHybridControlCutsThePeakMoreThanFive
   EXPECT_EQ(h.free_samples, h.samples);
   EXPECT_EQ(p.free_samples, p.samples);
   EXPECT_GT(core::radToDeg(h.q_max_rad - h.q_min_rad), 87.0);  // the whole sweep
-  EXPECT_GE(p.peak_qh_free_nm / h.peak_qh_free_nm, 5.0);       // 8.8
+  EXPECT_GE(p.peak_qh_free_nm / h.peak_qh_free_nm, 5.0);       // 9.3
   EXPECT_GE(p.rms_qh_free_nm / h.rms_qh_free_nm, 25.0);        // 35
   EXPECT_EQ(hybrid.events.faults, 0u) << hybrid.events.first_fault;
 }
@@ -148,7 +148,7 @@ TEST(RobotInCharge, TracksThePaperSweepWithinOneDegreeRms) {
   EXPECT_LE(core::radToDeg(f.rms_tracking_error_rad), 1.0);
   EXPECT_LE(core::radToDeg(f.peak_tracking_error_rad), 3.0);
   EXPECT_LE(f.peak_motor_torque_nm, 0.7866);  // min(drive peak, gearhead limit)
-  // 0.590: the motor does not saturate. (It did, at 0.787, when the sweep stopped dead from
+  // 0.589: the motor does not saturate. (It did, at 0.787, when the sweep stopped dead from
   // 0.9 rad/s at its end; the fade-out brings the arm to rest at q0 instead.)
   EXPECT_LT(f.peak_motor_torque_nm, 0.70);
   EXPECT_LE(f.rms_motor_torque_nm, 0.434);  // the continuous limit
