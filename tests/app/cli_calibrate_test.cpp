@@ -143,27 +143,29 @@ TEST_F(CalibrateCommand, TheFrictionObserverLowersThePeakInteractionTorqueAfterC
 // (docs/control.md). The 0.51 deg once measured at q0 200 deg came from a sweep that ran into the
 // lower soft wall (185 < 190 deg).
 TEST_F(CalibrateCommand, RobotInChargeTracksAcrossTheFreeRange) {
+  // The targets: RMS <= 0.1 deg and peak <= 0.5 deg, and the arm tracked at all.
+  const auto expectTracked = [](const nlohmann::json& j, const char* q0) {
+    EXPECT_LE(j["rms_tracking_error_deg"].get<double>(), 0.1) << q0;
+    EXPECT_GT(j["rms_tracking_error_deg"].get<double>(), 0.0) << q0 << ": tracked at all";
+    EXPECT_LE(j["peak_tracking_error_deg"].get<double>(), 0.5) << q0;
+    EXPECT_EQ(j["faults"].get<int>(), 0) << q0;
+  };
   for (const char* q0 : {"206", "235", "264"}) {
     const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "7",
                                "--velocity-limit", "6.5", "--q0", q0, "--qm", "15", "--json"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
-    EXPECT_LE(j["rms_tracking_error_deg"].get<double>(), 0.1) << q0;
-    EXPECT_GT(j["rms_tracking_error_deg"].get<double>(), 0.0) << q0 << ": tracked at all";
-    EXPECT_LE(j["peak_tracking_error_deg"].get<double>(), 0.5) << q0;
+    expectTracked(j, q0);
     EXPECT_LE(j["peak_motor_torque_nm"].get<double>(), 0.434) << q0;
   }
   ASSERT_EQ(calibrate(kHeavierArm).exit_code, 0);
   for (const char* q0 : {"206", "235", "250", "264"}) {
     const auto j = run({"--mode", "robot", "--velocity-limit", "6.5", "--q0", q0, "--qm", "15"});
-    EXPECT_LE(j["rms_tracking_error_deg"].get<double>(), 0.1) << q0;
-    EXPECT_GT(j["rms_tracking_error_deg"].get<double>(), 0.0) << q0 << ": tracked at all";
-    EXPECT_LE(j["peak_tracking_error_deg"].get<double>(), 0.5) << q0;
-    EXPECT_EQ(j["faults"].get<int>(), 0) << q0;
+    expectTracked(j, q0);
     // The motor within its peak everywhere and its continuous rating in RMS. Its peak passes
     // the continuous 0.434 N m in the sweep's last second (8.4 rad/s^2 of the heavier arm's
-    // inertia, faster than the muscles follow), and from 250 deg up where 600 kPa cannot carry
-    // the arm's weight (docs/control.md).
+    // inertia, some 9 N m at 1 Hz, which the muscles cannot follow), and from 250 deg up where
+    // 600 kPa cannot carry the arm's weight (docs/control.md).
     EXPECT_LE(j["peak_motor_torque_nm"].get<double>(), 0.787) << q0;
     EXPECT_LE(j["rms_motor_torque_nm"].get<double>(), 0.434) << q0;
   }
