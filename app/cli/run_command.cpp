@@ -16,6 +16,7 @@
 #include "app/common/profile_option.h"
 #include "app/session/device_plant_factory.h"
 #include "app/session/run_request.h"
+#include "core/analysis/summary_figures.h"
 #include "core/control/control_figures.h"
 #include "core/model/units.h"
 #include "core/session/arm_calibration.h"
@@ -178,6 +179,7 @@ struct RunOutcome {
   const core::TherapySession& session;
   const core::HeadlessRunSummary& summary;
   const core::ControlFigures& figures;
+  const core::SummaryFigures& summary_figures;  ///< of the same samples: the shared wording
   const CliRecording* db;
   QString db_path;
 };
@@ -211,6 +213,9 @@ nlohmann::json outcomeJson(const RunOutcome& o) {
       {"rms_qp_nm", f.rms_qp_nm},
       {"rms_qe_nm", f.rms_qe_nm},
       {"pneumatic_share", f.pneumatic_share},
+      {"device_work_share", o.summary_figures.device_work_share},
+      {"device_work_j", o.summary_figures.device_work_j},
+      {"patient_work_j", o.summary_figures.patient_work_j},
       {"q_min_deg", deg(f.q_min_rad)},
       {"q_max_deg", deg(f.q_max_rad)},
       {"arm_calibration", core::armCalibrationJson(o.session.request().arm_calibration)},
@@ -245,8 +250,7 @@ void printLoopAndRange(const RunOutcome& o) {
         s.loop.rt_priority_granted ? "granted" : "refused (normal priority)",
         s.loop.memory_locked ? "locked" : "not locked");
   }
-  std::printf("range reached: %.2f .. %.2f deg\n", deg(o.figures.q_min_rad),
-              deg(o.figures.q_max_rad));
+  std::printf("%s\n", core::summaryFigureText(o.summary_figures).range.c_str());
   if (const auto& c = o.session.request().arm_calibration) {
     std::printf("arm model: the patient's calibration %lld (from session %lld)\n",
                 static_cast<long long>(c->id), static_cast<long long>(c->session_id));
@@ -258,10 +262,12 @@ void printLoopAndRange(const RunOutcome& o) {
 }
 
 void printTorques(const RunOutcome& o) {
+  // The summary figures in the words `sessions show` prints them with; beside them the live run's
+  // own: Qh in the free range, the tracking error and the motor's ratings.
   const auto& f = o.figures;
   const auto& range = o.session.limits().range;
-  std::printf("interaction torque Qh%s: peak %.3f N m, RMS %.3f N m\n",
-              f.qh_from_truth ? " (simulated)" : " (estimated)", f.peak_qh_nm, f.rms_qh_nm);
+  const core::SummaryFigureText text = core::summaryFigureText(o.summary_figures);
+  std::printf("%s\n", text.interaction.c_str());
   if (f.free_samples > 0) {
     std::printf(
         "  inside the soft limits (%.1f .. %.1f deg, %llu samples, no wall acting): peak %.3f N m, "
@@ -272,14 +278,12 @@ void printTorques(const RunOutcome& o) {
   if (f.driven_samples > 0) {
     std::printf("tracking error: RMS %.3f deg, peak %.3f deg\n", deg(f.rms_tracking_error_rad),
                 deg(f.peak_tracking_error_rad));
-    std::printf(
-        "joint torque RMS: pneumatic Qp %.3f N m, electric Qe %.3f N m; pneumatic share %.1f %%\n",
-        f.rms_qp_nm, f.rms_qe_nm, 100.0 * f.pneumatic_share);
   }
+  if (!text.joint_torque.empty()) std::printf("%s\n", text.joint_torque.c_str());
+  std::printf("%s\n", text.work_share.c_str());
   const auto& dt = o.session.joint().params.drive_train;
-  std::printf("motor torque Qm: peak %.4f N m, RMS %.4f N m (nominal %.3f, limit %.3f N m)\n",
-              f.peak_motor_torque_nm, f.rms_motor_torque_nm, dt.motor_nominal_torque_nm,
-              o.session.limits().torque.motor_peak_nm);
+  std::printf("%s (nominal %.3f, limit %.3f N m)\n", text.motor_torque.c_str(),
+              dt.motor_nominal_torque_nm, o.session.limits().torque.motor_peak_nm);
 }
 
 void printRecordAndLogs(const RunOutcome& o) {
@@ -335,10 +339,9 @@ int runRunCommand(const QStringList& args) {
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral(
       "Runs a session on the simulated exoskeleton (or through the emulated CAN bus, or on the "
-      "real "
-      "one) and prints its figures: cycles, latency (with --realtime), peak and RMS interaction "
-      "torque Qh, tracking error, peak motor torque, the pneumatic share, the supervisor's "
-      "faults."));
+      "real one) and prints its figures: cycles, latency (with --realtime), peak and RMS "
+      "interaction torque Qh, tracking error, peak motor torque, the pneumatic share, the "
+      "device's share of the work, the supervisor's faults."));
   parser.addHelpOption();
   addRunOptions(parser);
   if (!parseOrHelp(parser, args)) return kExitOk;
@@ -367,8 +370,14 @@ int runRunCommand(const QStringList& args) {
     std::fprintf(stderr, "hybridarm-cli run: %s\n", e.c_str());
   }
   const core::ControlFigures f = figures.figures();
-  const RunOutcome outcome{
-      request, *session, summary, f, db ? &*db : nullptr, parser.value(QStringLiteral("db"))};
+  const core::SummaryFigures summary_figures = figures.summaryFigures();
+  const RunOutcome outcome{request,
+                           *session,
+                           summary,
+                           f,
+                           summary_figures,
+                           db ? &*db : nullptr,
+                           parser.value(QStringLiteral("db"))};
   if (parser.isSet(QStringLiteral("json"))) {
     std::printf("%s\n", outcomeJson(outcome).dump(4).c_str());
     return kExitOk;

@@ -2,8 +2,39 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include "core/model/units.h"
 
 namespace hybridarm::core {
+namespace {
+
+template <typename... Args>
+std::string format(const char* pattern, Args... args) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, pattern, args...);
+  return buf;
+}
+
+}  // namespace
+
+SummaryFigureText summaryFigureText(const SummaryFigures& f) {
+  SummaryFigureText t;
+  t.range = format("range reached: %.2f .. %.2f deg", radToDeg(f.q_min_rad), radToDeg(f.q_max_rad));
+  t.interaction =
+      format("interaction torque Qh%s: peak %.3f N m, RMS %.3f N m",
+             f.qh_from_truth ? " (simulated)" : " (estimated)", f.peak_qh_nm, f.rms_qh_nm);
+  if (f.driven_samples > 0) {
+    t.joint_torque = format(
+        "joint torque RMS: pneumatic Qp %.3f N m, electric Qe %.3f N m; pneumatic share %.1f %%",
+        f.rms_qp_nm, f.rms_qe_nm, 100.0 * f.pneumatic_share);
+  }
+  t.work_share = format("device's share of the work: %.1f %% (device %.3f J, patient %.3f J)",
+                        100.0 * f.device_work_share, f.device_work_j, f.patient_work_j);
+  t.motor_torque = format("motor torque Qm: peak %.4f N m, RMS %.4f N m", f.peak_motor_torque_nm,
+                          f.rms_motor_torque_nm);
+  return t;
+}
 
 void SummaryFiguresAccumulator::addWork(const SummarySample& s, double dq_rad) noexcept {
   if (std::isfinite(s.qh_nm)) f_.patient_work_j += std::abs(s.qh_nm * dq_rad);

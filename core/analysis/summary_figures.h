@@ -7,6 +7,7 @@
 /// of its figure. Units: rad, N m; the share is a fraction. add() allocates nothing.
 
 #include <cstdint>
+#include <string>
 
 namespace hybridarm::core {
 
@@ -46,6 +47,18 @@ struct SummaryFigures {
   double device_work_j = 0.0;   ///< W_dev
   double patient_work_j = 0.0;  ///< W_h
 };
+
+/// The summary figures in words, one line each: the one wording of `hybridarm-cli run` (from its
+/// telemetry) and of `sessions show`, the review and the report (from the record).
+struct SummaryFigureText {
+  std::string range;         ///< "range reached: ... deg"
+  std::string interaction;   ///< "interaction torque Qh (simulated|estimated): peak ..., RMS ..."
+  std::string joint_torque;  ///< the drives' RMS torques and the pneumatic share; "" if not driven
+  std::string work_share;    ///< "device's share of the work: ..."
+  std::string motor_torque;  ///< "motor torque Qm: peak ..., RMS ..."
+};
+
+[[nodiscard]] SummaryFigureText summaryFigureText(const SummaryFigures& f);
 
 class SummaryFiguresAccumulator {
  public:

@@ -46,6 +46,8 @@ class ControlFiguresAccumulator {
 
   void add(const TelemetrySample& s) noexcept;
   [[nodiscard]] ControlFigures figures() const noexcept;
+  /// The summary figures of the same samples, as `sessions show` computes them from the record.
+  [[nodiscard]] SummaryFigures summaryFigures() const noexcept { return summary_.figures(); }
 
   /// What the summary figures see of sample `s` at `joint` (< s.sensors.joint_count).
   [[nodiscard]] static SummarySample summarySample(const TelemetrySample& s,

@@ -1,9 +1,9 @@
 #include "core/store/session_figures.h"
 
 #include <cstdio>
+#include <utility>
 #include <vector>
 
-#include "core/model/units.h"
 #include "core/rt/supervisor_codes.h"
 #include "core/store/session_review.h"
 
@@ -65,20 +65,12 @@ std::vector<std::string> summaryFigureLines(const StoredSessionFigures& stored) 
   const SummaryFigures& f = stored.figures;
   std::vector<std::string> lines{format("duration: %.3f s of session time", stored.duration_s)};
   if (f.samples == 0) return lines;
-  lines.push_back(
-      format("range reached: %.2f .. %.2f deg", radToDeg(f.q_min_rad), radToDeg(f.q_max_rad)));
-  lines.push_back(format("interaction torque Qh%s: peak %.3f N m, RMS %.3f N m",
-                         f.qh_from_truth ? " (simulated)" : " (estimated)", f.peak_qh_nm,
-                         f.rms_qh_nm));
-  if (f.driven_samples > 0) {
-    lines.push_back(format(
-        "joint torque RMS: pneumatic Qp %.3f N m, electric Qe %.3f N m; pneumatic share %.1f %%",
-        f.rms_qp_nm, f.rms_qe_nm, 100.0 * f.pneumatic_share));
-  }
-  lines.push_back(format("device's share of the work: %.1f %% (device %.3f J, patient %.3f J)",
-                         100.0 * f.device_work_share, f.device_work_j, f.patient_work_j));
-  lines.push_back(format("motor torque Qm: peak %.4f N m, RMS %.4f N m", f.peak_motor_torque_nm,
-                         f.rms_motor_torque_nm));
+  SummaryFigureText t = summaryFigureText(f);
+  lines.push_back(std::move(t.range));
+  lines.push_back(std::move(t.interaction));
+  if (!t.joint_torque.empty()) lines.push_back(std::move(t.joint_torque));
+  lines.push_back(std::move(t.work_share));
+  lines.push_back(std::move(t.motor_torque));
   lines.push_back("faults " + std::to_string(stored.faults) +
                   (stored.first_fault.empty() ? "" : ", first: " + stored.first_fault));
   return lines;

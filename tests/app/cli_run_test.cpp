@@ -28,6 +28,30 @@ TEST(RunCommand, PassiveSessionOnTheSimulationClock) {
   EXPECT_NE(r.out.find("supervisor: final state passive"), std::string::npos) << r.out;
 }
 
+// A session's summary figures read the same from its run as from its record: `run` prints them in
+// the words `sessions show` (and the review and the report) use, with the same numbers.
+TEST(RunCommand, TheRunPrintsTheSummaryFiguresAsTheRecordDoes) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("hybridarm-run-figures-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string db = (dir / "s.sqlite").string();
+  const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "patient", "--patient", "active",
+                             "--duration", "3", "--db", db, "--patient-code", "P-9"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto show = runProcess({HYBRIDARM_CLI, "sessions", "show", "1", "--db", db});
+  ASSERT_EQ(show.exit_code, 0) << show.err;
+  for (const char* figure :
+       {"range reached: ", "interaction torque Qh (simulated): ", "joint torque RMS: ",
+        "device's share of the work: ", "motor torque Qm: "}) {
+    const std::size_t at = show.out.find(std::string("  ") + figure);
+    ASSERT_NE(at, std::string::npos) << figure << "\n" << show.out;
+    const std::string line = show.out.substr(at + 2, show.out.find('\n', at) - at - 2);
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(RunCommand, RobotInChargeFiguresAsJson) {
   const auto r = runProcess({HYBRIDARM_CLI, "run", "--mode", "robot", "--duration", "7",
                              "--velocity-limit", "6.5", "--json", "--seed", "3"});
