@@ -32,13 +32,6 @@ SummarySample summarySample(const RawSeries& chunk, std::size_t i) {
   return x;
 }
 
-template <typename... Args>
-std::string format(const char* pattern, Args... args) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, pattern, args...);
-  return buf;
-}
-
 }  // namespace
 
 StoredSessionFigures computeSessionFigures(SessionReview& review, std::int64_t session_id) {
@@ -63,7 +56,9 @@ StoredSessionFigures computeSessionFigures(SessionReview& review, std::int64_t s
 
 std::vector<std::string> summaryFigureLines(const StoredSessionFigures& stored) {
   const SummaryFigures& f = stored.figures;
-  std::vector<std::string> lines{format("duration: %.3f s of session time", stored.duration_s)};
+  char duration[64];
+  std::snprintf(duration, sizeof duration, "duration: %.3f s of session time", stored.duration_s);
+  std::vector<std::string> lines{duration};
   if (f.samples == 0) return lines;
   SummaryFigureText t = summaryFigureText(f);
   lines.push_back(std::move(t.range));
