@@ -346,7 +346,7 @@ void SessionController::finishCalibration(std::int64_t session_id, const char* i
       const QString text =
           tr("The calibration could not be identified: %1").arg(QString::fromStdString(e.what()));
       QMetaObject::invokeMethod(
-          this, [this, text] { calibrationFailed(text); }, Qt::QueuedConnection);
+          this, [this, text] { tellCalibration(text, false); }, Qt::QueuedConnection);
     }
   });
 }
@@ -356,21 +356,19 @@ void SessionController::storeCalibration(std::int64_t patient_id,
   try {
     core::storeArmCalibration(*database_.store(), patient_id, outcome);
   } catch (const std::exception& e) {
-    calibrationFailed(tr("The calibration's result could not be stored: %1")
-                          .arg(QString::fromStdString(e.what())));
+    tellCalibration(tr("The calibration's result could not be stored: %1")
+                        .arg(QString::fromStdString(e.what())),
+                    false);
     return;
   }
-  fitting_ = false;
   database_.notifyChanged();
-  const QString text = calibrationText(outcome);
-  Q_EMIT notice(text, !outcome.calibration_id.has_value());
-  Q_EMIT calibrationFinished(text, outcome.calibration_id.has_value());
+  tellCalibration(calibrationText(outcome), outcome.calibration_id.has_value());
 }
 
-void SessionController::calibrationFailed(const QString& text) {
+void SessionController::tellCalibration(const QString& text, bool stored) {
   fitting_ = false;
-  Q_EMIT notice(text, true);
-  Q_EMIT calibrationFinished(text, false);
+  Q_EMIT notice(text, !stored);
+  Q_EMIT calibrationFinished(text, stored);
 }
 
 std::optional<QString> SessionController::apply(const core::ControllerConfig& requested) {

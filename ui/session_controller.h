@@ -174,8 +174,9 @@ class SessionController : public QObject {
   /// the GUI thread.
   void finishCalibration(std::int64_t session_id, const char* incomplete);
   void storeCalibration(std::int64_t patient_id, core::CalibrationOutcome outcome);
-  /// Tells that the calibration stored nothing: `text` says why, in the therapist's words.
-  void calibrationFailed(const QString& text);
+  /// Tells the calibration's outcome in the therapist's words (`stored`: the patient's sessions
+  /// use it; else `text` says why not); the fit is over, so a session may start again.
+  void tellCalibration(const QString& text, bool stored);
   std::optional<QString> refuseStart(const SessionSetup& setup);
   std::optional<QString> openSession(const SessionSetup& setup, core::SessionRequest request);
   void setPhase(SessionPhase phase);
