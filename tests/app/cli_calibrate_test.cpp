@@ -114,7 +114,7 @@ TEST_F(CalibrateCommand, ThePatientsNextSessionsModelTheArmByIt) {
 // of mass 20 % further out, friction x 1.5) in patient in charge, the paper's sweep to 6 rad/s at
 // qm 44 deg and the slow case (qm 25 deg, 1.6 rad/s), without calibration, after it, and after it
 // with the friction observer (docs/control.md). Measured: fast 0.718 / 0.357 / 0.148 N m, slow
-// 0.553 / 0.424 / 0.089 N m: the 0.15 N m target is met in both.
+// 0.573 / 0.358 / 0.095 N m: the 0.15 N m target is met in both.
 TEST_F(CalibrateCommand, TheFrictionObserverLowersThePeakInteractionTorqueAfterCalibration) {
   ASSERT_EQ(calibrate(kHeavierArm).exit_code, 0);
   const auto peak = [&](const char* qm, const char* omega, std::vector<std::string> extra) {
